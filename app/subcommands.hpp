@@ -14,9 +14,13 @@ constexpr int kExitBadInput = 2;
 using Action = std::function<int()>;
 
 void add_eval_command(CLI::App& cli, Action& action);
+void add_verify_command(CLI::App& cli, Action& action);
+void add_pave_command(CLI::App& cli, Action& action);
 
 inline void register_subcommands(CLI::App& cli, Action& action) {
   add_eval_command(cli, action);
+  add_verify_command(cli, action);
+  add_pave_command(cli, action);
 }
 
 }  // namespace sliver::app

@@ -1,0 +1,18 @@
+// Built-in verify specs (the problems of the verify issue), usable as `builtin:NAME` wherever a spec
+// file is expected. Their JSON text is in builtin_specs.cpp and in docs/verify.md.
+#pragma once
+
+#include <string>
+
+#include "app/json_input.hpp"
+
+namespace sliver::app {
+
+// "builtin:NAME" -> the built-in spec; anything else is read as a file. Throws std::invalid_argument.
+Json load_spec(const std::string& name_or_path);
+// Comma-separated list of the built-in names.
+std::string builtin_spec_names();
+// The JSON text of a built-in spec (empty if unknown).
+std::string builtin_spec_text(const std::string& name);
+
+}  // namespace sliver::app

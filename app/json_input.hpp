@@ -1,0 +1,39 @@
+// JSON input that keeps the decimal text of numbers.
+//
+// nlohmann's parser turns 0.1 into the nearest double, which is not 1/10; sliver encloses the written
+// decimal instead. parse_json_keeping_decimals() reads a document with the SAX interface, which hands
+// over each floating-point number's raw text, and stores every non-integer number as a *decimal
+// string*: a JSON string holding the raw text behind a marker character (kDecimalMarker), so the value
+// can be told apart from a user's string and turned back into a number for echoing (restore_numbers).
+// Objects keep their keys in the order written (ordered_json): the order of "states" is the state order.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "numerics/interval.hpp"
+
+namespace sliver::app {
+
+using Json = nlohmann::ordered_json;
+
+constexpr char kDecimalMarker = '\x1d';
+
+// Throws std::invalid_argument with nlohmann's one-line message on malformed JSON.
+Json parse_json_keeping_decimals(std::string_view text);
+
+// Is this value a number stored as its decimal text?
+bool is_decimal_number(const Json& value);
+// The text of a string value, without the marker for decimal numbers.
+std::string json_decimal_string(const Json& value);
+// The decimal text of a number (integer, or decimal number) or of a numeric string ("0.1", "0x1p-3",
+// "inf"); throws std::invalid_argument naming `what` for anything else.
+std::string decimal_text(const Json& value, const std::string& what);
+// The tightest interval around that number.
+Interval json_enclosure(const Json& value, const std::string& what);
+// A copy with decimal numbers turned back into JSON numbers (nearest double), e.g. to echo an id.
+Json restore_numbers(const Json& value);
+
+}  // namespace sliver::app

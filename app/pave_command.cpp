@@ -1,0 +1,175 @@
+// sliver pave: pave parameter boxes into certified / refuted / undecided boxes, with JSON and a picture.
+#include <iostream>
+#include <sstream>
+
+#include "app/builtin_specs.hpp"
+#include "app/output_files.hpp"
+#include "app/pave_plot.hpp"
+#include "app/subcommands.hpp"
+#include "app/verify_spec.hpp"
+#include "numerics/decimal.hpp"
+#include "verify/paver.hpp"
+
+namespace sliver::app {
+
+Json number_json(double v);
+
+namespace {
+
+struct PaveCliOptions {
+  std::string spec;
+  std::string over;
+  std::string axes;
+  std::string out;
+  double min_width = 0;
+  double state_min_width = 0;
+  int threads = 0;
+  bool json = false;
+  bool quiet = false;
+};
+
+std::vector<std::string> split_names(const std::string& text) {
+  std::vector<std::string> names;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) throw std::invalid_argument("empty name in '" + text + "'");
+    names.push_back(item);
+  }
+  return names;
+}
+
+Json interval_json(const Interval& x) { return Json::array({number_json(x.lower()), number_json(x.upper())}); }
+
+Json pave_json(const verify::ItoProblem& problem, const std::vector<std::string>& over,
+               const verify::PaveResult& r) {
+  Json boxes = Json::array();
+  const auto names = problem.variable_names();
+  for (const auto& b : r.boxes) {
+    Json item = Json::object();
+    Json box = Json::object();
+    for (std::size_t k = 0; k < over.size(); ++k) box[over[k]] = interval_json(b.box[k]);
+    item["box"] = box;
+    item["class"] = verify::to_string(b.cls);
+    if (b.cls == verify::PaveClass::certified)
+      item["margin"] = b.margin > -kInf ? number_json(b.margin) : Json(nullptr);
+    if (b.witness) {
+      Json w = Json::object();
+      for (std::size_t i = 0; i < names.size(); ++i) w[names[i]] = number_json(b.witness->point[i]);
+      w["value"] = number_json(b.witness->value_lower);
+      w["for_whole_box"] = b.witness_for_whole_box;
+      item["witness"] = w;
+    }
+    boxes.push_back(item);
+  }
+  Json out = Json::object();
+  out["over"] = over;
+  out["counts"] = Json{{"certified", r.certified}, {"refuted", r.refuted}, {"undecided", r.undecided}};
+  out["volume_fraction"] = Json{{"certified", r.volume_certified}, {"refuted", r.volume_refuted},
+                                {"undecided", r.volume_undecided}};
+  out["boxes"] = boxes;
+  out["seconds"] = r.seconds;
+  return out;
+}
+
+// Certified boxes of a 1D paving merged into maximal intervals.
+std::vector<Interval> certified_runs(const verify::PaveResult& r) {
+  std::vector<Interval> cert;
+  for (const auto& b : r.boxes)
+    if (b.cls == verify::PaveClass::certified) cert.push_back(b.box[0]);
+  std::sort(cert.begin(), cert.end(), [](const Interval& a, const Interval& b) { return a.lower() < b.lower(); });
+  std::vector<Interval> runs;
+  for (const Interval& c : cert) {
+    if (!runs.empty() && runs.back().upper() >= c.lower())
+      runs.back() = Interval(runs.back().lower(), std::max(runs.back().upper(), c.upper()), true);
+    else
+      runs.push_back(c);
+  }
+  return runs;
+}
+
+int run_pave(const PaveCliOptions& o) {
+  verify::ItoProblem problem;
+  verify::CompiledCondition condition;
+  verify::PaveOptions options;
+  std::vector<std::string> over, axes_names;
+  std::vector<std::size_t> axes;
+  try {
+    problem = problem_from_json(load_spec(o.spec));
+    condition = verify::compile_condition(problem);
+    over = split_names(o.over);
+    if (over.empty()) throw std::invalid_argument("--over needs at least one parameter");
+    const auto names = problem.variable_names();
+    double widest = 0;
+    for (const auto& name : over) {
+      const auto it = std::find(names.begin(), names.end(), name);
+      if (it == names.end()) throw std::invalid_argument("--over: unknown variable '" + name + "'");
+      const std::size_t index = static_cast<std::size_t>(it - names.begin());
+      if (index < problem.states.size()) throw std::invalid_argument("--over: '" + name + "' is a state, not a parameter");
+      if (std::find(options.paved.begin(), options.paved.end(), index) != options.paved.end())
+        throw std::invalid_argument("--over: '" + name + "' given twice");
+      options.paved.push_back(index);
+      widest = std::max(widest, width(problem.params[index - problem.states.size()].outer));
+    }
+    axes_names = o.axes.empty() ? std::vector<std::string>(over.begin(), over.begin() + std::min<std::size_t>(2, over.size()))
+                                : split_names(o.axes);
+    if (axes_names.empty() || axes_names.size() > 2) throw std::invalid_argument("--axes takes one or two names");
+    for (const auto& a : axes_names) {
+      const auto it = std::find(over.begin(), over.end(), a);
+      if (it == over.end()) throw std::invalid_argument("--axes: '" + a + "' is not among --over");
+      axes.push_back(static_cast<std::size_t>(it - over.begin()));
+    }
+    options.tolerance = o.min_width > 0 ? o.min_width : widest / 100;
+    options.min_width = o.state_min_width > 0 ? o.state_min_width : problem.min_width;
+    options.threads = o.threads;
+    options.quiet = o.quiet;
+    if (!o.out.empty()) ensure_directory(o.out);
+  } catch (const std::exception& e) {
+    std::cerr << "sliver pave: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  const verify::PaveResult r = verify::pave_parameters(problem, condition, options);
+  const Json j = pave_json(problem, over, r);
+  if (!o.out.empty()) {
+    try {
+      write_file_atomically(std::filesystem::path(o.out) / "pave.json", j.dump(1) + "\n");
+      plot_paving(r, over, axes, o.out);
+    } catch (const std::exception& e) {
+      std::cerr << "sliver pave: " << e.what() << "\n";
+      return 1;
+    }
+  }
+  if (o.json) {
+    std::cout << j.dump() << "\n";
+  } else {
+    std::cout << "paved " << o.over << ": " << r.certified << " certified, " << r.refuted << " refuted, "
+              << r.undecided << " undecided boxes\n"
+              << "volume certified: " << format_double(r.volume_certified)
+              << ", refuted: " << format_double(r.volume_refuted)
+              << ", undecided: " << format_double(r.volume_undecided) << "\n";
+    if (over.size() == 1)
+      for (const Interval& run : certified_runs(r)) std::cout << "certified " << over[0] << " in " << format_interval(run) << "\n";
+    if (!o.out.empty()) std::cout << "wrote " << (std::filesystem::path(o.out) / "pave.png").string() << "\n";
+    std::cout << "seconds: " << format_double(r.seconds) << "\n";
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_pave_command(CLI::App& cli, Action& action) {
+  auto o = std::make_shared<PaveCliOptions>();
+  CLI::App* cmd = cli.add_subcommand("pave", "Pave parameter boxes into certified, refuted and undecided sets");
+  cmd->add_option("spec", o->spec, "Spec JSON file, or builtin:NAME (" + builtin_spec_names() + ")")->required();
+  cmd->add_option("--over", o->over, "Comma-separated parameters to pave")->required();
+  cmd->add_option("--min-width", o->min_width, "Do not split paved sides narrower than this (default: 1/100 of the widest)");
+  cmd->add_option("--state-min-width", o->state_min_width, "Minimum width of state sides (default: the spec's min_width)");
+  cmd->add_option("--out", o->out, "Directory for pave.json, pave.png, pave.svg");
+  cmd->add_option("--axes", o->axes, "One or two paved parameters for the picture (default: the first two)");
+  cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)");
+  cmd->add_flag("--json", o->json, "Print the paving as JSON");
+  cmd->add_flag("--quiet", o->quiet, "No progress on stderr");
+  cmd->callback([&action, o] { action = [o] { return run_pave(*o); }; });
+}
+
+}  // namespace sliver::app

@@ -1,0 +1,111 @@
+// sliver verify: certify the Itô/Lyapunov condition of a spec (exit 0 proved, 10 refuted, 20 unknown,
+// 2 bad input). See docs/verify.md.
+#include <iostream>
+
+#include "app/builtin_specs.hpp"
+#include "app/subcommands.hpp"
+#include "app/verify_spec.hpp"
+#include "numerics/decimal.hpp"
+#include "verify/branch_and_bound.hpp"
+
+namespace sliver::app {
+
+Json number_json(double v) {
+  if (v == kInf) return "inf";
+  if (v == -kInf) return "-inf";
+  return v;
+}
+
+Json certify_result_json(const verify::ItoProblem& problem, const verify::CertifyResult& r) {
+  Json out = Json::object();
+  out["status"] = verify::to_string(r.status);
+  out["boxes"] = Json{{"proved", r.boxes.proved}, {"refuted", r.boxes.refuted},
+                      {"undecided", r.boxes.undecided}, {"discarded", r.boxes.discarded}};
+  out["volume_fraction"] = Json{{"proved", r.volume_proved}, {"undecided", r.volume_undecided}};
+  out["margin"] = r.boxes.proved > 0 ? number_json(r.margin) : Json(nullptr);
+  if (r.witness) {
+    Json w = Json::object();
+    const auto names = problem.variable_names();
+    for (std::size_t i = 0; i < names.size(); ++i) w[names[i]] = number_json(r.witness->point[i]);
+    w["value"] = number_json(r.witness->value_lower);
+    out["witness"] = w;
+  }
+  out["seconds"] = r.seconds;
+  return out;
+}
+
+int exit_code(verify::CertificateStatus s) {
+  switch (s) {
+    case verify::CertificateStatus::proved: return 0;
+    case verify::CertificateStatus::refuted: return 10;
+    case verify::CertificateStatus::unknown: return 20;
+  }
+  return 20;
+}
+
+namespace {
+
+struct VerifyOptions {
+  std::string spec;
+  bool json = false;
+  int threads = 0;
+  std::size_t max_boxes = 2'000'000;
+  double min_width = 0;
+  bool quiet = false;
+  bool natural_only = false;
+};
+
+int run_verify(const VerifyOptions& o) {
+  verify::ItoProblem problem;
+  verify::CompiledCondition condition;
+  try {
+    problem = problem_from_json(load_spec(o.spec));
+    condition = verify::compile_condition(problem);
+  } catch (const std::exception& e) {
+    std::cerr << "sliver verify: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  verify::CertifyOptions options;
+  options.min_width = o.min_width > 0 ? o.min_width : problem.min_width;
+  options.max_boxes = o.max_boxes;
+  options.threads = o.threads;
+  options.quiet = o.quiet;
+  if (o.natural_only) options.enclosure = {false, false};
+  const verify::CertifyResult r = verify::certify_ito_condition(problem, condition, options);
+  if (o.json) {
+    std::cout << certify_result_json(problem, r).dump() << "\n";
+  } else {
+    std::cout << "status: " << verify::to_string(r.status) << "\n"
+              << "boxes: " << r.boxes.proved << " proved, " << r.boxes.refuted << " refuted, "
+              << r.boxes.undecided << " undecided, " << r.boxes.discarded << " discarded\n"
+              << "volume proved: " << format_double(r.volume_proved)
+              << ", undecided: " << format_double(r.volume_undecided) << "\n";
+    if (r.boxes.proved > 0) std::cout << "margin: " << format_double(r.margin) << "\n";
+    if (r.witness) {
+      std::cout << "witness:";
+      const auto names = problem.variable_names();
+      for (std::size_t i = 0; i < names.size(); ++i)
+        std::cout << " " << names[i] << "=" << format_double(r.witness->point[i]);
+      std::cout << " (F >= " << format_double(r.witness->value_lower) << ")\n";
+    }
+    std::cout << "seconds: " << format_double(r.seconds) << "\n";
+  }
+  return exit_code(r.status);
+}
+
+}  // namespace
+
+void add_verify_command(CLI::App& cli, Action& action) {
+  auto o = std::make_shared<VerifyOptions>();
+  CLI::App* cmd = cli.add_subcommand("verify", "Prove L V < -q^T|x| over a state x parameter box (exit 0 proved, 10 refuted, 20 unknown)");
+  cmd->add_option("spec", o->spec, "Spec JSON file, or builtin:NAME (" + builtin_spec_names() + ")")->required();
+  cmd->add_flag("--json", o->json, "Print the result as JSON");
+  cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)");
+  cmd->add_option("--max-boxes", o->max_boxes, "Budget of boxes to process")->default_val(2'000'000);
+  cmd->add_option("--min-width", o->min_width, "Do not split sides narrower than this (default: the spec's min_width, else 1e-3)");
+  cmd->add_flag("--quiet", o->quiet, "No progress on stderr");
+  cmd->add_flag("--natural-only", o->natural_only, "Use only the natural interval extension (no affine, no centered form)");
+  cmd->callback([&action, o] { action = [o] { return run_verify(*o); }; });
+}
+
+}  // namespace sliver::app

@@ -1,0 +1,187 @@
+#include "app/verify_spec.hpp"
+
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "numerics/decimal.hpp"
+
+namespace sliver::app {
+
+using json = Json;
+
+verify::VariableRange read_range(const std::string& name, const json& value) {
+  if (!value.is_array() || value.size() != 2)
+    throw std::invalid_argument("'" + name + "': expected [lo, hi]");
+  const Interval lo = enclose_decimal(decimal_text(value[0], "'" + name + "' lower bound"));
+  const Interval hi = enclose_decimal(decimal_text(value[1], "'" + name + "' upper bound"));
+  if (lo.lower() > hi.upper()) throw std::invalid_argument("'" + name + "': empty or inverted interval");
+  if (!std::isfinite(lo.lower()) || !std::isfinite(hi.upper()))
+    throw std::invalid_argument("'" + name + "': bounds must be finite");
+  verify::VariableRange r;
+  r.name = name;
+  r.outer = Interval(lo.lower(), hi.upper(), true);
+  r.inner = lo.upper() <= hi.lower() ? Interval(lo.upper(), hi.lower(), true) : empty_interval();
+  return r;
+}
+
+namespace {
+
+const std::set<std::string> kReservedNames = {
+    "pi", "sqr", "sqrt", "exp", "log", "sin", "cos", "tan", "atan", "tanh", "abs", "sign",
+    "min", "max", "pow", "spow", "sigmoid", "select", "jump", "abs_pow", "pow_int"};
+
+void check_name(const std::string& name, std::set<std::string>& seen) {
+  if (name.empty()) throw std::invalid_argument("empty variable name");
+  const bool identifier = (std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_') &&
+                          std::all_of(name.begin(), name.end(), [](char c) {
+                            return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+                          });
+  if (!identifier) throw std::invalid_argument("'" + name + "' is not a valid name");
+  if (kReservedNames.count(name)) throw std::invalid_argument("'" + name + "' is a reserved name");
+  if (!seen.insert(name).second) throw std::invalid_argument("'" + name + "' is defined twice");
+}
+
+std::string expression_text(const json& value, const std::string& what) {
+  if (value.is_string()) return json_decimal_string(value);
+  if (value.is_number()) return decimal_text(value, what);
+  throw std::invalid_argument(what + ": expected an expression string");
+}
+
+const json& require_array(const json& spec, const char* key) {
+  const json& v = spec.at(key);
+  if (!v.is_array()) throw std::invalid_argument(std::string("'") + key + "' must be an array");
+  return v;
+}
+
+}  // namespace
+
+verify::ItoProblem problem_from_json(const json& spec) {
+  if (!spec.is_object()) throw std::invalid_argument("spec must be a JSON object");
+  static const std::set<std::string> known = {"states", "exclude", "params", "constants", "drift",
+                                              "diffusion", "V", "P", "q", "constraints", "min_width",
+                                              "name", "description"};
+  for (const auto& [key, value] : spec.items())
+    if (!known.count(key)) throw std::invalid_argument("unknown key '" + key + "'");
+  for (const char* key : {"states", "drift"})
+    if (!spec.contains(key)) throw std::invalid_argument(std::string("missing '") + key + "'");
+  if (spec.contains("V") == spec.contains("P")) throw std::invalid_argument("give exactly one of 'V' and 'P'");
+
+  verify::ItoProblem p;
+  std::set<std::string> names;
+  const json& states = spec.at("states");
+  if (!states.is_object() || states.empty()) throw std::invalid_argument("'states' must be a non-empty object");
+  for (const auto& [name, value] : states.items()) {
+    check_name(name, names);
+    p.states.push_back(read_range(name, value));
+  }
+  if (spec.contains("params")) {
+    const json& params = spec.at("params");
+    if (!params.is_object()) throw std::invalid_argument("'params' must be an object");
+    for (const auto& [name, value] : params.items()) {
+      check_name(name, names);
+      p.params.push_back(read_range(name, value));
+    }
+  }
+  if (spec.contains("constants")) {
+    const json& constants = spec.at("constants");
+    if (!constants.is_object()) throw std::invalid_argument("'constants' must be an object");
+    for (const auto& [name, value] : constants.items()) {
+      check_name(name, names);
+      p.constants[name] = decimal_text(value, "constant '" + name + "'");
+    }
+  }
+  const std::size_t n = p.states.size();
+  if (spec.contains("exclude")) {
+    const json& exclude = spec.at("exclude");
+    if (!exclude.is_object()) throw std::invalid_argument("'exclude' must be an object");
+    for (const auto& [name, value] : exclude.items()) {
+      bool is_state = false;
+      for (const auto& s : p.states) is_state = is_state || s.name == name;
+      if (!is_state) throw std::invalid_argument("exclude: '" + name + "' is not a state");
+    }
+    for (const auto& s : p.states) {
+      if (!exclude.contains(s.name)) throw std::invalid_argument("exclude: missing a range for state '" + s.name + "'");
+      const verify::VariableRange r = read_range(s.name, exclude.at(s.name));
+      // Written bounds rounded inward give the removed interior; it must lie strictly inside the
+      // state range (then every boundary point of the exclude box is covered by kept boxes).
+      if (!(r.outer.lower() > s.inner.lower() && r.outer.upper() < s.inner.upper()))
+        throw std::invalid_argument("exclude: the range of '" + s.name + "' is not strictly inside the state range");
+      verify::ExcludeRange e;
+      e.interior = is_empty(r.inner) ? Interval(midpoint(r.outer)) : r.inner;
+      e.outer = r.outer;
+      p.exclude.push_back(e);
+    }
+  }
+  const json& drift = require_array(spec, "drift");
+  if (drift.size() != n)
+    throw std::invalid_argument("'drift' has " + std::to_string(drift.size()) + " entries for " + std::to_string(n) + " states");
+  for (std::size_t i = 0; i < n; ++i) p.drift.push_back(expression_text(drift[i], "drift[" + std::to_string(i) + "]"));
+  if (spec.contains("diffusion")) {
+    const json& g = require_array(spec, "diffusion");
+    if (g.size() != n)
+      throw std::invalid_argument("'diffusion' has " + std::to_string(g.size()) + " rows for " + std::to_string(n) + " states");
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!g[i].is_array() || g[i].empty() || g[i].size() != g[0].size())
+        throw std::invalid_argument("'diffusion' rows must be non-empty arrays of equal length");
+      std::vector<std::string> row;
+      for (std::size_t k = 0; k < g[i].size(); ++k)
+        row.push_back(expression_text(g[i][k], "diffusion[" + std::to_string(i) + "][" + std::to_string(k) + "]"));
+      p.diffusion.push_back(std::move(row));
+    }
+  }
+  if (spec.contains("V")) {
+    p.lyapunov = expression_text(spec.at("V"), "V");
+  } else {
+    const json& m = require_array(spec, "P");
+    if (m.size() != n) throw std::invalid_argument("'P' must be " + std::to_string(n) + "x" + std::to_string(n));
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!m[i].is_array() || m[i].size() != n)
+        throw std::invalid_argument("'P' must be square (" + std::to_string(n) + "x" + std::to_string(n) + ")");
+      std::vector<std::string> row;
+      for (std::size_t j = 0; j < n; ++j) row.push_back(decimal_text(m[i][j], "P[" + std::to_string(i) + "][" + std::to_string(j) + "]"));
+      p.lyapunov_matrix.push_back(std::move(row));
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j) {
+        const Interval a = enclose_decimal(p.lyapunov_matrix[i][j]), b = enclose_decimal(p.lyapunov_matrix[j][i]);
+        if (a.lower() != b.lower() || a.upper() != b.upper())
+          throw std::invalid_argument("'P' is not symmetric (P[" + std::to_string(i) + "][" + std::to_string(j) + "])");
+      }
+  }
+  if (spec.contains("q")) {
+    const json& q = require_array(spec, "q");
+    if (q.size() != n) throw std::invalid_argument("'q' has " + std::to_string(q.size()) + " entries for " + std::to_string(n) + " states");
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::string t = decimal_text(q[i], "q[" + std::to_string(i) + "]");
+      if (enclose_decimal(t).lower() < 0) throw std::invalid_argument("q[" + std::to_string(i) + "] must be >= 0");
+      p.rates.push_back(t);
+    }
+  }
+  if (spec.contains("constraints")) {
+    const json& c = require_array(spec, "constraints");
+    for (std::size_t k = 0; k < c.size(); ++k)
+      p.constraints.push_back(expression_text(c[k], "constraints[" + std::to_string(k) + "]"));
+  }
+  if (spec.contains("min_width")) {
+    const double w = enclose_decimal(decimal_text(spec.at("min_width"), "min_width")).upper();
+    if (!(w > 0) || !std::isfinite(w)) throw std::invalid_argument("'min_width' must be a positive number");
+    p.min_width = w;
+  }
+  return p;
+}
+
+json read_spec_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument("cannot read " + path);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  try {
+    return parse_json_keeping_decimals(buffer.str());
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(path + ": " + e.what());
+  }
+}
+
+}  // namespace sliver::app

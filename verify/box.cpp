@@ -1,0 +1,32 @@
+#include "verify/box.hpp"
+
+namespace sliver::verify {
+
+double box_volume(const Box& box) {
+  UpwardRounding up;
+  double v = 1.0;
+  for (const Interval& side : box) v *= side.upper() - side.lower();
+  return v;
+}
+
+std::vector<double> box_midpoint(const Box& box) {
+  std::vector<double> m(box.size());
+  for (std::size_t i = 0; i < box.size(); ++i) m[i] = midpoint(box[i]);
+  return m;
+}
+
+std::pair<Box, Box> bisect_box(const Box& box, std::size_t dim) {
+  Box lower = box, upper = box;
+  const double m = midpoint(box[dim]);
+  lower[dim] = Interval(box[dim].lower(), m, true);
+  upper[dim] = Interval(m, box[dim].upper(), true);
+  return {std::move(lower), std::move(upper)};
+}
+
+Box point_box(const std::vector<double>& point) {
+  Box b(point.size());
+  for (std::size_t i = 0; i < point.size(); ++i) b[i] = Interval(point[i]);
+  return b;
+}
+
+}  // namespace sliver::verify

@@ -1,0 +1,77 @@
+#include "verify/box_enclosure.hpp"
+
+namespace sliver::verify {
+
+BoxEvaluator::BoxEvaluator(const CompiledCondition& condition, EnclosureOptions options)
+    : condition_(condition), options_(options), constraint_ws_(condition.constraints.size()) {}
+
+bool BoxEvaluator::defined_on(const Box& box) {
+  return domain_holds(condition_.domain, box, guard_values_, guard_ws_);
+}
+
+Interval BoxEvaluator::natural(const Box& box) {
+  Interval out;
+  condition_.value.evaluate(box.data(), &out, value_ws_);
+  return out;
+}
+
+Interval BoxEvaluator::constraint(std::size_t k, const Box& box) {
+  Interval out;
+  condition_.constraints[k].evaluate(box.data(), &out, constraint_ws_[k]);
+  return out;
+}
+
+BoxEnclosure BoxEvaluator::enclose(const Box& box) {
+  const std::size_t n = box.size();
+  BoxEnclosure e;
+  // Natural extension of F and of its gradient in one pass (shared subexpressions computed once).
+  outputs_.resize(n + 1);
+  condition_.value_and_gradient.evaluate(box.data(), outputs_.data(), gradient_ws_);
+  e.value = outputs_[0];
+  e.gradient.assign(outputs_.begin() + 1, outputs_.end());
+  e.center = box_midpoint(box);
+  scratch_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) scratch_[i] = Interval(e.center[i]);
+  e.center_value = natural(scratch_);
+  if (is_empty(e.value) || e.value.upper() < 0) return e;
+
+  if (options_.centered && !is_empty(e.center_value)) {
+    // Mean-value form: F(B) in F(c) + sum_i G_i(B) (B_i - c_i). Sound for the nonsmooth functions
+    // too: their derivative rules enclose every difference quotient (expression.hpp).
+    Interval mv = e.center_value;
+    for (std::size_t i = 0; i < n; ++i) mv += e.gradient[i] * (box[i] - e.center[i]);
+    if (!is_empty(mv)) e.value = intersect(e.value, mv);
+    // Monotonicity: where dF/dv_i has a sign on B, sup F is attained on one face.
+    bool reduced = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      scratch_[i] = box[i];
+      if (is_empty(e.gradient[i])) continue;
+      if (e.gradient[i].lower() >= 0) {
+        scratch_[i] = Interval(box[i].upper());
+        reduced = true;
+      } else if (e.gradient[i].upper() <= 0) {
+        scratch_[i] = Interval(box[i].lower());
+        reduced = true;
+      }
+    }
+    if (reduced) {
+      const Interval face = natural(scratch_);
+      if (!is_empty(face) && face.upper() < e.value.upper())
+        e.value = Interval(e.value.lower(), std::max(e.value.lower(), face.upper()), true);
+    }
+    if (e.value.upper() < 0) return e;
+  }
+
+  if (options_.affine) {
+    AffineNoiseScope scope(n + 1);
+    affine_inputs_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) affine_inputs_[i] = Affine::from_interval(box[i], i + 1);
+    Affine out;
+    condition_.value.evaluate(affine_inputs_.data(), &out, affine_ws_);
+    const Interval a = out.to_interval();
+    if (!is_empty(a)) e.value = intersect(e.value, a);
+  }
+  return e;
+}
+
+}  // namespace sliver::verify

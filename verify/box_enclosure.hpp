@@ -1,0 +1,53 @@
+// Enclosures of the condition F over a box: the tightest of the natural interval extension, affine
+// arithmetic and the centered (mean-value) form with monotonicity, intersected. Also point values for
+// refutation and constraint enclosures.
+// Every result is a sound enclosure; call from inside an UpwardRounding scope. One evaluator per thread.
+#pragma once
+
+#include <vector>
+
+#include "numerics/affine.hpp"
+#include "verify/box.hpp"
+#include "verify/ito_problem.hpp"
+
+namespace sliver::verify {
+
+// Which enclosures to compute (all on by default; the natural extension is always used).
+struct EnclosureOptions {
+  bool affine = true;    // affine arithmetic on F
+  bool centered = true;  // mean-value form F(c) + G(B)(B - c), and the monotonicity reduction
+};
+
+struct BoxEnclosure {
+  Interval value;                  // encloses F over the box
+  std::vector<Interval> gradient;  // encloses dF/dv over the box (natural extension)
+  Interval center_value;           // F at the box midpoint (an enclosure of the exact value)
+  std::vector<double> center;      // that midpoint
+};
+
+class BoxEvaluator {
+ public:
+  BoxEvaluator(const CompiledCondition& condition, EnclosureOptions options);
+
+  BoxEnclosure enclose(const Box& box);
+  // F over a (usually degenerate) box with no refinement: the natural extension.
+  Interval natural(const Box& box);
+  // Enclosure of constraint h_k over the box.
+  Interval constraint(std::size_t k, const Box& box);
+  // Is F defined on the whole box (every partial operation inside its domain)?
+  bool defined_on(const Box& box);
+
+ private:
+  const CompiledCondition& condition_;
+  EnclosureOptions options_;
+  // One workspace per tape: a workspace re-prepares itself whenever the tape changes.
+  expr::Workspace<Interval> value_ws_, gradient_ws_, guard_ws_;
+  std::vector<expr::Workspace<Interval>> constraint_ws_;
+  expr::Workspace<Affine> affine_ws_;
+  std::vector<Interval> guard_values_;
+  std::vector<Interval> outputs_;
+  std::vector<Affine> affine_inputs_;
+  Box scratch_;
+};
+
+}  // namespace sliver::verify

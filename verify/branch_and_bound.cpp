@@ -1,0 +1,280 @@
+#include "verify/branch_and_bound.hpp"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+
+namespace sliver::verify {
+
+std::string to_string(CertificateStatus status) {
+  switch (status) {
+    case CertificateStatus::proved: return "proved";
+    case CertificateStatus::refuted: return "refuted";
+    case CertificateStatus::unknown: return "unknown";
+  }
+  return "unknown";
+}
+
+Box initial_box(const ItoProblem& problem) {
+  Box box;
+  for (const auto& s : problem.states) box.push_back(s.outer);
+  for (const auto& p : problem.params) box.push_back(p.outer);
+  return box;
+}
+
+BoxProcessor::BoxProcessor(const ItoProblem& problem, const CompiledCondition& condition,
+                           EnclosureOptions options, double min_width)
+    : problem_(problem), condition_(condition), evaluator_(condition, options), min_width_(min_width) {}
+
+bool BoxProcessor::inside_exclude(const Box& box) const {
+  if (problem_.exclude.empty()) return false;
+  for (std::size_t i = 0; i < problem_.states.size(); ++i)
+    if (!is_subset(box[i], problem_.exclude[i].interior)) return false;
+  return true;
+}
+
+bool BoxProcessor::overlaps_exclude_interior(const Box& box) const {
+  if (problem_.exclude.empty()) return false;
+  for (std::size_t i = 0; i < problem_.states.size(); ++i) {
+    const Interval& e = problem_.exclude[i].interior;
+    if (!(box[i].lower() < e.upper() && box[i].upper() > e.lower())) return false;
+  }
+  return true;
+}
+
+std::optional<std::size_t> BoxProcessor::exclude_split(const Box& box, double& at) const {
+  std::optional<std::size_t> best;
+  double best_width = -1;
+  for (std::size_t i = 0; i < problem_.states.size(); ++i) {
+    const Interval& e = problem_.exclude[i].interior;
+    for (double cut : {e.lower(), e.upper()}) {
+      if (box[i].lower() < cut && cut < box[i].upper() && width(box[i]) > best_width) {
+        best = i;
+        best_width = width(box[i]);
+        at = cut;
+      }
+    }
+  }
+  return best;
+}
+
+bool BoxProcessor::violates_constraint(const Box& box) {
+  for (std::size_t k = 0; k < condition_.constraints.size(); ++k)
+    if (evaluator_.constraint(k, box).lower() > 0) return true;
+  return false;
+}
+
+std::optional<Witness> BoxProcessor::check_witness(const std::vector<double>& point, const Box& keep,
+                                                   const std::vector<SideRole>& roles) {
+  const std::size_t n = problem_.states.size();
+  Box w(point.size());
+  Witness witness;
+  witness.point = point;
+  for (std::size_t i = 0; i < point.size(); ++i) {
+    const VariableRange& range = i < n ? problem_.states[i] : problem_.params[i - n];
+    if (!roles.empty() && roles[i] != SideRole::free) {
+      // Kept whole: the witness then holds for every value of this side at once.
+      w[i] = keep[i];
+      witness.point[i] = midpoint(keep[i]);
+      continue;
+    }
+    if (is_empty(range.inner)) {
+      w[i] = range.outer;  // a thin decimal range: its enclosure contains the written value
+    } else {
+      const double v = std::clamp(point[i], range.inner.lower(), range.inner.upper());
+      w[i] = Interval(v);
+      witness.point[i] = v;
+    }
+  }
+  if (!problem_.exclude.empty()) {
+    bool outside = false;
+    for (std::size_t i = 0; i < n && !outside; ++i) {
+      const Interval& e = problem_.exclude[i].outer;
+      outside = w[i].upper() <= e.lower() || w[i].lower() >= e.upper();
+    }
+    if (!outside) return std::nullopt;
+  }
+  for (std::size_t k = 0; k < condition_.constraints.size(); ++k)
+    if (!(evaluator_.constraint(k, w).upper() <= 0)) return std::nullopt;
+  if (!evaluator_.defined_on(w)) return std::nullopt;
+  const Interval f = evaluator_.natural(w);
+  if (is_empty(f) || !(f.lower() >= 0)) return std::nullopt;
+  witness.value_lower = f.lower();
+  return witness;
+}
+
+std::optional<Witness> BoxProcessor::refute_for_all(const Box& box, const std::vector<SideRole>& roles) {
+  return check_witness(box_midpoint(box), box, roles);
+}
+
+std::optional<std::size_t> BoxProcessor::choose_split(const Box& box, const BoxEnclosure& e,
+                                                      const std::vector<SideRole>& roles) const {
+  std::optional<std::size_t> best;
+  double best_score = -1, best_width = -1;
+  for (std::size_t i = 0; i < box.size(); ++i) {
+    const SideRole role = roles.empty() ? SideRole::free : roles[i];
+    if (role == SideRole::fixed) continue;
+    const double w = width(box[i]);
+    if (role == SideRole::free && !(w > min_width_)) continue;
+    // Width times the derivative's magnitude estimates how much F varies along the side.
+    double score = w;
+    if (i < e.gradient.size() && !is_empty(e.gradient[i])) score = w * mag(e.gradient[i]);
+    if (std::isnan(score)) score = kInf;
+    if (score > best_score || (score == best_score && w > best_width)) {
+      best = i;
+      best_score = score;
+      best_width = w;
+    }
+  }
+  return best;
+}
+
+BoxOutcome BoxProcessor::process(const Box& box, const std::vector<SideRole>& roles) {
+  BoxOutcome out;
+  if (inside_exclude(box) || violates_constraint(box)) {
+    out.verdict = BoxVerdict::discarded;
+    return out;
+  }
+  const BoxEnclosure e = evaluator_.enclose(box);
+  if (!is_empty(e.value) && e.value.upper() < 0 && evaluator_.defined_on(box)) {
+    out.verdict = BoxVerdict::proved;
+    out.sup = e.value.upper();
+    return out;
+  }
+  if (!is_empty(e.center_value) && e.center_value.upper() >= 0) {
+    if (auto w = check_witness(e.center, box, {})) {
+      out.verdict = BoxVerdict::refuted;
+      out.witness = std::move(w);
+      return out;
+    }
+  }
+  double at = 0;
+  if (overlaps_exclude_interior(box)) {
+    if (auto d = exclude_split(box, at)) {
+      Box lower = box, upper = box;
+      lower[*d] = Interval(box[*d].lower(), at, true);
+      upper[*d] = Interval(at, box[*d].upper(), true);
+      out.verdict = BoxVerdict::split;
+      out.split_dim = *d;
+      out.children = {std::move(lower), std::move(upper)};
+      return out;
+    }
+  }
+  const auto d = choose_split(box, e, roles);
+  if (!d) {
+    out.verdict = BoxVerdict::undecided;
+    return out;
+  }
+  out.split_dim = *d;
+  if (!roles.empty() && roles[*d] != SideRole::free) {
+    out.verdict = BoxVerdict::split_frozen;
+    return out;
+  }
+  auto [lower, upper] = bisect_box(box, *d);
+  out.verdict = BoxVerdict::split;
+  out.children = {std::move(lower), std::move(upper)};
+  return out;
+}
+
+CertifyResult certify_ito_condition(const ItoProblem& problem, const CompiledCondition& condition,
+                                    const CertifyOptions& options) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  auto last_report = start;
+  CertifyResult result;
+  const Box root = initial_box(problem);
+  const double total_volume = box_volume(root);
+
+  const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
+  tbb::task_arena arena(threads);
+  tbb::enumerable_thread_specific<BoxProcessor> processors(
+      [&] { return BoxProcessor(problem, condition, options.enclosure, options.min_width); });
+
+  std::vector<Box> wave{root};
+  std::vector<BoxOutcome> outcomes;
+  std::size_t processed = 0;
+  double proved_volume = 0, undecided_volume = 0;
+  while (!wave.empty()) {
+    std::size_t budget = options.max_boxes > processed ? options.max_boxes - processed : 0;
+    std::vector<Box> over_budget;
+    if (wave.size() > budget) {
+      over_budget.assign(std::make_move_iterator(wave.begin() + static_cast<std::ptrdiff_t>(budget)),
+                         std::make_move_iterator(wave.end()));
+      wave.resize(budget);
+    }
+    outcomes.assign(wave.size(), BoxOutcome{});
+    auto work = [&](std::size_t begin, std::size_t end) {
+      UpwardRounding up;
+      BoxProcessor& processor = processors.local();
+      for (std::size_t i = begin; i < end; ++i) outcomes[i] = processor.process(wave[i]);
+    };
+    if (wave.size() < 64 || threads == 1) {
+      work(0, wave.size());
+    } else {
+      arena.execute([&] {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, wave.size(), 16),
+                          [&](const tbb::blocked_range<std::size_t>& r) { work(r.begin(), r.end()); });
+      });
+    }
+    processed += wave.size();
+    std::vector<Box> next;
+    for (std::size_t i = 0; i < wave.size(); ++i) {
+      BoxOutcome& o = outcomes[i];
+      switch (o.verdict) {
+        case BoxVerdict::proved:
+          ++result.boxes.proved;
+          proved_volume += box_volume(wave[i]);
+          result.margin = std::max(result.margin, o.sup);
+          break;
+        case BoxVerdict::refuted:
+          ++result.boxes.refuted;
+          if (!result.witness) result.witness = std::move(o.witness);
+          break;
+        case BoxVerdict::discarded: ++result.boxes.discarded; break;
+        case BoxVerdict::split:
+        case BoxVerdict::split_frozen:
+          for (auto& c : o.children) next.push_back(std::move(c));
+          break;
+        case BoxVerdict::undecided:
+          ++result.boxes.undecided;
+          undecided_volume += box_volume(wave[i]);
+          break;
+      }
+    }
+    for (const Box& b : over_budget) {
+      ++result.boxes.undecided;
+      undecided_volume += box_volume(b);
+    }
+    if (result.witness) {
+      // Stop at the first wave with a witness; what is left is neither proved nor refuted.
+      for (const Box& b : next) {
+        ++result.boxes.undecided;
+        undecided_volume += box_volume(b);
+      }
+      break;
+    }
+    wave = std::move(next);
+    const auto now = Clock::now();
+    if (!options.quiet && now - start > std::chrono::seconds(1) && now - last_report > std::chrono::milliseconds(500)) {
+      std::cerr << "verify: " << processed << " boxes processed, " << wave.size() << " pending, "
+                << result.boxes.proved << " proved\n";
+      last_report = now;
+    }
+  }
+  result.status = result.witness ? CertificateStatus::refuted
+                  : result.boxes.undecided > 0 ? CertificateStatus::unknown
+                                               : CertificateStatus::proved;
+  if (total_volume > 0 && std::isfinite(total_volume)) {
+    result.volume_proved = proved_volume / total_volume;
+    result.volume_undecided = undecided_volume / total_volume;
+  }
+  result.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  return result;
+}
+
+}  // namespace sliver::verify

@@ -1,0 +1,109 @@
+// certify_ito_condition: branch-and-bound proof of F < 0 over the region of an ItoProblem.
+//
+// Every box of the state x parameter box is either proved (sup F < 0 on it), discarded (provably
+// outside the region: inside the exclude box, or violating a constraint), refuted (a point of the
+// region where F >= 0 holds rigorously: the witness), or undecided (no side wider than min_width is
+// left to split, or the box budget ran out). The answer:
+//   proved   every box proved or discarded: F < 0 on the whole region;
+//   refuted  a witness exists (the first one found, in a deterministic order);
+//   unknown  undecided boxes remain and no witness was found.
+// Boxes are processed in breadth-first waves, each wave in parallel (oneTBB) with results gathered in
+// box order, so the status, the counts and the witness do not depend on the number of threads.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "verify/box.hpp"
+#include "verify/box_enclosure.hpp"
+#include "verify/ito_problem.hpp"
+
+namespace sliver::verify {
+
+enum class CertificateStatus { proved, refuted, unknown };
+std::string to_string(CertificateStatus status);
+
+struct CertifyOptions {
+  double min_width = 1e-3;             // sides narrower than this are not split
+  std::size_t max_boxes = 2'000'000;   // budget of processed boxes; the rest stay undecided
+  EnclosureOptions enclosure;          // which enclosures intersect the natural extension
+  int threads = 0;                     // 0: all cores
+  bool quiet = false;                  // no progress lines on stderr
+};
+
+struct Witness {
+  std::vector<double> point;  // one value per variable (states, then parameters)
+  double value_lower = 0;     // rigorous lower bound of F there (>= 0)
+};
+
+struct BoxCounts {
+  std::size_t proved = 0, refuted = 0, undecided = 0, discarded = 0;
+};
+
+struct CertifyResult {
+  CertificateStatus status = CertificateStatus::unknown;
+  BoxCounts boxes;
+  double volume_proved = 0;     // fraction of the total box volume
+  double volume_undecided = 0;  // fraction of the total box volume
+  double margin = -kInf;        // max of sup F over the proved boxes (< 0); -inf if none
+  std::optional<Witness> witness;
+  double seconds = 0;
+};
+
+// The initial box (states then parameters, outer bounds), as proofs cover it.
+Box initial_box(const ItoProblem& problem);
+
+CertifyResult certify_ito_condition(const ItoProblem& problem, const CompiledCondition& condition,
+                                    const CertifyOptions& options);
+
+// ---- pieces shared with the paver -----------------------------------------------------------------
+
+// split_frozen: the best side to split belongs to a frozen variable (the paver splits it instead).
+enum class BoxVerdict { proved, refuted, discarded, split, split_frozen, undecided };
+
+// Per-variable role in process(): free (split by the B&B), frozen (report split_frozen when it is
+// the best side to split), fixed (never split).
+enum class SideRole : unsigned char { free, frozen, fixed };
+
+struct BoxOutcome {
+  BoxVerdict verdict = BoxVerdict::undecided;
+  double sup = kInf;                 // sup F on the box (proved boxes)
+  std::optional<Witness> witness;    // refuted boxes
+  std::size_t split_dim = 0;         // split boxes
+  std::vector<Box> children;         // split boxes
+};
+
+// Decides one box: region test, enclosure, witness test at the midpoint, split choice.
+// `roles` gives each variable's SideRole (empty: all free).
+class BoxProcessor {
+ public:
+  BoxProcessor(const ItoProblem& problem, const CompiledCondition& condition, EnclosureOptions options,
+               double min_width);
+  BoxOutcome process(const Box& box, const std::vector<SideRole>& roles = {});
+  // A witness valid for every value of the non-free variables at once: F's lower bound >= 0 at the
+  // midpoint of the free variables with the others kept as whole intervals. The witness point holds
+  // the midpoints of the non-free sides.
+  std::optional<Witness> refute_for_all(const Box& box, const std::vector<SideRole>& roles);
+  BoxEvaluator& evaluator() { return evaluator_; }
+
+ private:
+  bool inside_exclude(const Box& box) const;
+  bool overlaps_exclude_interior(const Box& box) const;
+  bool violates_constraint(const Box& box);
+  // Rigorous check of a witness candidate: builds the evaluation box (the point, pulled into the inner
+  // ranges; thin decimal ranges kept as their enclosure), checks the region and F >= 0 on it.
+  std::optional<Witness> check_witness(const std::vector<double>& point, const Box& keep,
+                                       const std::vector<SideRole>& roles);
+  std::optional<std::size_t> exclude_split(const Box& box, double& at) const;
+  std::optional<std::size_t> choose_split(const Box& box, const BoxEnclosure& e,
+                                          const std::vector<SideRole>& roles) const;
+
+  const ItoProblem& problem_;
+  const CompiledCondition& condition_;
+  BoxEvaluator evaluator_;
+  double min_width_;
+};
+
+}  // namespace sliver::verify

@@ -1,0 +1,103 @@
+#include "verify/ito_problem.hpp"
+
+#include <stdexcept>
+
+namespace sliver::verify {
+
+std::vector<std::string> ItoProblem::variable_names() const {
+  std::vector<std::string> names;
+  for (const auto& s : states) names.push_back(s.name);
+  for (const auto& p : params) names.push_back(p.name);
+  return names;
+}
+
+namespace {
+
+expr::Expr parse_in(const ItoProblem& problem, const std::string& text, const std::string& what) {
+  try {
+    return expr::parse_expression(text, problem.variable_names(), problem.constants);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(what + ": " + e.what());
+  }
+}
+
+expr::Expr lyapunov_function(const ItoProblem& problem) {
+  const std::size_t n = problem.states.size();
+  if (!problem.lyapunov.empty()) return parse_in(problem, problem.lyapunov, "V");
+  const auto& p = problem.lyapunov_matrix;
+  expr::Expr v = expr::constant(0L);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < n; ++j) {
+      const expr::Expr xi = expr::variable(static_cast<int>(i), problem.states[i].name);
+      const expr::Expr xj = expr::variable(static_cast<int>(j), problem.states[j].name);
+      const expr::Expr pij = parse_in(problem, p[i][j], "P");
+      v = v + (i == j ? pij * expr::pow_int(xi, 2) : pij * xi * xj);
+    }
+  }
+  return expr::constant("0.5") * v;
+}
+
+}  // namespace
+
+CompiledCondition compile_condition(const ItoProblem& problem) {
+  const std::size_t n = problem.states.size();
+  const int num_vars = static_cast<int>(problem.num_variables());
+  if (n == 0) throw std::invalid_argument("no states");
+  if (problem.drift.size() != n)
+    throw std::invalid_argument("drift has " + std::to_string(problem.drift.size()) + " entries, expected " +
+                                std::to_string(n));
+  if (!problem.diffusion.empty() && problem.diffusion.size() != n)
+    throw std::invalid_argument("diffusion has " + std::to_string(problem.diffusion.size()) + " rows, expected " +
+                                std::to_string(n));
+  if (!problem.rates.empty() && problem.rates.size() != n)
+    throw std::invalid_argument("q has " + std::to_string(problem.rates.size()) + " entries, expected " +
+                                std::to_string(n));
+
+  const expr::Expr v = lyapunov_function(problem);
+  std::vector<expr::Expr> dv(n);
+  for (std::size_t i = 0; i < n; ++i) dv[i] = expr::differentiate(v, static_cast<int>(i));
+
+  expr::Expr f = expr::constant(0L);
+  // dV/dt when t is a parameter.
+  for (std::size_t k = 0; k < problem.params.size(); ++k)
+    if (problem.params[k].name == "t") f = f + expr::differentiate(v, static_cast<int>(n + k));
+  for (std::size_t i = 0; i < n; ++i) f = f + dv[i] * parse_in(problem, problem.drift[i], "drift[" + std::to_string(i) + "]");
+  if (!problem.diffusion.empty()) {
+    const std::size_t m = problem.diffusion[0].size();
+    std::vector<std::vector<expr::Expr>> g(n, std::vector<expr::Expr>(m));
+    for (std::size_t i = 0; i < n; ++i) {
+      if (problem.diffusion[i].size() != m) throw std::invalid_argument("diffusion rows differ in length");
+      for (std::size_t k = 0; k < m; ++k)
+        g[i][k] = parse_in(problem, problem.diffusion[i][k],
+                           "diffusion[" + std::to_string(i) + "][" + std::to_string(k) + "]");
+    }
+    // 1/2 tr(g^T H g) = 1/2 sum_k sum_ij g_ik H_ij g_jk.
+    expr::Expr trace = expr::constant(0L);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = 0; j < n; ++j) {
+        const expr::Expr hij = expr::differentiate(dv[i], static_cast<int>(j));
+        for (std::size_t k = 0; k < m; ++k) trace = trace + g[i][k] * hij * g[j][k];
+      }
+    }
+    f = f + expr::constant("0.5") * trace;
+  }
+  for (std::size_t i = 0; i < problem.rates.size(); ++i)
+    f = f + parse_in(problem, problem.rates[i], "q[" + std::to_string(i) + "]") *
+                expr::abs(expr::variable(static_cast<int>(i), problem.states[i].name));
+
+  CompiledCondition c;
+  c.condition = f;
+  c.num_variables = static_cast<std::size_t>(num_vars);
+  c.smooth = !expr::has_discontinuity(f);
+  c.value = expr::Tape::compile({f}, num_vars);
+  c.domain = collect_domain_guards(f, num_vars);
+  std::vector<expr::Expr> outputs{f};
+  for (int k = 0; k < num_vars; ++k) outputs.push_back(expr::differentiate(f, k));
+  c.value_and_gradient = expr::Tape::compile(outputs, num_vars);
+  for (std::size_t k = 0; k < problem.constraints.size(); ++k)
+    c.constraints.push_back(expr::Tape::compile(
+        {parse_in(problem, problem.constraints[k], "constraints[" + std::to_string(k) + "]")}, num_vars));
+  return c;
+}
+
+}  // namespace sliver::verify

@@ -1,0 +1,206 @@
+#include "verify/paver.hpp"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <chrono>
+#include <iostream>
+#include <stdexcept>
+
+namespace sliver::verify {
+
+std::string to_string(PaveClass c) {
+  switch (c) {
+    case PaveClass::certified: return "certified";
+    case PaveClass::refuted: return "refuted";
+    case PaveClass::undecided: return "undecided";
+  }
+  return "undecided";
+}
+
+namespace {
+
+struct InnerOutcome {
+  PaveClass cls = PaveClass::undecided;
+  bool split = false;  // split the paver box (only when it is wide enough)
+  std::size_t split_side = 0;  // index into the paved list
+  double margin = -kInf;
+  std::optional<Witness> witness;
+  bool whole = false;
+};
+
+class InnerSolver {
+ public:
+  InnerSolver(const ItoProblem& problem, const CompiledCondition& condition, const PaveOptions& options)
+      : options_(options), processor_(problem, condition, options.enclosure, options.min_width),
+        base_(initial_box(problem)) {}
+
+  InnerOutcome run(const Box& paved_box) {
+    Box root = base_;
+    std::vector<SideRole> roles(root.size(), SideRole::free);
+    std::optional<std::size_t> widest;
+    double widest_width = -1;
+    for (std::size_t k = 0; k < options_.paved.size(); ++k) {
+      const std::size_t v = options_.paved[k];
+      root[v] = paved_box[k];
+      const bool splittable = width(paved_box[k]) > options_.tolerance;
+      roles[v] = splittable ? SideRole::frozen : SideRole::fixed;
+      if (splittable && width(paved_box[k]) > widest_width) {
+        widest = k;
+        widest_width = width(paved_box[k]);
+      }
+    }
+    auto paved_index = [&](std::size_t variable) {
+      for (std::size_t k = 0; k < options_.paved.size(); ++k)
+        if (options_.paved[k] == variable) return k;
+      return std::size_t{0};
+    };
+    InnerOutcome out;
+    std::vector<Box> stack{std::move(root)};
+    std::size_t count = 0;
+    bool undecided = false;
+    std::optional<Witness> point_witness;
+    while (!stack.empty()) {
+      Box box = std::move(stack.back());
+      stack.pop_back();
+      if (++count > options_.max_inner_boxes) {
+        undecided = true;
+        break;
+      }
+      BoxOutcome o = processor_.process(box, roles);
+      switch (o.verdict) {
+        case BoxVerdict::proved: out.margin = std::max(out.margin, o.sup); break;
+        case BoxVerdict::discarded: break;
+        case BoxVerdict::refuted: {
+          if (auto whole = processor_.refute_for_all(box, roles)) {
+            out.cls = PaveClass::refuted;
+            out.witness = std::move(whole);
+            out.whole = true;
+            return out;
+          }
+          point_witness = std::move(o.witness);
+          stack.clear();
+          break;
+        }
+        case BoxVerdict::split_frozen:
+          out.split = true;
+          out.split_side = paved_index(o.split_dim);
+          return out;
+        case BoxVerdict::split:
+          for (auto it = o.children.rbegin(); it != o.children.rend(); ++it) stack.push_back(std::move(*it));
+          break;
+        case BoxVerdict::undecided: undecided = true; break;
+      }
+      if (point_witness) break;
+    }
+    if (!point_witness && !undecided) {
+      out.cls = PaveClass::certified;
+      return out;
+    }
+    if (widest) {  // mixed or undecided: a narrower parameter box may decide
+      out.split = true;
+      out.split_side = *widest;
+      return out;
+    }
+    if (point_witness) {
+      out.cls = PaveClass::refuted;
+      out.witness = std::move(point_witness);
+    }
+    return out;
+  }
+
+ private:
+  const PaveOptions& options_;
+  BoxProcessor processor_;
+  Box base_;
+};
+
+}  // namespace
+
+PaveResult pave_parameters(const ItoProblem& problem, const CompiledCondition& condition,
+                           const PaveOptions& options) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  auto last_report = start;
+  if (options.paved.empty()) throw std::invalid_argument("no parameters to pave");
+  const Box full = initial_box(problem);
+  Box paved_root;
+  for (std::size_t v : options.paved) {
+    if (v >= full.size()) throw std::invalid_argument("paved variable index out of range");
+    paved_root.push_back(full[v]);
+  }
+  const double total_volume = box_volume(paved_root);
+
+  const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
+  tbb::task_arena arena(threads);
+  tbb::enumerable_thread_specific<InnerSolver> solvers([&] { return InnerSolver(problem, condition, options); });
+
+  PaveResult result;
+  std::vector<Box> wave{paved_root};
+  std::vector<InnerOutcome> outcomes;
+  std::size_t processed = 0;
+  while (!wave.empty()) {
+    const std::size_t budget = options.max_paver_boxes > processed ? options.max_paver_boxes - processed : 0;
+    std::vector<Box> over;
+    if (wave.size() > budget) {
+      over.assign(wave.begin() + static_cast<std::ptrdiff_t>(budget), wave.end());
+      wave.resize(budget);
+    }
+    outcomes.assign(wave.size(), InnerOutcome{});
+    auto work = [&](std::size_t b, std::size_t e) {
+      UpwardRounding up;
+      InnerSolver& solver = solvers.local();
+      for (std::size_t i = b; i < e; ++i) outcomes[i] = solver.run(wave[i]);
+    };
+    if (wave.size() < 16 || threads == 1) {
+      work(0, wave.size());
+    } else {
+      arena.execute([&] {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, wave.size(), 4),
+                          [&](const tbb::blocked_range<std::size_t>& r) { work(r.begin(), r.end()); });
+      });
+    }
+    processed += wave.size();
+    std::vector<Box> next;
+    for (std::size_t i = 0; i < wave.size(); ++i) {
+      InnerOutcome& o = outcomes[i];
+      if (o.split) {
+        auto [lo, hi] = bisect_box(wave[i], o.split_side);
+        next.push_back(std::move(lo));
+        next.push_back(std::move(hi));
+        continue;
+      }
+      PavedBox pb;
+      pb.box = wave[i];
+      pb.cls = o.cls;
+      pb.margin = o.margin;
+      pb.witness = std::move(o.witness);
+      pb.witness_for_whole_box = o.whole;
+      result.boxes.push_back(std::move(pb));
+    }
+    for (Box& b : over) {
+      PavedBox pb;
+      pb.box = std::move(b);
+      result.boxes.push_back(std::move(pb));
+    }
+    wave = std::move(next);
+    const auto now = Clock::now();
+    if (!options.quiet && now - start > std::chrono::seconds(1) && now - last_report > std::chrono::milliseconds(500)) {
+      std::cerr << "pave: " << processed << " parameter boxes processed, " << wave.size() << " pending\n";
+      last_report = now;
+    }
+  }
+  for (const PavedBox& b : result.boxes) {
+    const double v = total_volume > 0 ? box_volume(b.box) / total_volume : 0.0;
+    switch (b.cls) {
+      case PaveClass::certified: ++result.certified; result.volume_certified += v; break;
+      case PaveClass::refuted: ++result.refuted; result.volume_refuted += v; break;
+      case PaveClass::undecided: ++result.undecided; result.volume_undecided += v; break;
+    }
+  }
+  result.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  return result;
+}
+
+}  // namespace sliver::verify

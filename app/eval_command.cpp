@@ -2,37 +2,16 @@
 // JSON Lines batch (see docs/eval.md).
 #include <fstream>
 #include <iostream>
-#include <list>
-#include <unordered_map>
 
+#include "app/eval_batch.hpp"
 #include "app/json_input.hpp"
 #include "app/subcommands.hpp"
-#include "numerics/affine.hpp"
 #include "numerics/decimal.hpp"
 #include "numerics/expression.hpp"
 #include "numerics/tape.hpp"
 
 namespace sliver::app {
 namespace {
-
-enum class Arithmetic { interval, affine, both };
-
-Arithmetic parse_arithmetic(const std::string& s) {
-  if (s == "interval") return Arithmetic::interval;
-  if (s == "affine") return Arithmetic::affine;
-  if (s == "both") return Arithmetic::both;
-  throw std::invalid_argument("arith must be interval, affine or both, not '" + s + "'");
-}
-
-struct Variable {
-  std::string name;
-  Interval range;
-};
-
-Interval checked_range(const std::string& name, const Interval& lo, const Interval& hi) {
-  if (lo.lower() > hi.upper()) throw std::invalid_argument("variable '" + name + "': empty or inverted interval");
-  return Interval(lo.lower(), hi.upper(), true);
-}
 
 // "x=[lo,hi]" or "x=value".
 Variable parse_var_option(const std::string& text) {
@@ -55,105 +34,6 @@ Variable parse_var_option(const std::string& text) {
   return v;
 }
 
-// Compiled tapes by expression and variable names: batches often repeat an expression.
-class TapeCache {
- public:
-  const expr::Tape& get(const std::string& text, const std::vector<std::string>& names) {
-    std::string key = text;
-    for (const auto& n : names) key += '\n' + n;
-    auto it = tapes_.find(key);
-    if (it != tapes_.end()) return it->second;
-    if (tapes_.size() >= 4096) tapes_.clear();
-    expr::Tape tape = expr::Tape::compile({expr::parse_expression(text, names)}, static_cast<int>(names.size()));
-    return tapes_.emplace(std::move(key), std::move(tape)).first->second;
-  }
-
- private:
-  std::unordered_map<std::string, expr::Tape> tapes_;
-};
-
-struct Enclosures {
-  std::optional<Interval> interval, affine;
-};
-
-Enclosures evaluate(const expr::Tape& tape, const std::vector<Variable>& vars, Arithmetic arith) {
-  thread_local expr::Workspace<Interval> interval_ws;
-  thread_local expr::Workspace<Affine> affine_ws;
-  Enclosures out;
-  UpwardRounding up;
-  if (arith != Arithmetic::affine) {
-    std::vector<Interval> box(vars.size());
-    for (std::size_t i = 0; i < vars.size(); ++i) box[i] = vars[i].range;
-    Interval r;
-    tape.evaluate(box.data(), &r, interval_ws);
-    out.interval = r;
-  }
-  if (arith != Arithmetic::interval) {
-    AffineNoiseScope scope(vars.size() + 1);
-    std::vector<Affine> inputs(vars.size());
-    for (std::size_t i = 0; i < vars.size(); ++i) inputs[i] = Affine::from_interval(vars[i].range, i + 1);
-    Affine r;
-    tape.evaluate(inputs.data(), &r, affine_ws);
-    out.affine = r.to_interval();
-  }
-  return out;
-}
-
-Json bound_json(double v) {
-  if (v == kInf) return "inf";
-  if (v == -kInf) return "-inf";
-  return v;
-}
-
-Json interval_json(const Interval& x) {
-  if (is_empty(x)) return "empty";
-  return Json::array({bound_json(x.lower()), bound_json(x.upper())});
-}
-
-Json result_json(const Enclosures& e) {
-  Json out = Json::object();
-  if (e.interval) out["interval"] = interval_json(*e.interval);
-  if (e.affine) out["affine"] = interval_json(*e.affine);
-  return out;
-}
-
-Json evaluate_line(const std::string& line, TapeCache& cache) {
-  Json id = nullptr;
-  try {
-    const Json in = parse_json_keeping_decimals(line);
-    if (!in.is_object()) throw std::invalid_argument("each line must be a JSON object");
-    if (in.contains("id")) id = restore_numbers(in.at("id"));
-    if (!in.contains("expr") || !in.at("expr").is_string() || is_decimal_number(in.at("expr")))
-      throw std::invalid_argument("'expr' must be a string");
-    Arithmetic arith = Arithmetic::both;
-    if (in.contains("arith")) {
-      if (!in.at("arith").is_string()) throw std::invalid_argument("'arith' must be a string");
-      arith = parse_arithmetic(json_decimal_string(in.at("arith")));
-    }
-    std::vector<Variable> vars;
-    std::vector<std::string> names;
-    if (in.contains("vars")) {
-      const Json& vs = in.at("vars");
-      if (!vs.is_object()) throw std::invalid_argument("'vars' must be an object");
-      for (const auto& [name, value] : vs.items()) {
-        if (!value.is_array() || value.size() != 2)
-          throw std::invalid_argument("variable '" + name + "': expected [lo, hi]");
-        const Interval lo = json_enclosure(value[0], "variable '" + name + "'");
-        const Interval hi = json_enclosure(value[1], "variable '" + name + "'");
-        vars.push_back({name, checked_range(name, lo, hi)});
-        names.push_back(name);
-      }
-    }
-    const expr::Tape& tape = cache.get(json_decimal_string(in.at("expr")), names);
-    Json out = Json::object();
-    out["id"] = id;
-    for (auto& [k, v] : result_json(evaluate(tape, vars, arith)).items()) out[k] = v;
-    return out;
-  } catch (const std::exception& e) {
-    return Json{{"id", id}, {"error", e.what()}};
-  }
-}
-
 int run_batch(const std::string& file) {
   std::ifstream file_stream;
   std::istream* in = &std::cin;
@@ -171,7 +51,7 @@ int run_batch(const std::string& file) {
   std::string out;
   while (std::getline(*in, line)) {
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    out += evaluate_line(line, cache).dump();
+    out += evaluate_batch_line(line, cache).dump();
     out += '\n';
     if (out.size() > (1u << 16)) {
       std::cout << out;
@@ -202,9 +82,9 @@ int run_single(const EvalOptions& o) {
     }
     const expr::Tape tape =
         expr::Tape::compile({expr::parse_expression(o.expression, names)}, static_cast<int>(names.size()));
-    const Enclosures e = evaluate(tape, vars, arith);
+    const Enclosures e = evaluate_enclosures(tape, vars, arith);
     if (o.json) {
-      std::cout << result_json(e).dump() << "\n";
+      std::cout << enclosures_json(e).dump() << "\n";
     } else {
       if (e.interval) std::cout << "interval: " << format_interval(*e.interval) << "\n";
       if (e.affine) std::cout << "affine:   " << format_interval(*e.affine) << "\n";

@@ -16,11 +16,17 @@ using Action = std::function<int()>;
 void add_eval_command(CLI::App& cli, Action& action);
 void add_verify_command(CLI::App& cli, Action& action);
 void add_pave_command(CLI::App& cli, Action& action);
+void add_simulate_command(CLI::App& cli, Action& action);
+void add_reproduce_command(CLI::App& cli, Action& action);
+void add_synth_command(CLI::App& cli, Action& action);
 
 inline void register_subcommands(CLI::App& cli, Action& action) {
   add_eval_command(cli, action);
   add_verify_command(cli, action);
   add_pave_command(cli, action);
+  add_simulate_command(cli, action);
+  add_reproduce_command(cli, action);
+  add_synth_command(cli, action);
 }
 
 }  // namespace sliver::app

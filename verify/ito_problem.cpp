@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "numerics/polynomial_form.hpp"
+
 namespace sliver::verify {
 
 std::vector<std::string> ItoProblem::variable_names() const {
@@ -85,12 +87,19 @@ CompiledCondition compile_condition(const ItoProblem& problem) {
     f = f + parse_in(problem, problem.rates[i], "q[" + std::to_string(i) + "]") *
                 expr::abs(expr::variable(static_cast<int>(i), problem.states[i].name));
 
+  // Expanded and grouped by state monomials, F loses the dependency that interval arithmetic would
+  // pay for: the Itô example's -x^2 + 0.5 p^2 x^2 becomes x^2 (-1 + 0.5 p^2).
+  std::vector<bool> is_state(static_cast<std::size_t>(num_vars), false);
+  for (std::size_t i = 0; i < n; ++i) is_state[i] = true;
+  const expr::Expr original = f;
+  f = expr::collect_polynomial(f, is_state);
+
   CompiledCondition c;
   c.condition = f;
   c.num_variables = static_cast<std::size_t>(num_vars);
-  c.smooth = !expr::has_discontinuity(f);
+  c.smooth = !expr::has_discontinuity(original);
   c.value = expr::Tape::compile({f}, num_vars);
-  c.domain = collect_domain_guards(f, num_vars);
+  c.domain = collect_domain_guards(original, num_vars);
   std::vector<expr::Expr> outputs{f};
   for (int k = 0; k < num_vars; ++k) outputs.push_back(expr::differentiate(f, k));
   c.value_and_gradient = expr::Tape::compile(outputs, num_vars);

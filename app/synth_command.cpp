@@ -1,0 +1,351 @@
+// sliver synth lyap|care|dnn-riccati|place SPEC.json [--json]
+//
+// Verified Lyapunov / Riccati solutions, the DNN-observer Riccati conditions of paper 001 and gains
+// (docs/synthesis.md has the spec and output fields). Exit codes (CONTRACTS 7): 0 with an answer (an
+// infeasible DNN Riccati condition is an answer); 1 when a well-formed CARE has no stabilizing
+// solution; 2 for malformed input and for a Lyapunov equation without a unique solution.
+#include <CLI/CLI.hpp>
+
+#include <complex>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "app/json_decimal.hpp"
+#include "app/json_input.hpp"
+#include "app/subcommands.hpp"
+#include "numerics/decimal.hpp"
+#include "synthesis/dnn_observer.hpp"
+#include "synthesis/gains.hpp"
+#include "synthesis/lyapunov.hpp"
+#include "synthesis/riccati.hpp"
+#include "synthesis/verified_matrix.hpp"
+
+namespace sliver::app {
+namespace {
+
+constexpr int kExitNoStabilizingSolution = 1;
+
+struct SynthOptions {
+  std::string spec;
+  bool json = false;
+};
+
+Json read_spec(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument("cannot read " + path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  Json spec = parse_json_keeping_decimals(text.str());
+  if (!spec.is_object()) throw std::invalid_argument(path + ": the spec must be a JSON object");
+  return spec;
+}
+
+const Json& field(const Json& spec, const char* name) {
+  if (!spec.contains(name)) throw std::invalid_argument(std::string("missing field \"") + name + "\"");
+  return spec.at(name);
+}
+
+IntervalMatrix matrix_field(const Json& spec, const char* name) { return json_to_interval_matrix(field(spec, name), name); }
+
+// A matrix, or a number s meaning s I (n x n).
+IntervalMatrix square_field(const Json& spec, const char* name, Eigen::Index n) {
+  const Json& v = field(spec, name);
+  if (v.is_array()) return json_to_interval_matrix(v, name);
+  IntervalMatrix m = IntervalMatrix::Constant(n, n, Interval(0.0));
+  const Interval s = json_enclosure(v, name);
+  for (Eigen::Index i = 0; i < n; ++i) m(i, i) = s;
+  return m;
+}
+
+Interval scalar_field(const Json& spec, const char* name) { return json_enclosure(field(spec, name), name); }
+
+// A pole: a number or [re, im] (midpoints of the enclosures; placement is a float computation).
+std::vector<std::complex<double>> poles_field(const Json& spec, const char* name) {
+  const Json& v = field(spec, name);
+  if (!v.is_array()) throw std::invalid_argument(std::string(name) + ": expected a list of poles");
+  std::vector<std::complex<double>> poles;
+  for (size_t k = 0; k < v.size(); ++k) {
+    const std::string what = std::string(name) + "[" + std::to_string(k) + "]";
+    const Json& p = v[k];
+    if (p.is_array()) {
+      if (p.size() != 2) throw std::invalid_argument(what + ": a complex pole is [re, im]");
+      poles.emplace_back(midpoint(json_enclosure(p[0], what + "[0]")), midpoint(json_enclosure(p[1], what + "[1]")));
+    } else {
+      poles.emplace_back(midpoint(json_enclosure(p, what)), 0.0);
+    }
+  }
+  return poles;
+}
+
+LyapunovForm form_field(const Json& spec) {
+  if (!spec.contains("form")) return LyapunovForm::AtP_PA;
+  const Json& f = spec.at("form");
+  const std::string s = f.is_string() ? json_decimal_string(f) : std::string();
+  if (s == "AtP+PA" || s == "AtP_PA" || s == "A^TP+PA") return LyapunovForm::AtP_PA;
+  if (s == "AP+PAt" || s == "AP_PAt" || s == "AP+PA^T") return LyapunovForm::AP_PAt;
+  throw std::invalid_argument("form must be \"AtP+PA\" or \"AP+PAt\"");
+}
+
+// The keys every solution output shares.
+void add_solution(Json& out, const char* name, const Eigen::MatrixXd& x, const IntervalMatrix& enclosure,
+                  bool verified, double max_rel_width, Certainty pd, double residual) {
+  out[name] = json_from_matrix(x);
+  out["enclosure"] = json_from_interval_matrix(enclosure);
+  out["verified"] = verified;
+  out["max_rel_width"] = json_from_double(max_rel_width);
+  out["positive_definite"] = to_string(pd);
+  out["residual"] = json_from_double(residual);
+}
+
+std::string matrix_text(const Eigen::MatrixXd& m, const std::string& indent = "  ") {
+  std::string s;
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    s += indent + "[";
+    for (Eigen::Index j = 0; j < m.cols(); ++j) s += (j ? ", " : "") + format_double(m(i, j));
+    s += "]\n";
+  }
+  return s;
+}
+
+std::string solution_text(const char* name, const Eigen::MatrixXd& x, bool verified, double max_rel_width,
+                          Certainty pd, double residual) {
+  std::string s = std::string(name) + " =\n" + matrix_text(x);
+  s += std::string("enclosure: ") + (verified ? "verified, max relative width " + format_double(max_rel_width)
+                                              : "not verified") + "\n";
+  s += std::string("positive definite: ") + to_string(pd) + "\n";
+  s += "relative residual <= " + format_double(residual) + "\n";
+  return s;
+}
+
+int run_lyap(const Json& spec, bool json) {
+  const IntervalMatrix a = matrix_field(spec, "A");
+  const IntervalMatrix q = matrix_field(spec, "Q");
+  const LyapunovForm form = form_field(spec);
+  const LyapunovResult r = solve_lyapunov(a, q, form);
+  if (json) {
+    Json out = Json::object();
+    out["form"] = form == LyapunovForm::AtP_PA ? "AtP+PA" : "AP+PAt";
+    add_solution(out, "P", r.P, r.enclosure, r.verified, r.max_rel_width, r.positive_definite, r.residual);
+    std::cout << dump_json(out) << "\n";
+  } else {
+    std::cout << (form == LyapunovForm::AtP_PA ? "Lyapunov A^T P + P A + Q = 0\n" : "Lyapunov A P + P A^T + Q = 0\n")
+              << solution_text("P", r.P, r.verified, r.max_rel_width, r.positive_definite, r.residual);
+  }
+  return kExitOk;
+}
+
+int run_care(const Json& spec, bool json) {
+  const IntervalMatrix a = matrix_field(spec, "A");
+  const IntervalMatrix q = matrix_field(spec, "Q");
+  const IntervalMatrix r = matrix_field(spec, "R");
+  const bool dual = !spec.contains("B") && spec.contains("C");
+  CareResult c;
+  Eigen::MatrixXd l;
+  if (dual) {
+    const LqeResult e = lqe_gain(a, matrix_field(spec, "C"), q, r);
+    c = e.care;
+    l = e.L;
+  } else {
+    c = solve_care(a, matrix_field(spec, "B"), q, r);
+  }
+  if (json) {
+    Json out = Json::object();
+    add_solution(out, "X", c.X, c.enclosure, c.verified, c.max_rel_width, c.positive_definite, c.residual);
+    out["stabilizing"] = to_string(c.stabilizing);
+    if (dual)
+      out["L"] = json_from_matrix(l);
+    else
+      out["K"] = json_from_matrix(c.K);
+    out["hamiltonian_margin"] = json_from_double(c.hamiltonian_margin);
+    std::cout << dump_json(out) << "\n";
+  } else {
+    std::cout << (dual ? "Dual CARE (LQE) A X + X A^T - X C^T R^-1 C X + Q = 0\n"
+                       : "CARE A^T X + X A - X B R^-1 B^T X + Q = 0\n")
+              << solution_text("X", c.X, c.verified, c.max_rel_width, c.positive_definite, c.residual)
+              << "stabilizing: " << to_string(c.stabilizing) << "\n"
+              << (dual ? "L = X C^T R^-1 (observer A - L C) =\n" + matrix_text(l)
+                       : "K = R^-1 B^T X (u = -K x) =\n" + matrix_text(c.K));
+  }
+  return kExitOk;
+}
+
+Json dnn_json(const DnnRiccatiResult& d) {
+  Json out = Json::object();
+  out["feasible"] = d.feasible;
+  out["reason"] = d.reason;
+  out["margin"] = json_from_double(d.margin);
+  if (d.feasible) {
+    add_solution(out, "P", d.P, d.enclosure, d.verified, d.max_rel_width, d.positive_definite, d.residual);
+    out["stabilizing"] = to_string(d.stabilizing);
+  }
+  return out;
+}
+
+std::string dnn_text(const DnnRiccatiResult& d) {
+  std::string s = std::string("feasible: ") + (d.feasible ? "yes" : "no") + " (" + d.reason + ")\n";
+  s += "margin (min |Re lambda| of the Hamiltonian): " + format_double(d.margin) + "\n";
+  if (d.feasible) s += solution_text("P", d.P, d.verified, d.max_rel_width, d.positive_definite, d.residual);
+  return s;
+}
+
+DnnObserverData observer_data(const Json& spec) {
+  DnnObserverData d;
+  d.A = matrix_field(spec, "A");
+  const Eigen::Index n = d.A.rows();
+  d.C = matrix_field(spec, "C");
+  d.K1 = matrix_field(spec, "K1");
+  d.W1 = matrix_field(spec, "W1");
+  d.W2 = matrix_field(spec, "W2");
+  const Eigen::Index p = d.C.rows();
+  d.Lambda_sigma = square_field(spec, "Lambda_sigma", d.W1.cols());
+  d.Lambda_phi = square_field(spec, "Lambda_phi", d.W2.cols());
+  d.Lambda_f = square_field(spec, "Lambda_f", n);
+  d.Lambda_xi1 = square_field(spec, "Lambda_xi1", n);
+  d.Lambda_xi2 = square_field(spec, "Lambda_xi2", p);
+  d.Lambda_1 = square_field(spec, "Lambda_1", n);
+  d.Lambda_2 = square_field(spec, "Lambda_2", n);
+  d.Lambda_fbar = square_field(spec, "Lambda_fbar", n);
+  d.Lambda_ftilde = square_field(spec, "Lambda_ftilde", n);
+  d.Lambda_K1 = square_field(spec, "Lambda_K1", n);
+  d.Lambda_K2 = square_field(spec, "Lambda_K2", n);
+  d.Lambda_u = square_field(spec, "Lambda_u", n);
+  d.Q0 = square_field(spec, "Q0", n);
+  d.delta = scalar_field(spec, "delta");
+  d.f1 = scalar_field(spec, "f1");
+  d.f2 = scalar_field(spec, "f2");
+  d.l_sigma = scalar_field(spec, "l_sigma");
+  d.phi_plus = scalar_field(spec, "phi_plus");
+  d.v1 = scalar_field(spec, "v1");
+  return d;
+}
+
+int run_dnn_riccati(const Json& spec, bool json) {
+  if (spec.contains("R")) {
+    const DnnRiccatiResult d = solve_dnn_riccati(matrix_field(spec, "A"), matrix_field(spec, "R"), matrix_field(spec, "Q"));
+    if (json)
+      std::cout << dump_json(dnn_json(d)) << "\n";
+    else
+      std::cout << "DNN Riccati P A + A^T P + P R P + Q = 0\n" << dnn_text(d);
+    return kExitOk;
+  }
+  const auto data = dnn_riccati_data(observer_data(spec));
+  DnnRiccatiResult results[2];
+  for (int j = 0; j < 2; ++j) results[j] = solve_dnn_riccati(data[j].A, data[j].R, data[j].Q);
+  const bool feasible = results[0].feasible && results[1].feasible;
+  std::string reason = feasible ? "both Riccati conditions (17) have positive definite solutions" : "";
+  for (int j = 0; j < 2; ++j)
+    if (!results[j].feasible)
+      reason += std::string(reason.empty() ? "" : "; ") + "j = " + std::to_string(j + 1) + ": " + results[j].reason;
+  if (json) {
+    Json out = Json::object();
+    out["feasible"] = feasible;
+    out["reason"] = reason;
+    for (int j = 0; j < 2; ++j) {
+      Json eq = dnn_json(results[j]);
+      eq["A"] = json_from_interval_matrix(data[j].A);
+      eq["R"] = json_from_interval_matrix(data[j].R);
+      eq["Q"] = json_from_interval_matrix(data[j].Q);
+      out["riccati_" + std::to_string(j + 1)] = std::move(eq);
+    }
+    std::cout << dump_json(out) << "\n";
+  } else {
+    std::cout << "DNN observer Riccati conditions (paper 001, eq. 17): " << (feasible ? "feasible" : "infeasible")
+              << "\n";
+    for (int j = 0; j < 2; ++j)
+      std::cout << "j = " << j + 1 << ": P A_j + A_j^T P + P R_j P + Q_j = 0\n" << dnn_text(results[j]);
+  }
+  return kExitOk;
+}
+
+Json poles_json(const std::vector<std::complex<double>>& poles) {
+  Json out = Json::array();
+  for (const auto& p : poles)
+    out.push_back(p.imag() == 0.0 ? json_from_double(p.real())
+                                  : Json::array({json_from_double(p.real()), json_from_double(p.imag())}));
+  return out;
+}
+
+int run_place(const Json& spec, bool json) {
+  NearestRounding nearest;
+  const Eigen::MatrixXd a = midpoint(matrix_field(spec, "A"));
+  Json out = Json::object();
+  std::string text;
+  const bool has_b = spec.contains("B");
+  const bool has_c = spec.contains("C");
+  if (!has_b && !(has_c && spec.contains("observer_poles")))
+    throw std::invalid_argument("missing field \"B\" (or \"C\" with \"observer_poles\")");
+  Eigen::MatrixXd c;
+  if (has_c) c = midpoint(matrix_field(spec, "C"));
+  if (has_b) {
+    const Eigen::MatrixXd b = midpoint(matrix_field(spec, "B"));
+    const PlaceResult r = place_poles(a, b, poles_field(spec, "poles"));
+    out["K"] = json_from_matrix(r.K);
+    out["method"] = r.method;
+    out["closed_loop_poles"] = poles_json(r.achieved);
+    out["max_pole_error"] = json_from_double(r.max_pole_error);
+    text += "K (u = -K x, " + r.method + ") =\n" + matrix_text(r.K) +
+            "max |requested - achieved pole| = " + format_double(r.max_pole_error) + "\n";
+    if (has_c && c.rows() == b.cols()) {
+      const Eigen::MatrixXd s = static_feedforward(a, b, c, r.K);
+      out["S"] = json_from_matrix(s);
+      text += "S (u = S w - K x, y -> w) =\n" + matrix_text(s);
+    }
+  }
+  if (has_c && spec.contains("observer_poles")) {
+    const Eigen::MatrixXd l = place_observer(a, c, poles_field(spec, "observer_poles"));
+    out["L"] = json_from_matrix(l);
+    text += "L (observer error A - L C) =\n" + matrix_text(l);
+  }
+  if (json)
+    std::cout << dump_json(out) << "\n";
+  else
+    std::cout << text;
+  return kExitOk;
+}
+
+int run(const std::string& kind, const SynthOptions& o) {
+  try {
+    const Json spec = read_spec(o.spec);
+    if (kind == "lyap") return run_lyap(spec, o.json);
+    if (kind == "care") return run_care(spec, o.json);
+    if (kind == "dnn-riccati") return run_dnn_riccati(spec, o.json);
+    return run_place(spec, o.json);
+  } catch (const NoStabilizingSolution& e) {
+    std::cerr << "sliver synth " << kind << ": " << e.what() << "\n";
+    return kExitNoStabilizingSolution;
+  } catch (const std::exception& e) {
+    std::cerr << "sliver synth " << kind << ": " << e.what() << "\n";
+    return kExitBadInput;
+  }
+}
+
+}  // namespace
+
+void add_synth_command(CLI::App& cli, Action& action) {
+  CLI::App* synth = cli.add_subcommand("synth", "Verified Lyapunov/Riccati solutions and gains");
+  synth->require_subcommand(1);
+  const struct {
+    const char* name;
+    const char* help;
+  } kinds[] = {
+      {"lyap", "Lyapunov equation A^T P + P A + Q = 0 (or A P + P A^T + Q = 0) with a verified enclosure"},
+      {"care", "CARE A^T X + X A - X B R^-1 B^T X + Q = 0: stabilizing solution, enclosure, K = R^-1 B^T X"},
+      {"dnn-riccati", "DNN-observer Riccati condition P A + A^T P + P R P + Q = 0 (paper 001, eq. 17)"},
+      {"place", "pole placement (u = -K x), feedforward S and observer gain L"},
+  };
+  for (const auto& k : kinds) {
+    auto options = std::make_shared<SynthOptions>();
+    CLI::App* sub = synth->add_subcommand(k.name, k.help);
+    sub->add_option("spec", options->spec, "SPEC.json")->required();
+    sub->add_flag("--json", options->json, "print the result as JSON");
+    const std::string name = k.name;
+    sub->callback([&action, options, name]() { action = [options, name]() { return run(name, *options); }; });
+  }
+}
+
+}  // namespace sliver::app

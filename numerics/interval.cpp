@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "numerics/fast_kernels.hpp"
 #include "numerics/mpfr_kernels.hpp"
 #include "numerics/point_kernels.hpp"
 
@@ -12,12 +13,14 @@ namespace {
 using point_kernels::Function;
 using mpfr_kernels::Direction;
 
-double kernel_lower(Function f, double x) { return point_kernels::lower(f, x); }
+// Point bounds: sliver's fast rigorous kernels (MPFR where they do not apply), numerics/point_kernels.hpp.
 double kernel_upper(Function f, double x) { return point_kernels::upper(f, x); }
 
-// A nondecreasing function applied to a nonempty interval inside its domain.
+// A nondecreasing function applied to a nonempty interval inside its domain (both endpoints in one
+// call of the fast kernels).
 Interval increasing(Function f, const Interval& x) {
-  return Interval(kernel_lower(f, x.lower()), kernel_upper(f, x.upper()), true);
+  const fast_kernels::Bounds b = fast_kernels::increasing_range(f, x.lower(), x.upper());
+  return Interval(b.lower, b.upper, true);
 }
 
 }  // namespace
@@ -54,6 +57,13 @@ Interval pow_int(const Interval& x, int n) {
   if (n == 1) return x;
   if (n == 2) return sqr(x);
   const double a = x.lower(), b = x.upper();
+  // Cubes and fourth powers of bounded intervals by outward-rounded products (a few ulps, no MPFR
+  // call: they are the common powers in polynomial Lyapunov conditions); other powers tightest.
+  if ((n == 3 || n == 4) && is_bounded(x)) {
+    if (n == 4) return sqr(sqr(x));
+    if (a >= 0 || b <= 0) return sqr(x) * x;  // monotone, and x^2 * x keeps the sign exactly
+    return Interval((sqr(Interval(a)) * a).lower(), (sqr(Interval(b)) * b).upper(), true);
+  }
   auto dn = [](double v, long k) { return mpfr_kernels::pown_directed(v, k, Direction::down); };
   auto up = [](double v, long k) { return mpfr_kernels::pown_directed(v, k, Direction::up); };
   const bool even = (n % 2) == 0;
@@ -129,8 +139,8 @@ Interval exp(const Interval& x) {
 
 Interval log(const Interval& x) {
   if (is_empty(x) || x.upper() <= 0) return empty_interval();
-  const double lo = x.lower() <= 0 ? -kInf : kernel_lower(Function::log, x.lower());
-  return Interval(lo, kernel_upper(Function::log, x.upper()), true);
+  if (x.lower() <= 0) return Interval(-kInf, kernel_upper(Function::log, x.upper()), true);
+  return increasing(Function::log, x);
 }
 
 Interval atan(const Interval& x) {
@@ -152,32 +162,28 @@ namespace {
 
 // sin or cos over [a, b]: the endpoint values, widened to +-1 where an extremum may lie inside.
 // Extrema of sin: maxima at (1/2 + 2k)pi, minima at (-1/2 + 2k)pi; of cos: maxima at 2k pi,
-// minima at (1 + 2k)pi.
-Interval periodic(Function f, const Interval& x, double max_offset, double min_offset) {
+// minima at (1 + 2k)pi. fast_kernels::periodic_range finds them from the quadrants of its rigorous
+// argument reduction (and falls back to mpfr_kernels::may_contain_pi_multiple where it has none).
+Interval periodic(Function f, const Interval& x) {
   if (is_empty(x)) return x;
   const double a = x.lower(), b = x.upper();
   if (!std::isfinite(a) || !std::isfinite(b) || b - a >= 7.0) return Interval(-1.0, 1.0);
-  double lo = std::min(kernel_lower(f, a), kernel_lower(f, b));
-  double hi = std::max(kernel_upper(f, a), kernel_upper(f, b));
-  if (a != b) {
-    if (mpfr_kernels::may_contain_pi_multiple(a, b, max_offset, 2.0)) hi = 1.0;
-    if (mpfr_kernels::may_contain_pi_multiple(a, b, min_offset, 2.0)) lo = -1.0;
-  }
-  return Interval(std::max(lo, -1.0), std::min(hi, 1.0), true);
+  const fast_kernels::Bounds r = fast_kernels::periodic_range(f, a, b);
+  return Interval(r.lower, r.upper, true);
 }
 
 }  // namespace
 
-Interval sin(const Interval& x) { return periodic(Function::sin, x, 0.5, -0.5); }
-Interval cos(const Interval& x) { return periodic(Function::cos, x, 0.0, 1.0); }
+Interval sin(const Interval& x) { return periodic(Function::sin, x); }
+Interval cos(const Interval& x) { return periodic(Function::cos, x); }
 
 Interval tan(const Interval& x) {
   if (is_empty(x)) return x;
   const double a = x.lower(), b = x.upper();
   if (!std::isfinite(a) || !std::isfinite(b) || b - a >= 3.5) return entire_interval();
   // A pole at (1/2 + k)pi inside [a, b] makes the range unbounded; between poles tan increases.
-  if (mpfr_kernels::may_contain_pi_multiple(a, b, 0.5, 1.0)) return entire_interval();
-  return Interval(kernel_lower(Function::tan, a), kernel_upper(Function::tan, b), true);
+  const fast_kernels::Bounds r = fast_kernels::tan_range(a, b);
+  return Interval(r.lower, r.upper, true);
 }
 
 Interval sign(const Interval& x) {

@@ -32,6 +32,9 @@ pkg_check_modules(MPFR REQUIRED IMPORTED_TARGET mpfr)
 find_library(GMP_LIBRARY gmp REQUIRED)
 
 include_directories(${PROJECT_SOURCE_DIR})
+if(SLIVER_BUILD_TESTS)
+  enable_testing()
+endif()
 
 add_subdirectory(numerics)
 foreach(layer verify synthesis runtime plants proofs_checks)
@@ -42,7 +45,6 @@ endforeach()
 add_subdirectory(app)
 
 if(SLIVER_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(SLIVER_BUILD_BENCH AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)

@@ -62,16 +62,19 @@ BoxEnclosure BoxEvaluator::enclose(const Box& box) {
     if (e.value.upper() < 0) return e;
   }
 
-  if (options_.affine) {
-    AffineNoiseScope scope(n + 1);
-    affine_inputs_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) affine_inputs_[i] = Affine::from_interval(box[i], i + 1);
-    Affine out;
-    condition_.value.evaluate(affine_inputs_.data(), &out, affine_ws_);
-    const Interval a = out.to_interval();
-    if (!is_empty(a)) e.value = intersect(e.value, a);
-  }
   return e;
+}
+
+void BoxEvaluator::refine_with_affine(const Box& box, BoxEnclosure& e) {
+  if (!options_.affine || is_empty(e.value) || e.value.upper() < 0) return;
+  const std::size_t n = box.size();
+  AffineNoiseScope scope(n + 1);
+  affine_inputs_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) affine_inputs_[i] = Affine::from_interval(box[i], i + 1);
+  Affine out;
+  condition_.value.evaluate(affine_inputs_.data(), &out, affine_ws_);
+  const Interval a = out.to_interval();
+  if (!is_empty(a)) e.value = intersect(e.value, a);
 }
 
 }  // namespace sliver::verify

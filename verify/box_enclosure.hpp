@@ -29,7 +29,11 @@ class BoxEvaluator {
  public:
   BoxEvaluator(const CompiledCondition& condition, EnclosureOptions options);
 
+  // Natural extension and (if enabled) the centered form; affine arithmetic is a separate, later step
+  // because it costs the most and is only worth it when the cheaper forms neither prove nor refute.
   BoxEnclosure enclose(const Box& box);
+  // Intersects e.value with the affine enclosure (if enabled).
+  void refine_with_affine(const Box& box, BoxEnclosure& e);
   // F over a (usually degenerate) box with no refinement: the natural extension.
   Interval natural(const Box& box);
   // Enclosure of constraint h_k over the box.

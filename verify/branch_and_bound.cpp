@@ -6,6 +6,7 @@
 #include <tbb/task_arena.h>
 
 #include <chrono>
+#include <optional>
 #include <cmath>
 #include <iostream>
 
@@ -140,8 +141,9 @@ BoxOutcome BoxProcessor::process(const Box& box, const std::vector<SideRole>& ro
     out.verdict = BoxVerdict::discarded;
     return out;
   }
-  const BoxEnclosure e = evaluator_.enclose(box);
-  if (!is_empty(e.value) && e.value.upper() < 0 && evaluator_.defined_on(box)) {
+  BoxEnclosure e = evaluator_.enclose(box);
+  auto proved = [&] { return !is_empty(e.value) && e.value.upper() < 0 && evaluator_.defined_on(box); };
+  if (proved()) {
     out.verdict = BoxVerdict::proved;
     out.sup = e.value.upper();
     return out;
@@ -152,6 +154,12 @@ BoxOutcome BoxProcessor::process(const Box& box, const std::vector<SideRole>& ro
       out.witness = std::move(w);
       return out;
     }
+  }
+  evaluator_.refine_with_affine(box, e);
+  if (proved()) {
+    out.verdict = BoxVerdict::proved;
+    out.sup = e.value.upper();
+    return out;
   }
   double at = 0;
   if (overlaps_exclude_interior(box)) {
@@ -191,7 +199,8 @@ CertifyResult certify_ito_condition(const ItoProblem& problem, const CompiledCon
   const double total_volume = box_volume(root);
 
   const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
-  tbb::task_arena arena(threads);
+  // The arena (worker threads) is only made once a wave is large enough to be worth it.
+  std::optional<tbb::task_arena> arena;
   tbb::enumerable_thread_specific<BoxProcessor> processors(
       [&] { return BoxProcessor(problem, condition, options.enclosure, options.min_width); });
 
@@ -216,7 +225,8 @@ CertifyResult certify_ito_condition(const ItoProblem& problem, const CompiledCon
     if (wave.size() < 64 || threads == 1) {
       work(0, wave.size());
     } else {
-      arena.execute([&] {
+      if (!arena) arena.emplace(threads);
+      arena->execute([&] {
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, wave.size(), 16),
                           [&](const tbb::blocked_range<std::size_t>& r) { work(r.begin(), r.end()); });
       });

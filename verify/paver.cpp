@@ -5,6 +5,7 @@
 #include <tbb/task_arena.h>
 
 #include <chrono>
+#include <optional>
 #include <iostream>
 #include <stdexcept>
 
@@ -133,7 +134,8 @@ PaveResult pave_parameters(const ItoProblem& problem, const CompiledCondition& c
   const double total_volume = box_volume(paved_root);
 
   const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
-  tbb::task_arena arena(threads);
+  // The arena (worker threads) is only made once a wave is large enough to be worth it.
+  std::optional<tbb::task_arena> arena;
   tbb::enumerable_thread_specific<InnerSolver> solvers([&] { return InnerSolver(problem, condition, options); });
 
   PaveResult result;
@@ -156,7 +158,8 @@ PaveResult pave_parameters(const ItoProblem& problem, const CompiledCondition& c
     if (wave.size() < 16 || threads == 1) {
       work(0, wave.size());
     } else {
-      arena.execute([&] {
+      if (!arena) arena.emplace(threads);
+      arena->execute([&] {
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, wave.size(), 4),
                           [&](const tbb::blocked_range<std::size_t>& r) { work(r.begin(), r.end()); });
       });

@@ -1,0 +1,115 @@
+// bench_verify: time to decide the built-in verify problems in-process (start-up and parsing not
+// counted), boxes processed, with all enclosures versus the natural interval extension only, and with
+// 1 versus 2 threads; the largest certified Van der Pol level c by bisection; the Itô paving.
+// Run: build/bench/bench_verify --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "app/builtin_specs.hpp"
+#include "app/verify_spec.hpp"
+#include "verify/branch_and_bound.hpp"
+#include "verify/paver.hpp"
+
+using namespace sliver;
+
+namespace {
+
+struct Problem {
+  verify::ItoProblem problem;
+  verify::CompiledCondition condition;
+};
+
+Problem load(const std::string& text) {
+  Problem p;
+  p.problem = app::problem_from_json(app::parse_json_keeping_decimals(text));
+  p.condition = verify::compile_condition(p.problem);
+  return p;
+}
+
+std::string vanderpol_at_level(const std::string& c) {
+  std::string text = app::builtin_spec_text("vanderpol");
+  const std::string from = "x2^2 - 2\"";
+  text.replace(text.find(from), from.size(), "x2^2 - " + c + "\"");
+  return text;
+}
+
+void certify(benchmark::State& state, const std::string& text, bool natural_only, int threads) {
+  const Problem p = load(text);
+  verify::CertifyOptions o;
+  o.min_width = p.problem.min_width;
+  o.quiet = true;
+  o.threads = threads;
+  if (natural_only) o.enclosure = {false, false};
+  verify::CertifyResult r;
+  for (auto _ : state) {
+    r = verify::certify_ito_condition(p.problem, p.condition, o);
+    benchmark::DoNotOptimize(r.boxes.proved);
+  }
+  const double boxes = static_cast<double>(r.boxes.proved + r.boxes.refuted + r.boxes.undecided + r.boxes.discarded);
+  state.counters["boxes"] = boxes;
+  state.counters["proved"] = r.status == verify::CertificateStatus::proved ? 1 : 0;
+  state.counters["boxes_per_s"] = benchmark::Counter(boxes, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void BM_VanDerPol_c2(benchmark::State& s) { certify(s, app::builtin_spec_text("vanderpol"), false, 1); }
+void BM_VanDerPol_c2_natural(benchmark::State& s) { certify(s, app::builtin_spec_text("vanderpol"), true, 1); }
+void BM_VanDerPol_c2_2threads(benchmark::State& s) { certify(s, app::builtin_spec_text("vanderpol"), false, 2); }
+void BM_ItoScalar(benchmark::State& s) { certify(s, app::builtin_spec_text("ito-scalar"), false, 1); }
+void BM_ItoScalar_natural(benchmark::State& s) { certify(s, app::builtin_spec_text("ito-scalar"), true, 1); }
+void BM_MotorRig(benchmark::State& s) { certify(s, app::builtin_spec_text("motor-rig"), false, 1); }
+void BM_MotorRig_natural(benchmark::State& s) { certify(s, app::builtin_spec_text("motor-rig"), true, 1); }
+void BM_MotorRig_2threads(benchmark::State& s) { certify(s, app::builtin_spec_text("motor-rig"), false, 2); }
+
+// Largest level c with {V <= c} certified, by bisection on [2, 2.4] to 1e-7 (tangency at 2.3044775650).
+void BM_VanDerPol_largest_c(benchmark::State& state) {
+  double best = 0;
+  for (auto _ : state) {
+    double lo = 2.0, hi = 2.4;
+    while (hi - lo > 1e-7) {
+      const double mid = 0.5 * (lo + hi);
+      char text[64];
+      std::snprintf(text, sizeof text, "%.9f", mid);
+      const Problem p = load(vanderpol_at_level(text));
+      verify::CertifyOptions o;
+      o.min_width = 1e-6;
+      o.max_boxes = 200000;
+      o.quiet = true;
+      o.threads = 1;
+      const auto r = verify::certify_ito_condition(p.problem, p.condition, o);
+      (r.status == verify::CertificateStatus::proved ? lo : hi) = mid;
+    }
+    best = lo;
+  }
+  state.counters["certified_c"] = best;
+}
+
+void BM_ItoPaving_1e4(benchmark::State& state) {
+  const Problem p = load(app::builtin_spec_text("ito-scalar-pave"));
+  verify::PaveOptions o;
+  o.paved = {1};
+  o.tolerance = 1e-4;
+  o.quiet = true;
+  o.threads = 1;
+  verify::PaveResult r;
+  for (auto _ : state) {
+    r = verify::pave_parameters(p.problem, p.condition, o);
+    benchmark::DoNotOptimize(r.certified);
+  }
+  state.counters["boxes"] = static_cast<double>(r.boxes.size());
+  state.counters["certified"] = static_cast<double>(r.certified);
+}
+
+}  // namespace
+
+BENCHMARK(BM_VanDerPol_c2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_VanDerPol_c2_natural)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_VanDerPol_c2_2threads)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ItoScalar)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ItoScalar_natural)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MotorRig)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MotorRig_natural)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MotorRig_2threads)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ItoPaving_1e4)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_VanDerPol_largest_c)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_MAIN();

@@ -1,5 +1,7 @@
 #include "app/eval_batch.hpp"
 
+#include "app/json_decimal.hpp"
+
 #include "numerics/affine.hpp"
 #include "numerics/decimal.hpp"
 #include "numerics/expression.hpp"
@@ -14,12 +16,6 @@ Arithmetic parse_arithmetic(const std::string& s) {
 }
 
 namespace {
-
-Json bound_json(double v) {
-  if (v == kInf) return "inf";
-  if (v == -kInf) return "-inf";
-  return v == 0 ? 0.0 : v;  // no "-0.0"
-}
 
 }  // namespace
 
@@ -63,7 +59,7 @@ Enclosures evaluate_enclosures(const expr::Tape& tape, const std::vector<Variabl
 
 Json interval_json(const Interval& x) {
   if (is_empty(x)) return "empty";
-  return Json::array({bound_json(x.lower()), bound_json(x.upper())});
+  return Json::array({json_from_double(x.lower()), json_from_double(x.upper())});
 }
 
 Json enclosures_json(const Enclosures& e) {

@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "app/builtin_specs.hpp"
+#include "app/json_decimal.hpp"
 #include "app/output_files.hpp"
 #include "app/pave_plot.hpp"
 #include "app/subcommands.hpp"
@@ -11,8 +12,6 @@
 #include "verify/paver.hpp"
 
 namespace sliver::app {
-
-Json number_json(double v);
 
 namespace {
 
@@ -39,8 +38,6 @@ std::vector<std::string> split_names(const std::string& text) {
   return names;
 }
 
-Json interval_json(const Interval& x) { return Json::array({number_json(x.lower()), number_json(x.upper())}); }
-
 Json pave_json(const verify::ItoProblem& problem, const std::vector<std::string>& over,
                const verify::PaveResult& r) {
   Json boxes = Json::array();
@@ -48,15 +45,15 @@ Json pave_json(const verify::ItoProblem& problem, const std::vector<std::string>
   for (const auto& b : r.boxes) {
     Json item = Json::object();
     Json box = Json::object();
-    for (std::size_t k = 0; k < over.size(); ++k) box[over[k]] = interval_json(b.box[k]);
+    for (std::size_t k = 0; k < over.size(); ++k) box[over[k]] = json_from_interval(b.box[k]);
     item["box"] = box;
     item["class"] = verify::to_string(b.cls);
     if (b.cls == verify::PaveClass::certified)
-      item["margin"] = b.margin > -kInf ? number_json(b.margin) : Json(nullptr);
+      item["margin"] = b.margin > -kInf ? json_from_double(b.margin) : Json(nullptr);
     if (b.witness) {
       Json w = Json::object();
-      for (std::size_t i = 0; i < names.size(); ++i) w[names[i]] = number_json(b.witness->point[i]);
-      w["value"] = number_json(b.witness->value_lower);
+      for (std::size_t i = 0; i < names.size(); ++i) w[names[i]] = json_from_double(b.witness->point[i]);
+      w["value"] = json_from_double(b.witness->value_lower);
       w["for_whole_box"] = b.witness_for_whole_box;
       item["witness"] = w;
     }

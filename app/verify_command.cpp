@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "app/builtin_specs.hpp"
+#include "app/json_decimal.hpp"
 #include "app/subcommands.hpp"
 #include "app/verify_spec.hpp"
 #include "numerics/decimal.hpp"
@@ -10,24 +11,18 @@
 
 namespace sliver::app {
 
-Json number_json(double v) {
-  if (v == kInf) return "inf";
-  if (v == -kInf) return "-inf";
-  return v;
-}
-
 Json certify_result_json(const verify::ItoProblem& problem, const verify::CertifyResult& r) {
   Json out = Json::object();
   out["status"] = verify::to_string(r.status);
   out["boxes"] = Json{{"proved", r.boxes.proved}, {"refuted", r.boxes.refuted},
                       {"undecided", r.boxes.undecided}, {"discarded", r.boxes.discarded}};
   out["volume_fraction"] = Json{{"proved", r.volume_proved}, {"undecided", r.volume_undecided}};
-  out["margin"] = r.boxes.proved > 0 ? number_json(r.margin) : Json(nullptr);
+  out["margin"] = r.boxes.proved > 0 ? json_from_double(r.margin) : Json(nullptr);
   if (r.witness) {
     Json w = Json::object();
     const auto names = problem.variable_names();
-    for (std::size_t i = 0; i < names.size(); ++i) w[names[i]] = number_json(r.witness->point[i]);
-    w["value"] = number_json(r.witness->value_lower);
+    for (std::size_t i = 0; i < names.size(); ++i) w[names[i]] = json_from_double(r.witness->point[i]);
+    w["value"] = json_from_double(r.witness->value_lower);
     out["witness"] = w;
   }
   out["seconds"] = r.seconds;

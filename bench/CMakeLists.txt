@@ -1,0 +1,14 @@
+# bench_numerics: ns per operation of plain doubles, sliver intervals (new rigorous kernels), the old
+# MPFR-backed sliver kernels, and MPFI at 53 bits, on the same cycled arrays of random inputs.
+# Run: build/bench/bench_numerics --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+find_package(benchmark REQUIRED)
+find_library(MPFI_LIBRARY mpfi REQUIRED)
+find_path(MPFI_INCLUDE_DIR mpfi.h REQUIRED)
+add_executable(bench_numerics bench_numerics.cpp)
+target_include_directories(bench_numerics PRIVATE ${MPFI_INCLUDE_DIR})
+target_link_libraries(bench_numerics PRIVATE sliver_numerics benchmark::benchmark ${MPFI_LIBRARY}
+                      PkgConfig::MPFR ${GMP_LIBRARY})
+
+# bench_verify: the verify issue's problems in-process (docs/benchmarks.md).
+add_executable(bench_verify bench_verify.cpp)
+target_link_libraries(bench_verify PRIVATE sliver_all benchmark::benchmark)

@@ -1,0 +1,576 @@
+#include "runtime/reproduce.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+#include <sstream>
+
+#include "numerics/decimal.hpp"
+#include "plants/adaptive_tutorial.hpp"
+#include "runtime/adaptive_smc.hpp"
+#include "runtime/law_classical_smc.hpp"
+#include "runtime/linear_tools.hpp"
+#include "runtime/monte_carlo.hpp"
+#include "runtime/observer_ismo.hpp"
+#include "runtime/observer_least_squares.hpp"
+#include "runtime/output.hpp"
+#include "runtime/plant_adapters.hpp"
+#include "runtime/scenario.hpp"
+
+namespace sliver::runtime {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string fmt(double v, int digits = 4) {
+  if (!std::isfinite(v)) return std::isnan(v) ? "n/a" : (v > 0 ? "inf" : "-inf");
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
+std::string percent(double fraction) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.1f %%", 100.0 * fraction);
+  return buf;
+}
+
+json vec_json(const Eigen::VectorXd& v) {
+  json a = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v(i));
+  return a;
+}
+
+struct Context {
+  std::string dir;
+  const ReproduceOptions& options;
+  ReproduceReport& report;
+  void note(const std::string& s) const {
+    if (options.progress) options.progress(report.experiment + ": " + s);
+  }
+  std::string path(const std::string& name) const { return (fs::path(dir) / name).string(); }
+  void file(const std::string& name) { report.files.push_back(name); }
+};
+
+struct Run {
+  Scenario scenario;
+  SimResult result;
+};
+
+// Builds and runs one scenario; writes NAME.scenario.json and NAME.csv and records its metrics.
+Run run(Context& ctx, const std::string& name, const json& scenario,
+        const std::function<void(Scenario&)>& prepare = {}) {
+  ctx.note("running " + name);
+  Run r{build_scenario(scenario), {}};
+  if (prepare) prepare(r.scenario);
+  r.result = simulate(*r.scenario.plant, *r.scenario.controller, r.scenario.monitor_pointers(), r.scenario.options);
+  write_file_atomic(ctx.path(name + ".scenario.json"), scenario.dump(2) + "\n");
+  ctx.file(name + ".scenario.json");
+  write_csv(ctx.path(name + ".csv"), r.result);
+  ctx.file(name + ".csv");
+  json m = metrics_json(r.result.metrics);
+  m["steps"] = r.result.steps;
+  m["diverged"] = r.result.diverged;
+  if (r.result.diverged) {
+    m["message"] = r.result.divergence_message;
+    ctx.report.warnings.push_back(name + " diverged: " + r.result.divergence_message);
+  }
+  ctx.report.runs[name] = m;
+  return r;
+}
+
+void figures(Context& ctx, const std::vector<Figure>& figs) {
+  if (!ctx.options.plots) return;
+  ctx.note("plotting");
+  const auto pngs = render_figures(ctx.dir, figs, ctx.report.warnings);
+  for (const auto& p : pngs) {
+    ctx.file(p);
+    ctx.file(p + ".gp");
+  }
+}
+
+PlotSeries line(const std::string& csv, const std::string& x, const std::string& y, const std::string& title) {
+  return PlotSeries{csv, x, y, title, "lines"};
+}
+
+PlotPanel panel(const std::string& title, const std::string& ylabel, std::vector<PlotSeries> series) {
+  PlotPanel p;
+  p.title = title;
+  p.xlabel = "t (s)";
+  p.ylabel = ylabel;
+  p.series = std::move(series);
+  return p;
+}
+
+std::string col(const std::string& name) { return "column('" + name + "')"; }
+std::string diff(const std::string& a, const std::string& b) { return "(" + col(a) + "-" + col(b) + ")"; }
+
+// ---------------------------------------------------------------------------------------------
+// 000: ISMC on the motor rig against state feedback and classical SMC.
+
+json motor_base(double horizon) {
+  return {{"plant", {{"name", "motor-rig"}}}, {"Ts", 1e-3}, {"horizon", horizon}, {"seed", 1},
+          {"substeps", 4}, {"record_interval", 0.004}};
+}
+
+struct MotorGains {
+  Eigen::Vector2d k;
+  json Q = json::array({json::array({100.0, 0.0}), json::array({0.0, 1.0})});
+  json q = json::array({0.1, 0.1});
+};
+
+MotorGains motor_gains() {
+  MotorDesign d;
+  MotorGains g;
+  g.k = place_motor_feedback(d.alpha_nominal, d.beta_nominal, -15.0, -15.0);
+  return g;
+}
+
+void ismc_motor(Context& ctx) {
+  const MotorGains g = motor_gains();
+  const MotorDesign design;
+  const double lambda = 10.0;
+  const double eta_worst = ClassicalSmcLaw::worst_case_gain(design, lambda, 0.0);
+  json sf = motor_base(40.0), ismc = motor_base(40.0), smc = motor_base(40.0);
+  sf["law"] = {{"name", "state-feedback"}, {"k", vec_json(g.k)}, {"q", g.q}, {"Q", g.Q}};
+  ismc["law"] = {{"name", "ismc"},  {"k", vec_json(g.k)}, {"q", g.q}, {"Q", g.Q},
+                 {"epsilon", 0.01}, {"delta_xc", json::array({1e-3, 0.05})}};
+  smc["law"] = {{"name", "classical-smc"}, {"lambda", lambda}, {"eta", eta_worst}};
+  Run r_sf = run(ctx, "state_feedback", sf);
+  Run r_ismc = run(ctx, "ismc", ismc);
+  Run r_smc = run(ctx, "classical_smc", smc);
+  for (auto* r : {&r_sf, &r_ismc}) {
+    const std::string file = "certify_spec_" + std::string(r == &r_sf ? "state_feedback" : "ismc") + ".json";
+    write_file_atomic(ctx.path(file), r->scenario.certify_spec->dump(2) + "\n");
+    ctx.file(file);
+    ctx.report.extra[file] = r->scenario.certify_note;
+  }
+  const Metrics& a = r_sf.result.metrics;
+  const Metrics& b = r_ismc.result.metrics;
+  const Metrics& c = r_smc.result.metrics;
+  const double improvement = 1.0 - b.rms_tracking_error / a.rms_tracking_error;
+  auto& rows = ctx.report.rows;
+  const std::string sim = "simulated rig (J, d, T_S, noise in docs/runtime.md), 5 driving cycles, seed 1";
+  rows.push_back({"angle RMS error, state feedback u = S·w − kᵀx̂ (rad)", "—", fmt(a.rms_tracking_error), sim});
+  rows.push_back({"angle RMS error, ISMC (rad)", "—", fmt(b.rms_tracking_error), sim});
+  rows.push_back({"angle-error improvement, ISMC vs state feedback", "55 %", percent(improvement),
+                  "paper: experiment on the rig; sliver: simulation, nominal model 20 % (α) / 10 % (β) off; "
+                  "the gap depends on that mismatch and on the unmodelled rig effects"});
+  rows.push_back({"angle RMS error, classical SMC with a worst-case fixed η (rad)", "—", fmt(c.rms_tracking_error),
+                  "s = 10·x̃1 + x̃2, η = " + fmt(eta_worst) + " N·m sized for the whole box (> torque limit 3 N·m)"});
+  rows.push_back({"samples at the torque limit, ISMC / classical SMC",
+                  "ISMC respects input limits better (qualitative)",
+                  percent(b.saturated_fraction) + " / " + percent(c.saturated_fraction),
+                  "one η_i per state, recomputed each sample, stays small where the state allows"});
+  rows.push_back({"chattering TV(u)/s, ISMC / classical SMC (N·m/s)", "— (qualitative)",
+                  fmt(b.chattering_index) + " / " + fmt(c.chattering_index), "total variation of the applied torque per second"});
+  rows.push_back({"max |u| commanded, ISMC / classical SMC (N·m)", "—",
+                  fmt(b.max_abs_command) + " / " + fmt(c.max_abs_command),
+                  "ISMC's η ∝ 1/[M] grows without bound at the boundary layer edge; the torque is saturated at ±3"});
+  rows.push_back({"verify specs of the two closed loops", "—",
+                  "certify_spec_state_feedback.json, certify_spec_ismc.json",
+                  "issue 3 format; `sliver reproduce` runs the verifier on them (next row)"});
+  ctx.report.extra["eta_classical"] = eta_worst;
+  ctx.report.extra["k"] = vec_json(g.k);
+
+  const std::string s = "state_feedback.csv", i = "ismc.csv", m = "classical_smc.csv";
+  Figure angle{"fig_angle_smc_vs_ismc.png", {}, 2, 2, 1100, 700};
+  angle.panels = {panel("common SMC: angle", "rad", {line(m, "t", "phi_d", "desired"), line(m, "t", "phi", "measured")}),
+                  panel("interval SMC: angle", "rad", {line(i, "t", "phi_d", "desired"), line(i, "t", "phi", "measured")}),
+                  panel("common SMC: angle error", "rad", {line(m, "t", "error", "phi - phi_d")}),
+                  panel("interval SMC: angle error", "rad", {line(i, "t", "error", "phi - phi_d")})};
+  Figure velocity{"fig_velocity_smc_vs_ismc.png", {}, 2, 2, 1100, 700};
+  velocity.panels = {
+      panel("common SMC: angular velocity", "rad/s",
+            {line(m, "t", "omega_d", "desired"), line(m, "t", "omega_hat", "estimated"), line(m, "t", "omega", "true")}),
+      panel("interval SMC: angular velocity", "rad/s",
+            {line(i, "t", "omega_d", "desired"), line(i, "t", "omega_hat", "estimated"), line(i, "t", "omega", "true")}),
+      panel("common SMC: velocity error", "rad/s", {line(m, "t", diff("omega", "omega_d"), "omega - omega_d")}),
+      panel("interval SMC: velocity error", "rad/s", {line(i, "t", diff("omega", "omega_d"), "omega - omega_d")})};
+  Figure experiment{"fig_ismc_vs_state_feedback.png", {}, 1, 2, 1100, 420};
+  experiment.panels = {
+      panel("ISMC: desired and measured angle", "rad", {line(i, "t", "phi_d", "desired"), line(i, "t", "phi", "measured")}),
+      panel("angle deviation", "rad", {line(s, "t", "error", "state feedback"), line(i, "t", "error", "ISMC")})};
+  Figure input{"fig_input.png", {}, 4, 1, 1000, 1000};
+  input.panels = {panel("classical SMC: applied torque", "N m", {line(m, "t", "u", "classical SMC")}),
+                  panel("ISMC: applied torque", "N m", {line(i, "t", "u", "ISMC"), line(s, "t", "u", "state feedback")}),
+                  panel("ISMC switching amplitudes (clipped view)", "N m",
+                        {line(i, "t", "eta1", "eta 1"), line(i, "t", "eta2", "eta 2")}),
+                  panel("ISMC switching input (clipped view)", "N m", {line(i, "t", "u_s", "u S")})};
+  input.panels[2].y_range = std::make_pair(-10.0, 10.0);
+  input.panels[3].y_range = std::make_pair(-10.0, 10.0);
+  figures(ctx, {angle, velocity, experiment, input});
+}
+
+// ---------------------------------------------------------------------------------------------
+// 000: ISMO against the least-squares baseline.
+
+void ismo_motor(Context& ctx) {
+  const MotorGains g = motor_gains();
+  json sc = motor_base(40.0);
+  sc["law"] = {{"name", "state-feedback"}, {"k", vec_json(g.k)}};
+  sc["monitors"] = json::array({json{{"name", "ismo"}}, json{{"name", "least-squares"}}});
+  double active = 0, alpha_sum = 0, beta_sum = 0, last_n = 0;
+  IsmoMonitor* ismo = nullptr;
+  Run r = run(ctx, "ismo", sc, [&](Scenario& s) {
+    ismo = dynamic_cast<IsmoMonitor*>(s.monitors.at(0).get());
+    s.options.on_sample = [&, period = 8.0, horizon = 40.0](double t, const double*, double) {
+      if (ismo->last_h_s() > 0) active += 1;
+      if (t >= horizon - period) {
+        alpha_sum += ismo->alpha_hat();
+        beta_sum += ismo->beta_hat();
+        last_n += 1;
+      }
+    };
+  });
+  const auto* lsq = dynamic_cast<LeastSquaresMonitor*>(r.scenario.monitors.at(1).get());
+  const EstimationError* e_ismo = nullptr;
+  const EstimationError* e_lsq = nullptr;
+  for (const auto& e : r.result.metrics.estimation) {
+    if (e.monitor == "ismo") e_ismo = &e;
+    if (e.monitor == "lsq") e_lsq = &e;
+  }
+  auto& rows = ctx.report.rows;
+  const std::string units = "paper: rig experiment, units of the table not stated; sliver: rad, rad/s (simulation)";
+  rows.push_back({"RMS error x1 (angle), least squares once per cycle", "2730", fmt(e_lsq->rms[0]), units});
+  rows.push_back({"RMS error x1 (angle), ISMO", "261.36", fmt(e_ismo->rms[0]), units});
+  rows.push_back({"x1 improvement, ISMO vs least squares", "90.43 %", percent(1.0 - e_ismo->rms[0] / e_lsq->rms[0]),
+                  "same data, both start from the nominal model (α, β) = (−0.8, 55)"});
+  rows.push_back({"RMS error x2 (velocity), least squares", "4.79", fmt(e_lsq->rms[1]), units});
+  rows.push_back({"RMS error x2 (velocity), ISMO", "4.51", fmt(e_ismo->rms[1]), units});
+  rows.push_back({"x2 improvement, ISMO vs least squares", "5.85 %", percent(1.0 - e_ismo->rms[1] / e_lsq->rms[1]), ""});
+  rows.push_back({"α estimate (true −1): ISMO mean over the last cycle / least squares",
+                  "converges inside [α] = [−1.5, 4.5] (figure)", fmt(alpha_sum / last_n) + " / " + fmt(lsq->alpha_hat()),
+                  "ISMO appends α, β as states (normalised gradient on the equivalent injection)"});
+  rows.push_back({"β estimate (true 50): ISMO / least squares", "converges inside [β] = [30, 90] (figure)",
+                  fmt(beta_sum / last_n) + " / " + fmt(lsq->beta_hat()), ""});
+  rows.push_back({"samples with h_s > 0 (sliding injection active)", "—",
+                  percent(active / static_cast<double>(r.result.steps)),
+                  "h_s = 0 while [e_m] = e_m ± 3σ contains 0 (three-case rule)"});
+  const std::string f = "ismo.csv";
+  Figure states{"fig_state_estimation.png", {}, 2, 1, 1000, 700};
+  states.panels = {
+      panel("angle estimation error", "rad",
+            {line(f, "t", diff("phi", "lsq.phi_hat"), "least squares"), line(f, "t", diff("phi", "ismo.phi_hat"), "ISMO")}),
+      panel("velocity estimation error", "rad/s",
+            {line(f, "t", diff("omega", "lsq.omega_hat"), "least squares"),
+             line(f, "t", diff("omega", "ismo.omega_hat"), "ISMO")})};
+  Figure params{"fig_parameter_estimation.png", {}, 2, 1, 1000, 700};
+  params.panels = {panel("alpha estimate, [alpha] = [-1.5, 4.5]", "1/s",
+                         {line(f, "t", "ismo.alpha_hat", "ISMO"), line(f, "t", "lsq.alpha_hat", "least squares"),
+                          line(f, "t", "(-1.0)", "true")}),
+                   panel("beta estimate, [beta] = [30, 90]", "1/(kg m^2)",
+                         {line(f, "t", "ismo.beta_hat", "ISMO"), line(f, "t", "lsq.beta_hat", "least squares"),
+                          line(f, "t", "(50.0)", "true")})};
+  figures(ctx, {states, params});
+}
+
+// ---------------------------------------------------------------------------------------------
+// 000: the Itô scalar example.
+
+class ZeroInput : public Controller {
+ public:
+  std::string name() const override { return "none"; }
+  double control(const StepInput&) override { return 0.0; }
+};
+
+void ito_scalar(Context& ctx) {
+  const std::vector<double> ps = {1.0, 1.2, 1.3, 1.4, 1.45, 1.5, 1.6, 1.8};
+  const std::size_t paths = 100000;
+  SimOptions o;
+  o.sample_time = 1e-3;
+  o.horizon = 0.25;
+  o.substeps = 1;
+  o.seed = 1;
+  std::vector<MeanSquareResult> results;
+  std::vector<double> rates, errors;
+  for (double p : ps) {
+    ctx.note("Monte Carlo p = " + fmt(p));
+    ItoScalarPlant plant(plants::ItoScalarParams{p, 1.0});
+    results.push_back(monte_carlo_mean_square(plant, [] { return std::make_unique<ZeroInput>(); }, o, paths));
+    const auto& r = results.back();
+    rates.push_back(mean_square_growth_rate(r, 0.0, o.horizon));
+    errors.push_back(r.std_error.back() / r.mean_square.back() / r.t.back());
+  }
+  // CSVs: E[x²](t) per p, and the rates.
+  std::ostringstream ms;
+  ms << "t";
+  for (double p : ps) ms << ",p" << format_double(p);
+  ms << "\n";
+  for (std::size_t k = 0; k < results[0].t.size(); ++k) {
+    ms << format_double(results[0].t[k]);
+    for (const auto& r : results) ms << "," << format_double(r.mean_square[k]);
+    ms << "\n";
+  }
+  write_file_atomic(ctx.path("ito_mean_square.csv"), ms.str());
+  ctx.file("ito_mean_square.csv");
+  const double h = o.sample_time;
+  const double rk4 = 1.0 - h + h * h / 2.0 - h * h * h / 6.0 + h * h * h * h / 24.0;
+  std::ostringstream rs;
+  rs << "p,mc_rate,mc_stderr,analytic_rate,discrete_rate\n";
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const double discrete = std::log(rk4 * rk4 + ps[i] * ps[i] * h) / h;
+    rs << format_double(ps[i]) << "," << format_double(rates[i]) << "," << format_double(errors[i]) << ","
+       << format_double(ps[i] * ps[i] - 2.0) << "," << format_double(discrete) << "\n";
+  }
+  write_file_atomic(ctx.path("ito_rates.csv"), rs.str());
+  ctx.file("ito_rates.csv");
+  // Zero crossing of the Monte-Carlo rate.
+  double threshold = std::nan("");
+  for (std::size_t i = 0; i + 1 < ps.size(); ++i)
+    if (rates[i] < 0 && rates[i + 1] >= 0)
+      threshold = ps[i] + (ps[i + 1] - ps[i]) * (-rates[i]) / (rates[i + 1] - rates[i]);
+  auto& rows = ctx.report.rows;
+  const std::string mc = std::to_string(paths) + " paths, Euler–Maruyama (RK4 drift), h = 1e-3 s, t ≤ 0.25 s, seed 1";
+  rows.push_back({"mean-square stability threshold |p| from L V = −x²(1 − p²/2)", "√2 = 1.41421", fmt(std::sqrt(2.0), 6),
+                  "analytic"});
+  rows.push_back({"threshold |p| from the Monte-Carlo rate (zero crossing)", "√2 = 1.41421", fmt(threshold, 4), mc});
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    rows.push_back({"d ln E[x²]/dt at p = " + fmt(ps[i]), fmt(ps[i] * ps[i] - 2.0, 4) + (ps[i] * ps[i] < 2 ? " (stable)" : " (unstable)"),
+                    fmt(rates[i], 4) + " ± " + fmt(2.0 * errors[i], 2),
+                    i == 0 ? "paper column: p² − 2 from L V; ± two standard errors" : ""});
+  rows.push_back({"threshold from paving p over [−2, 2]", "√2", "—",
+                  "comes from `sliver pave` (verifier, issue 3); not run by reproduce"});
+  ctx.report.extra["paths"] = paths;
+  ctx.report.extra["mc_threshold"] = number_or_null(threshold);
+  Figure fig{"fig_mean_square.png", {}, 1, 2, 1100, 450};
+  PlotPanel left = panel("E[x^2](t), Monte Carlo", "E[x^2]", {});
+  left.log_y = true;
+  for (double p : ps) left.series.push_back(line("ito_mean_square.csv", "t", "p" + format_double(p), "p = " + fmt(p)));
+  PlotPanel right;
+  right.title = "mean-square growth rate";
+  right.xlabel = "p";
+  right.ylabel = "d ln E[x^2]/dt";
+  right.series = {PlotSeries{"ito_rates.csv", "p", "mc_rate", "Monte Carlo", "linespoints"},
+                  PlotSeries{"ito_rates.csv", "p", "analytic_rate", "p^2 - 2", "lines"},
+                  PlotSeries{"ito_rates.csv", "p", "(0)", "", "lines"}};
+  fig.panels = {left, right};
+  figures(ctx, {fig});
+}
+
+// ---------------------------------------------------------------------------------------------
+// 004: tutorial σ̇ = Ψ(t) + u.
+
+// The gain-versus-perturbation ratios are taken once the initial reaching transient is over.
+constexpr double kSteadyFrom = 10.0;
+
+struct AdaptiveStats {
+  bool reached = false;
+  double reach_time = std::nan("");
+  double max_sigma = 0, max_sigma_over_eps = 0, max_eps = 0;
+  double int_k = 0, int_psi = 0, max_over = -1e300;
+  double k_at_100 = std::nan(""), k_end = 0;
+};
+
+json tutorial_scenario(const json& law) {
+  return {{"plant", {{"name", "adaptive-tutorial"}}}, {"law", law}, {"Ts", 1e-4}, {"horizon", 300.0},
+          {"substeps", 1}, {"seed", 1}, {"record_interval", 0.01}};
+}
+
+Run run_adaptive(Context& ctx, const std::string& name, const json& scenario, AdaptiveStats& st,
+                 const std::function<double(double)>& psi) {
+  return run(ctx, name, scenario, [&st, psi](Scenario& s) {
+    auto* law = dynamic_cast<AdaptiveSmcController*>(s.controller.get());
+    const double ts = s.options.sample_time;
+    s.options.on_sample = [&st, law, ts, psi](double t, const double*, double) {
+      const double sigma = std::abs(law->sliding_variable()), eps = law->epsilon(), k = law->gain();
+      if (!st.reached && sigma <= eps) {
+        st.reached = true;
+        st.reach_time = t;
+      }
+      if (std::isnan(st.k_at_100) && t >= 100.0) st.k_at_100 = k;
+      st.k_end = k;
+      if (!st.reached) return;
+      st.max_sigma = std::max(st.max_sigma, sigma);
+      if (eps > 0) st.max_sigma_over_eps = std::max(st.max_sigma_over_eps, sigma / eps);
+      st.max_eps = std::max(st.max_eps, eps);
+      if (psi && t >= kSteadyFrom) {
+        const double a = std::abs(psi(t));
+        st.int_k += k * ts;
+        st.int_psi += a * ts;
+        st.max_over = std::max(st.max_over, k - a);
+      }
+    };
+  });
+}
+
+void adaptive_tutorial(Context& ctx) {
+  const plants::AdaptiveTutorialParams tp;
+  auto psi = [tp](double t) { return plants::tutorial_psi(tp, t); };
+  AdaptiveStats s1, s2, sh, sl;
+  const double k_bar = 1000.0, mu = 0.1;
+  run_adaptive(ctx, "algorithm1",
+               tutorial_scenario({{"name", "plestan-1"}, {"K0", 10}, {"Kbar1", 1000}, {"Kbar3", 1}, {"Tf", 0.1}}), s1, psi);
+  run_adaptive(ctx, "algorithm2", tutorial_scenario({{"name", "plestan-2"}, {"K0", 10}, {"Kbar", k_bar}, {"mu", mu}}),
+               s2, psi);
+  run_adaptive(ctx, "huang", tutorial_scenario({{"name", "huang"}, {"K0", 10}, {"Kbar", k_bar}}), sh, psi);
+  run_adaptive(ctx, "lee_utkin", tutorial_scenario({{"name", "lee-utkin"}, {"Kbar", 400}, {"K1", 1}, {"lambda", 0.1}}),
+               sl, psi);
+  const double psi_max = tp.psi_bound();
+  const double delta = std::sqrt(s2.max_eps * s2.max_eps + psi_max * psi_max / (k_bar * tp.gamma));
+  const double huang_rate = std::log(sh.k_end / sh.k_at_100) / 200.0;
+  auto& rows = ctx.report.rows;
+  const std::string sim = "Te = 1e-4 s, 300 s, Ψ(t) = 100 + 150 sin(2πt/100) + 50 sin(2πt/20) (Ψ_M = 300)";
+  rows.push_back({"reaching time |σ| ≤ ε, Alg. 1 / Alg. 2 (s)", "— (σ(0) = 10, fast in figs. 2–3)",
+                  fmt(s1.reach_time) + " / " + fmt(s2.reach_time), sim});
+  rows.push_back({"over-estimation ∫K dt / ∫|Ψ| dt over 10–300 s, Alg. 1", "≈ 1: K follows |Ψ| (fig. 2)",
+                  fmt(s1.int_k / s1.int_psi), "paper figures are simulations of the same tutorial with their Ψ"});
+  rows.push_back({"over-estimation ∫K dt / ∫|Ψ| dt over 10–300 s, Alg. 2", "≈ 1: K follows |Ψ| (fig. 3)",
+                  fmt(s2.int_k / s2.int_psi), ""});
+  rows.push_back({"max (K − |Ψ|) over 10–300 s, Alg. 1 / Alg. 2", "—", fmt(s1.max_over) + " / " + fmt(s2.max_over),
+                  "largest gain excess over the perturbation"});
+  rows.push_back({"Alg. 2 accuracy: max |σ| after reaching vs δ = √(ε² + Ψ_M²/(K̄Γ_m))", "|σ| ≤ δ (real sliding)",
+                  fmt(s2.max_sigma) + " ≤ " + fmt(delta), "δ uses the largest ε(t) = 2K(t)Te after reaching"});
+  rows.push_back({"Alg. 2: max |σ| / ε(t) after reaching", "fig. 3 zoom: σ within ±ε(t), |ε| ≤ 0.06",
+                  fmt(s2.max_sigma_over_eps) + " (max ε = " + fmt(s2.max_eps) + ")", ""});
+  rows.push_back({"Huang K(300 s) vs Alg. 2 K(300 s)", "Huang's gain grows forever in real sliding",
+                  fmt(sh.k_end) + " vs " + fmt(s2.k_end),
+                  "K̇ = K̄|σ| with |σ| ~ K·Te in discrete time: exponential growth"});
+  rows.push_back({"Huang d ln K/dt over 100–300 s (1/s)", "> 0 (no decrease possible)", fmt(huang_rate), ""});
+  rows.push_back({"over-estimation ∫K/∫|Ψ| over 10–300 s, Lee & Utkin (K̄ = 400 > Ψ_M)", "needs the bound of Ψ",
+                  fmt(sl.int_k / sl.int_psi), "K = K̄|τ| + K1, λ = 0.1 s"});
+  ctx.report.extra["delta"] = delta;
+  auto fig = [&](const std::string& png, const std::string& csv, const std::string& title) {
+    Figure f{png, {}, 2, 2, 1100, 750};
+    PlotPanel zoom = panel(title + ": zoom on sigma and +-epsilon", "",
+                           {line(csv, "t", "sigma", "sigma"), line(csv, "t", "epsilon", "epsilon"),
+                            line(csv, "t", "(-" + col("epsilon") + ")", "-epsilon")});
+    zoom.y_range = std::make_pair(-0.08, 0.08);
+    f.panels = {panel(title + ": sliding variable", "sigma", {line(csv, "t", "sigma", "sigma")}), zoom,
+                panel(title + ": control input", "u", {line(csv, "t", "u", "u")}),
+                panel(title + ": gain and perturbation", "",
+                      {line(csv, "t", "K", "K(t)"), line(csv, "t", "psi", "Psi(t)")})};
+    return f;
+  };
+  Figure cmp{"fig_gain_huang_vs_plestan.png", {}, 1, 1, 1000, 500};
+  PlotPanel p = panel("adaptive gains against |Psi(t)|", "K",
+                      {line("huang.csv", "t", "K", "Huang et al. 2008"), line("lee_utkin.csv", "t", "K", "Lee & Utkin 2007"),
+                       line("algorithm1.csv", "t", "K", "Algorithm 1"), line("algorithm2.csv", "t", "K", "Algorithm 2"),
+                       line("algorithm2.csv", "t", "(abs(" + col("psi") + "))", "|Psi|")});
+  p.log_y = true;
+  cmp.panels = {p};
+  figures(ctx, {fig("fig2_algorithm1.png", "algorithm1.csv", "Algorithm 1"),
+                fig("fig3_algorithm2.png", "algorithm2.csv", "Algorithm 2"), cmp});
+}
+
+// ---------------------------------------------------------------------------------------------
+// 004: electropneumatic actuator.
+
+void adaptive_pneumatic(Context& ctx) {
+  auto scenario = [](const json& law) {
+    return json{{"plant", {{"name", "electropneumatic"}}}, {"law", law}, {"Ts", 1e-3}, {"horizon", 6.0},
+                {"substeps", 20}, {"seed", 1}, {"record_interval", 0.001}};
+  };
+  AdaptiveStats s1, s2;
+  const Run r1 = run_adaptive(ctx, "algorithm1",
+                              scenario({{"name", "plestan-1"}, {"K0", 1}, {"Kbar1", 50}, {"Kbar3", 1}, {"Tf", 0.1},
+                                        {"surface_lambda", 33}, {"epsilon_factor", 4}}),
+                              s1, {});
+  const Run r2 = run_adaptive(ctx, "algorithm2",
+                              scenario({{"name", "plestan-2"}, {"K0", 1}, {"Kbar", 250}, {"mu", 0.1},
+                                        {"surface_lambda", 33}, {"epsilon_factor", 4}}),
+                              s2, {});
+  auto max_col = [](const SimResult& r, const std::string& name) {
+    const auto it = std::find(r.columns.begin(), r.columns.end(), name);
+    const std::size_t c = static_cast<std::size_t>(it - r.columns.begin()), w = r.columns.size();
+    double m = 0;
+    for (std::size_t i = 0; i < r.row_count(); ++i) m = std::max(m, std::abs(r.rows[i * w + c]));
+    return m;
+  };
+  const Metrics& a = r1.result.metrics;
+  const Metrics& b = r2.result.metrics;
+  auto& rows = ctx.report.rows;
+  const std::string plant =
+      "plant differs from the paper's: ISO 6358 orifice flows, 32 mm bore, load 47 kg vs nominal 17 kg, flows −15 %";
+  rows.push_back({"position RMS error, Alg. 1 / Alg. 2 (m)", "— (figs. 6–7: tracking visually exact)",
+                  fmt(a.rms_tracking_error) + " / " + fmt(b.rms_tracking_error), plant});
+  rows.push_back({"max position error, Alg. 1 / Alg. 2 (m)", "—",
+                  fmt(a.max_tracking_error) + " / " + fmt(b.max_tracking_error), "over the whole run, reaching included"});
+  rows.push_back({"max gain K, Alg. 1 / Alg. 2", "≈ 400 / ≈ 1000 (fig. 6 / fig. 7 axis ranges)",
+                  fmt(max_col(r1.result, "K")) + " / " + fmt(max_col(r2.result, "K")),
+                  "paper: Alg. 2 rises higher and decays towards Alg. 1's level; absolute values plant-specific"});
+  rows.push_back({"final gain K(6 s), Alg. 1 / Alg. 2", "similar levels at the end (fig. 6–7)",
+                  fmt(s1.k_end) + " / " + fmt(s2.k_end), ""});
+  rows.push_back({"max |u| (V), Alg. 1 / Alg. 2", "within ±10 V (figs. 6–7)",
+                  fmt(a.max_abs_input) + " / " + fmt(b.max_abs_input), "servodistributor saturation ±10 V"});
+  rows.push_back({"chattering TV(u)/s, Alg. 1 / Alg. 2 (V/s)", "—",
+                  fmt(a.chattering_index) + " / " + fmt(b.chattering_index), ""});
+  rows.push_back({"reaching time |σ| ≤ ε, Alg. 1 / Alg. 2 (s)", "—", fmt(s1.reach_time) + " / " + fmt(s2.reach_time),
+                  "σ = λ²e + 2λė + ë, λ = 33, ε = 4K·Te"});
+  auto fig = [](const std::string& png, const std::string& csv, const std::string& title) {
+    Figure f{png, {}, 3, 1, 1000, 850};
+    f.panels = {panel(title + ": position", "m", {line(csv, "t", "y", "current"), line(csv, "t", "y_d", "desired")}),
+                panel(title + ": control input", "V", {line(csv, "t", "u", "u")}),
+                panel(title + ": control gain", "K", {line(csv, "t", "K", "K")})};
+    return f;
+  };
+  figures(ctx, {fig("fig6_algorithm1.png", "algorithm1.csv", "Algorithm 1"),
+                fig("fig7_algorithm2.png", "algorithm2.csv", "Algorithm 2")});
+}
+
+}  // namespace
+
+const std::vector<std::string>& reproduce_names() {
+  static const std::vector<std::string> names = {"ismc-motor", "ismo-motor", "ito-scalar", "adaptive-tutorial",
+                                                 "adaptive-pneumatic"};
+  return names;
+}
+
+bool is_reproduce_name(const std::string& name) {
+  for (const auto& n : reproduce_names())
+    if (n == name) return true;
+  return false;
+}
+
+ReproduceReport reproduce(const std::string& name, const std::string& directory, const ReproduceOptions& options) {
+  if (!is_reproduce_name(name)) throw ScenarioError("unknown experiment \"" + name + "\"");
+  std::error_code ec;
+  fs::create_directories(directory, ec);
+  if (ec || !fs::is_directory(directory)) throw std::runtime_error("cannot create output directory " + directory);
+  ReproduceReport report;
+  report.experiment = name;
+  Context ctx{directory, options, report};
+  if (name == "ismc-motor") ismc_motor(ctx);
+  else if (name == "ismo-motor") ismo_motor(ctx);
+  else if (name == "ito-scalar") ito_scalar(ctx);
+  else if (name == "adaptive-tutorial") adaptive_tutorial(ctx);
+  else adaptive_pneumatic(ctx);
+  report.files.push_back("summary.json");
+  write_file_atomic(ctx.path("summary.json"), report_json(report).dump(2) + "\n");
+  return report;
+}
+
+std::string format_table(const ReproduceReport& r) {
+  // Markdown: a '|' inside a cell (|σ|, |Ψ|) is escaped so the table keeps its four columns.
+  auto cell = [](const std::string& s) {
+    std::string out;
+    for (char c : s) {
+      if (c == '|') out += '\\';
+      out += c;
+    }
+    return out;
+  };
+  std::ostringstream out;
+  out << "## " << r.experiment << "\n\n| quantity | paper | sliver | note |\n|---|---|---|---|\n";
+  for (const auto& row : r.rows)
+    out << "| " << cell(row.quantity) << " | " << cell(row.paper) << " | " << cell(row.sliver) << " | "
+        << cell(row.note) << " |\n";
+  return out.str();
+}
+
+json report_json(const ReproduceReport& r) {
+  json j;
+  j["experiment"] = r.experiment;
+  j["rows"] = json::array();
+  for (const auto& row : r.rows)
+    j["rows"].push_back({{"quantity", row.quantity}, {"paper", row.paper}, {"sliver", row.sliver}, {"note", row.note}});
+  j["runs"] = r.runs;
+  if (!r.extra.empty()) j["details"] = r.extra;
+  j["files"] = r.files;
+  if (!r.warnings.empty()) j["warnings"] = r.warnings;
+  return j;
+}
+
+}  // namespace sliver::runtime

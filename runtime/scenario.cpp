@@ -1,0 +1,475 @@
+#include "runtime/scenario.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "runtime/adaptive_smc.hpp"
+#include "runtime/certify_spec.hpp"
+#include "runtime/law_classical_smc.hpp"
+#include "runtime/law_ismc.hpp"
+#include "runtime/law_state_feedback.hpp"
+#include "runtime/linear_tools.hpp"
+#include "runtime/observer_ismo.hpp"
+#include "runtime/observer_least_squares.hpp"
+#include "runtime/plant_adapters.hpp"
+
+namespace sliver::runtime {
+namespace {
+
+using nlohmann::json;
+
+// Reads the keys of one JSON object, checks types and finiteness, and reports unknown keys.
+class Params {
+ public:
+  Params(const json& j, std::string where) : where_(std::move(where)) {
+    if (j.is_null()) return;
+    if (!j.is_object()) throw ScenarioError(where_ + " must be a JSON object");
+    j_ = j;
+  }
+  bool has(const std::string& key) const { return j_.contains(key); }
+  double number(const std::string& key, double fallback) {
+    used_.insert(key);
+    if (!j_.contains(key)) return fallback;
+    return to_number(j_.at(key), key);
+  }
+  double required(const std::string& key) {
+    if (!j_.contains(key)) throw ScenarioError(where_ + ": missing \"" + key + "\"");
+    return number(key, 0.0);
+  }
+  double positive(const std::string& key, double fallback) {
+    const double v = number(key, fallback);
+    if (!(v > 0)) throw ScenarioError(where_ + ": \"" + key + "\" must be positive");
+    return v;
+  }
+  double required_positive(const std::string& key) {
+    const double v = required(key);
+    if (!(v > 0)) throw ScenarioError(where_ + ": \"" + key + "\" must be positive");
+    return v;
+  }
+  std::vector<double> vector(const std::string& key, std::size_t size, std::vector<double> fallback,
+                             bool required_key = false) {
+    used_.insert(key);
+    if (!j_.contains(key)) {
+      if (required_key) throw ScenarioError(where_ + ": missing \"" + key + "\"");
+      return fallback;
+    }
+    const json& a = j_.at(key);
+    if (!a.is_array() || (size != 0 && a.size() != size))
+      throw ScenarioError(where_ + ": \"" + key + "\" must be an array of " + std::to_string(size) + " numbers");
+    std::vector<double> out;
+    for (const auto& v : a) out.push_back(to_number(v, key));
+    return out;
+  }
+  std::pair<double, double> range(const std::string& key, std::pair<double, double> fallback) {
+    if (!j_.contains(key)) {
+      used_.insert(key);
+      return fallback;
+    }
+    const auto v = vector(key, 2, {});
+    if (!(v[0] <= v[1])) throw ScenarioError(where_ + ": \"" + key + "\" must be [lo, hi] with lo ≤ hi");
+    return {v[0], v[1]};
+  }
+  std::string string(const std::string& key, const std::string& fallback) {
+    used_.insert(key);
+    if (!j_.contains(key)) return fallback;
+    if (!j_.at(key).is_string()) throw ScenarioError(where_ + ": \"" + key + "\" must be a string");
+    return j_.at(key).get<std::string>();
+  }
+  void ignore(const std::string& key) { used_.insert(key); }
+  void finish() const {
+    for (const auto& [key, value] : j_.items())
+      if (!used_.count(key)) throw ScenarioError(where_ + ": unknown key \"" + key + "\"");
+  }
+
+ private:
+  double to_number(const json& v, const std::string& key) const {
+    if (!v.is_number()) throw ScenarioError(where_ + ": \"" + key + "\" must be a number");
+    const double d = v.get<double>();
+    if (!std::isfinite(d)) throw ScenarioError(where_ + ": \"" + key + "\" is not finite");
+    return d;
+  }
+  json j_ = json::object();
+  std::string where_;
+  std::set<std::string> used_;
+};
+
+std::string object_name(const json& j, const std::string& where) {
+  if (j.is_string()) return j.get<std::string>();
+  if (!j.is_object() || !j.contains("name") || !j.at("name").is_string())
+    throw ScenarioError(where + " needs a \"name\"");
+  return j.at("name").get<std::string>();
+}
+
+json object_params(const json& j) {
+  if (!j.is_object()) return json::object();
+  json p = j;
+  p.erase("name");
+  return p;
+}
+
+struct MotorParts {
+  plants::MotorRigParams params;
+  plants::DrivingCycle cycle;
+  std::vector<double> x0;
+};
+
+MotorParts read_motor(Params& p) {
+  MotorParts m;
+  auto& r = m.params;
+  r.inertia = p.positive("inertia", r.inertia);
+  r.damping = p.number("damping", r.damping);
+  r.static_friction = p.number("static_friction", r.static_friction);
+  r.friction_compensation = p.number("friction_compensation", r.friction_compensation);
+  r.torque_limit = p.positive("torque_limit", r.torque_limit);
+  std::tie(r.alpha_lo, r.alpha_hi) = p.range("alpha_box", {r.alpha_lo, r.alpha_hi});
+  std::tie(r.beta_lo, r.beta_hi) = p.range("beta_box", {r.beta_lo, r.beta_hi});
+  if (!(r.beta_lo > 0)) throw ScenarioError("plant: \"beta_box\" must be positive");
+  r.process_noise = p.number("process_noise", r.process_noise);
+  r.measurement_noise = p.number("measurement_noise", r.measurement_noise);
+  if (r.process_noise < 0 || r.measurement_noise < 0) throw ScenarioError("plant: noise levels must be ≥ 0");
+  m.cycle.peak_rate = p.number("peak_rate", m.cycle.peak_rate);
+  m.cycle.period = p.positive("cycle_period", m.cycle.period);
+  m.x0 = p.vector("x0", 2, {0.0, 0.0});
+  return m;
+}
+
+MotorDesign read_design(Params& lp, const MotorParts& m) {
+  MotorDesign d;
+  d.alpha_lo = m.params.alpha_lo;
+  d.alpha_hi = m.params.alpha_hi;
+  d.beta_lo = m.params.beta_lo;
+  d.beta_hi = m.params.beta_hi;
+  d.alpha_nominal = lp.number("nominal_alpha", d.alpha_nominal);
+  d.beta_nominal = lp.positive("nominal_beta", d.beta_nominal);
+  d.friction_compensation = m.params.friction_compensation;
+  std::tie(d.friction_lo, d.friction_hi) =
+      lp.range("friction_box", {0.0, 2.0 * m.params.friction_compensation});
+  d.cycle = m.cycle;
+  return d;
+}
+
+LuenbergerObserver make_observer(Params& lp, const MotorDesign& d, const MotorParts& m) {
+  // Extended-state Luenberger observer (nominal model plus a constant input disturbance δ, triple
+  // pole): unbiased φ̂, ω̂ despite the nominal model's mismatch (docs/runtime.md).
+  const double pole = lp.number("observer_pole", -40.0);
+  if (!(pole < 0)) throw ScenarioError("law: \"observer_pole\" must be negative");
+  return LuenbergerObserver(motor_eso_A(d.alpha_nominal, d.beta_nominal), motor_eso_B(d.beta_nominal),
+                            Eigen::RowVector3d(1.0, 0.0, 0.0), place_motor_eso(d.alpha_nominal, d.beta_nominal, pole),
+                            Eigen::Vector3d(m.x0[0], m.x0[1], 0.0), 2);
+}
+
+Eigen::Vector2d vec2(const std::vector<double>& v) { return Eigen::Vector2d(v[0], v[1]); }
+
+class NullController : public Controller {
+ public:
+  std::string name() const override { return "none"; }
+  double control(const StepInput&) override { return 0.0; }
+};
+
+}  // namespace
+
+std::vector<Monitor*> Scenario::monitor_pointers() const {
+  std::vector<Monitor*> out;
+  for (const auto& m : monitors) out.push_back(m.get());
+  return out;
+}
+
+namespace {
+
+Eigen::Matrix2d read_matrix2(const json& law, const std::string& key, const Eigen::Matrix2d& fallback) {
+  if (!law.is_object() || !law.contains(key)) return fallback;
+  const json& a = law.at(key);
+  auto bad = [&] { return ScenarioError("law: \"" + key + "\" must be a 2 × 2 array of numbers"); };
+  if (!a.is_array() || a.size() != 2) throw bad();
+  Eigen::Matrix2d m;
+  for (int i = 0; i < 2; ++i) {
+    if (!a[static_cast<std::size_t>(i)].is_array() || a[static_cast<std::size_t>(i)].size() != 2) throw bad();
+    for (int j = 0; j < 2; ++j) {
+      const json& v = a[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+      if (!v.is_number() || !std::isfinite(v.get<double>())) throw bad();
+      m(i, j) = v.get<double>();
+    }
+  }
+  return m;
+}
+
+void build_motor_law(Scenario& sc, const std::string& law, const json& law_json, const MotorParts& m) {
+  Params lp(object_params(law_json), "law \"" + law + "\"");
+  MotorDesign d = read_design(lp, m);
+  LuenbergerObserver obs = make_observer(lp, d, m);
+  if (law == "state-feedback") {
+    const Eigen::Vector2d k = vec2(lp.vector("k", 2, {}, true));
+    const auto s = lp.vector("S", 3, {});
+    const Eigen::Vector3d S = s.empty() ? d.flat_feedforward(k) : Eigen::Vector3d(s[0], s[1], s[2]);
+    const Eigen::Vector2d q = vec2(lp.vector("q", 2, {0.0, 0.0}));
+    lp.ignore("P");
+    lp.ignore("Q");
+    lp.finish();
+    Eigen::Matrix2d a_cl = motor_A(d.alpha_nominal) - motor_B(d.beta_nominal) * k.transpose();
+    Eigen::Matrix2d P = read_matrix2(law_json, "P", Eigen::Matrix2d::Zero());
+    if (P.isZero()) {
+      try {
+        P = lyapunov_AtP_PA(a_cl, read_matrix2(law_json, "Q", Eigen::Matrix2d::Identity()));
+      } catch (const std::invalid_argument& e) {
+        throw ScenarioError(std::string("law \"state-feedback\": ") + e.what());
+      }
+    }
+    sc.controller = std::make_unique<StateFeedbackLaw>(d, k, S, std::move(obs));
+    sc.certify_spec = state_feedback_spec(d, k, P, q, m.params.process_noise, MotorSpecOptions{});
+    sc.certify_note =
+        "regulation loop dx = (A(alpha) - B(beta) k^T) x dt + G_p dw over the parameter box, V = x^T P x / 2";
+  } else if (law == "classical-smc") {
+    const double lambda = lp.required_positive("lambda");
+    const double eta = lp.required("eta");
+    if (eta < 0) throw ScenarioError("law \"classical-smc\": \"eta\" must be ≥ 0");
+    const double band = lp.positive("reach_band", 0.05);
+    lp.finish();
+    sc.controller = std::make_unique<ClassicalSmcLaw>(d, lambda, eta, band, std::move(obs));
+  } else {  // ismc
+    IsmcParams ip;
+    ip.k = vec2(lp.vector("k", 2, {}, true));
+    ip.q = vec2(lp.vector("q", 2, {}, true));
+    if (ip.q(0) <= 0 || ip.q(1) <= 0) throw ScenarioError("law \"ismc\": \"q\" must be positive");
+    const auto s = lp.vector("S", 3, {});
+    ip.S = s.empty() ? d.flat_feedforward(ip.k) : Eigen::Vector3d(s[0], s[1], s[2]);
+    ip.epsilon = lp.number("epsilon", 0.01);
+    if (ip.epsilon < 0) throw ScenarioError("law \"ismc\": \"epsilon\" must be ≥ 0");
+    ip.delta_xc = vec2(lp.vector("delta_xc", 2, {1e-3, 0.05}));
+    if (ip.delta_xc(0) < 0 || ip.delta_xc(1) < 0) throw ScenarioError("law \"ismc\": \"delta_xc\" must be ≥ 0");
+    lp.ignore("P");
+    lp.ignore("Q");
+    lp.finish();
+    Eigen::Matrix2d P = read_matrix2(law_json, "P", Eigen::Matrix2d::Zero());
+    if (P.isZero()) {
+      const Eigen::Matrix2d a_cl = motor_A(d.alpha_nominal) - motor_B(d.beta_nominal) * ip.k.transpose();
+      try {
+        P = lyapunov_AtP_PA(a_cl, read_matrix2(law_json, "Q", Eigen::Matrix2d::Identity()));
+      } catch (const std::invalid_argument& e) {
+        throw ScenarioError(std::string("law \"ismc\": ") + e.what());
+      }
+    }
+    if (std::abs(P(0, 1) - P(1, 0)) > 1e-12 * P.norm() || P.determinant() <= 0 || P(0, 0) <= 0)
+      throw ScenarioError("law \"ismc\": P must be symmetric positive definite");
+    ip.P = P;
+    ip.G_p = Eigen::Matrix2d::Zero();
+    ip.G_p(1, 0) = m.params.process_noise;
+    sc.certify_spec =
+        ismc_spec(d, ip.k, ip.S, ip.P, ip.q, ip.epsilon, ip.delta_xc, m.params.process_noise, MotorSpecOptions{});
+    sc.certify_note =
+        "tracking-error loop over one driving cycle with the point form of the switching law, outside the "
+        "boundary layer |(P e)_2| < layer of [delta_xc]";
+    sc.controller = std::make_unique<IsmcLaw>(d, ip, std::move(obs));
+  }
+}
+
+std::unique_ptr<AdaptiveGain> build_gain(const std::string& law, Params& lp) {
+  if (law == "huang") return std::make_unique<HuangGain>(lp.required_positive("K0"), lp.required_positive("Kbar"));
+  if (law == "lee-utkin")
+    return std::make_unique<LeeUtkinGain>(lp.required_positive("Kbar"), lp.required_positive("K1"),
+                                          lp.required_positive("lambda"));
+  if (law == "plestan-1")
+    return std::make_unique<PlestanAlgorithm1Gain>(lp.required_positive("K0"), lp.required_positive("Kbar1"),
+                                                   lp.required_positive("Kbar3"), lp.required_positive("Tf"));
+  return std::make_unique<PlestanAlgorithm2Gain>(lp.required_positive("K0"), lp.required_positive("Kbar"),
+                                                 lp.required_positive("mu"));
+}
+
+}  // namespace
+
+json read_scenario_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ScenarioError("cannot read scenario file " + path);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  try {
+    return json::parse(buffer.str());
+  } catch (const json::exception& e) {  // syntax errors, and numbers that overflow a double (1e999)
+    std::string what = e.what();
+    const auto pos = what.find("] ");
+    throw ScenarioError("scenario " + path + " is not valid JSON: " + (pos == std::string::npos ? what : what.substr(pos + 2)));
+  }
+}
+
+static Scenario build_scenario_checked(const json& j);
+
+Scenario build_scenario(const json& j) {
+  try {
+    return build_scenario_checked(j);
+  } catch (const json::exception& e) {  // a value of the wrong JSON type somewhere
+    throw ScenarioError(std::string("scenario: ") + e.what());
+  }
+}
+
+static Scenario build_scenario_checked(const json& j) {
+  if (!j.is_object()) throw ScenarioError("scenario must be a JSON object");
+  Params top(j, "scenario");
+  top.ignore("plant");
+  top.ignore("law");
+  top.ignore("monitors");
+  top.ignore("comment");
+  Scenario sc;
+  if (!j.contains("plant")) throw ScenarioError("scenario: missing \"plant\"");
+  if (!j.contains("law")) throw ScenarioError("scenario: missing \"law\"");
+  sc.plant_name = object_name(j.at("plant"), "plant");
+  sc.law_name = object_name(j.at("law"), "law");
+
+  SimOptions& o = sc.options;
+  o.sample_time = top.required("Ts");
+  if (!(o.sample_time > 0)) throw ScenarioError("scenario: \"Ts\" must be positive");
+  o.horizon = top.required("horizon");
+  if (!(o.horizon > 0)) throw ScenarioError("scenario: \"horizon\" must be positive");
+  if (o.horizon / o.sample_time > 1e9) throw ScenarioError("scenario: more than 1e9 samples");
+  const double seed = top.number("seed", 1.0);
+  if (seed < 0 || seed != std::floor(seed) || seed > 9.007199254740992e15)
+    throw ScenarioError("scenario: \"seed\" must be a non-negative integer");
+  o.seed = static_cast<std::uint64_t>(seed);
+  const double substeps = top.number("substeps", 4.0);
+  if (substeps < 1 || substeps != std::floor(substeps) || substeps > 1e6)
+    throw ScenarioError("scenario: \"substeps\" must be a positive integer");
+  o.substeps = static_cast<int>(substeps);
+  const std::string integrator = top.string("integrator", "rk4");
+  if (integrator == "rk4")
+    o.integrator = Integrator::rk4;
+  else if (integrator == "dopri5")
+    o.integrator = Integrator::dopri5;
+  else
+    throw ScenarioError("scenario: unknown integrator \"" + integrator + "\" (rk4, dopri5)");
+  o.abs_tol = top.positive("abs_tol", o.abs_tol);
+  o.rel_tol = top.positive("rel_tol", o.rel_tol);
+  if (j.contains("saturation")) {
+    const auto [lo, hi] = top.range("saturation", {0.0, 0.0});
+    if (!(lo < hi)) throw ScenarioError("scenario: \"saturation\" must be [lo, hi] with lo < hi");
+    o.input_lo = lo;
+    o.input_hi = hi;
+  }
+  o.record_interval = top.number("record_interval", std::max(o.sample_time, o.horizon / 20000.0));
+  if (o.record_interval < 0) throw ScenarioError("scenario: \"record_interval\" must be ≥ 0");
+  o.divergence_bound = top.positive("divergence_bound", o.divergence_bound);
+  top.finish();
+
+  // Plant.
+  Params pp(object_params(j.at("plant")), "plant \"" + sc.plant_name + "\"");
+  std::optional<MotorParts> motor;
+  if (sc.plant_name == "motor-rig") {
+    motor = read_motor(pp);
+    pp.finish();
+    sc.plant = std::make_unique<MotorRigPlant>(motor->params, motor->cycle, motor->x0);
+  } else if (sc.plant_name == "ito-scalar") {
+    plants::ItoScalarParams ip;
+    ip.p = pp.number("p", ip.p);
+    ip.x0 = pp.number("x0", ip.x0);
+    pp.finish();
+    sc.plant = std::make_unique<ItoScalarPlant>(ip);
+  } else if (sc.plant_name == "adaptive-tutorial") {
+    plants::AdaptiveTutorialParams tp;
+    tp.sigma0 = pp.number("sigma0", tp.sigma0);
+    tp.gamma = pp.positive("gamma", tp.gamma);
+    tp.psi_bias = pp.number("psi_bias", tp.psi_bias);
+    tp.psi_slow = pp.number("psi_slow", tp.psi_slow);
+    tp.psi_fast = pp.number("psi_fast", tp.psi_fast);
+    tp.slow_period = pp.positive("slow_period", tp.slow_period);
+    tp.fast_period = pp.positive("fast_period", tp.fast_period);
+    pp.finish();
+    sc.plant = std::make_unique<AdaptiveTutorialPlant>(tp);
+  } else if (sc.plant_name == "electropneumatic") {
+    plants::ElectropneumaticParams ep;
+    ep.mass = pp.positive("mass", ep.mass);
+    ep.nominal_mass = pp.positive("nominal_mass", ep.nominal_mass);
+    ep.flow_scale = pp.positive("flow_scale", ep.flow_scale);
+    ep.supply_pressure = pp.positive("supply_pressure", ep.supply_pressure);
+    ep.viscous_friction = pp.number("viscous_friction", ep.viscous_friction);
+    ep.dry_friction = pp.number("dry_friction", ep.dry_friction);
+    ep.external_force = pp.number("external_force", ep.external_force);
+    ep.max_orifice_area = pp.positive("max_orifice_area", ep.max_orifice_area);
+    const double amplitude = pp.number("reference_amplitude", 0.2);
+    const double period = pp.positive("reference_period", 3.0);
+    if (std::abs(amplitude) >= 0.5 * ep.stroke) throw ScenarioError("plant: reference leaves the stroke");
+    pp.finish();
+    sc.plant = std::make_unique<ElectropneumaticPlant>(ep, amplitude, period);
+  } else {
+    throw ScenarioError("unknown plant \"" + sc.plant_name +
+                        "\" (motor-rig, ito-scalar, adaptive-tutorial, electropneumatic)");
+  }
+
+  // Law.
+  const std::string& law = sc.law_name;
+  const json& law_json = j.at("law");
+  if (law == "state-feedback" || law == "classical-smc" || law == "ismc") {
+    if (!motor) throw ScenarioError("law \"" + law + "\" needs plant \"motor-rig\"");
+    build_motor_law(sc, law, law_json, *motor);
+  } else if (law == "huang" || law == "lee-utkin" || law == "plestan-1" || law == "plestan-2") {
+    Params lp(object_params(law_json), "law \"" + law + "\"");
+    std::unique_ptr<AdaptiveGain> gain = build_gain(law, lp);
+    const double factor = lp.positive("epsilon_factor", sc.plant_name == "electropneumatic" ? 4.0 : 2.0);
+    std::unique_ptr<SlidingChannel> channel;
+    if (sc.plant_name == "adaptive-tutorial") {
+      channel = std::make_unique<DirectChannel>(lp.positive("nominal_gamma", 1.0));
+    } else if (sc.plant_name == "electropneumatic") {
+      const auto* plant = static_cast<const ElectropneumaticPlant*>(sc.plant.get());
+      const double lambda = lp.positive("surface_lambda", 33.0);
+      channel = std::make_unique<ElectropneumaticChannel>(plant->params(), lambda, plant->amplitude(),
+                                                          plant->period());
+    } else {
+      throw ScenarioError("law \"" + law + "\" needs plant \"adaptive-tutorial\" or \"electropneumatic\"");
+    }
+    lp.finish();
+    sc.controller = std::make_unique<AdaptiveSmcController>(std::move(gain), std::move(channel), factor);
+  } else if (law == "none") {
+    Params lp(object_params(law_json), "law \"none\"");
+    lp.finish();
+    sc.controller = std::make_unique<NullController>();
+  } else {
+    throw ScenarioError("unknown law \"" + law +
+                        "\" (state-feedback, classical-smc, ismc, huang, lee-utkin, plestan-1, plestan-2, none)");
+  }
+
+  // Monitors.
+  if (j.contains("monitors")) {
+    const json& ms = j.at("monitors");
+    if (!ms.is_array()) throw ScenarioError("scenario: \"monitors\" must be an array");
+    for (const auto& mj : ms) {
+      const std::string name = object_name(mj, "monitor");
+      if (!motor) throw ScenarioError("monitor \"" + name + "\" needs plant \"motor-rig\"");
+      Params mp(object_params(mj), "monitor \"" + name + "\"");
+      MotorDesign d = read_design(mp, *motor);
+      if (name == "ismo") {
+        IsmoParams ip;
+        ip.pole = mp.number("pole", ip.pole);
+        if (!(ip.pole < 0)) throw ScenarioError("monitor \"ismo\": \"pole\" must be negative");
+        ip.q = mp.positive("q", ip.q);
+        ip.epsilon = mp.number("epsilon", ip.epsilon);
+        ip.delta_y = mp.number("delta_y", 3.0 * motor->params.measurement_noise);
+        ip.delta_e2 = mp.number("delta_e2", ip.delta_e2);
+        ip.h_max = mp.positive("h_max", ip.h_max);
+        ip.gamma = mp.number("gamma", ip.gamma);
+        ip.filter_time = mp.positive("filter_time", ip.filter_time);
+        ip.nu0 = mp.positive("nu0", ip.nu0);
+        ip.alpha0 = mp.number("alpha0", d.alpha_nominal);
+        ip.beta0 = mp.positive("beta0", d.beta_nominal);
+        ip.x0 = vec2(mp.vector("x0", 2, motor->x0));
+        ip.process_noise = motor->params.process_noise;
+        ip.measurement_noise = motor->params.measurement_noise;
+        mp.finish();
+        sc.monitors.push_back(std::make_unique<IsmoMonitor>(d, ip));
+      } else if (name == "least-squares") {
+        LeastSquaresParams lp;
+        lp.pole = mp.number("pole", lp.pole);
+        if (!(lp.pole < 0)) throw ScenarioError("monitor \"least-squares\": \"pole\" must be negative");
+        lp.filter_bandwidth = mp.positive("filter_bandwidth", lp.filter_bandwidth);
+        lp.cycle = mp.positive("cycle", motor->cycle.period);
+        lp.alpha0 = mp.number("alpha0", d.alpha_nominal);
+        lp.beta0 = mp.positive("beta0", d.beta_nominal);
+        lp.x0 = vec2(mp.vector("x0", 2, motor->x0));
+        mp.finish();
+        sc.monitors.push_back(std::make_unique<LeastSquaresMonitor>(d, lp));
+      } else {
+        throw ScenarioError("unknown monitor \"" + name + "\" (ismo, least-squares)");
+      }
+    }
+  }
+  return sc;
+}
+
+}  // namespace sliver::runtime

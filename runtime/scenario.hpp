@@ -1,0 +1,39 @@
+// Scenario files of `sliver simulate` (format in docs/runtime.md): which plant, which law, which
+// monitors (observers that run beside the controller), sampling, horizon, noise seed, integrator,
+// saturation. build_scenario validates everything (unknown names or keys, missing gains, Ts ≤ 0,
+// non-finite or non-numeric values) and throws ScenarioError with a one-line message.
+#pragma once
+
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "runtime/simulator.hpp"
+
+namespace sliver::runtime {
+
+struct ScenarioError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Scenario {
+  std::unique_ptr<Plant> plant;
+  std::unique_ptr<Controller> controller;
+  std::vector<std::unique_ptr<Monitor>> monitors;
+  SimOptions options;
+  std::string plant_name, law_name;
+  // The closed-loop verify spec (issue 3 §4) of the design, for the laws that have one.
+  std::optional<nlohmann::json> certify_spec;
+  std::string certify_note;  // what the spec covers
+  std::vector<Monitor*> monitor_pointers() const;
+};
+
+Scenario build_scenario(const nlohmann::json& scenario);
+
+// Reads and parses a scenario file (ScenarioError on I/O or JSON syntax errors).
+nlohmann::json read_scenario_file(const std::string& path);
+
+}  // namespace sliver::runtime

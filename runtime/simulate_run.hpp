@@ -1,0 +1,30 @@
+// `sliver simulate` without the command line: build the scenario, run it, and write into a directory
+// trajectory.csv, summary.json (metrics), certify_spec.json (for the laws that have a verify spec),
+// scenario.json (the input, for the record) and PNG plots. Every file is written atomically.
+// A diverging run stops, and what it produced up to the divergence is still written.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "runtime/output.hpp"
+#include "runtime/scenario.hpp"
+
+namespace sliver::runtime {
+
+struct SimulateOutcome {
+  bool diverged = false;
+  std::string message;  // the divergence message
+  std::vector<std::string> files;
+  std::vector<std::string> warnings;
+  nlohmann::json summary;
+};
+
+// Throws ScenarioError for bad input, std::runtime_error for I/O failures.
+SimulateOutcome simulate_to_directory(const nlohmann::json& scenario, const std::string& directory, bool progress);
+
+// The generic figures of one run (states, input and error, law signals).
+std::vector<Figure> default_figures(const SimResult& result, const std::string& csv, const std::string& prefix);
+
+}  // namespace sliver::runtime

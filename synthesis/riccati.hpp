@@ -1,0 +1,103 @@
+// Continuous-time algebraic Riccati equations with verified enclosures.
+//
+//  * CARE (LQR):  A^T X + X A - X B R^-1 B^T X + Q = 0, the stabilizing solution (A - B R^-1 B^T X
+//    Hurwitz), gain K = R^-1 B^T X for the law u = -K x (the LQR cost integral of x^T Q x + u^T R u).
+//  * The DNN-observer condition of paper 001 (eq. 17):  P A + A^T P + P R P + Q = 0 with R >= 0,
+//    Q > 0 (note the plus sign), feasible when it has a positive definite solution.
+// Both are the equation  A^T X + X A - X G X + Q = 0  (G = B R^-1 B^T, resp. G = -R) with the
+// Hamiltonian  H = [[A, -G], [-Q, -A^T]]: the float solution spans the stable invariant subspace of H
+// (complex Schur form reordered by Givens swaps, X = U21 U11^-1), refined by Newton's method
+// (Kleinman's iteration in correction form, each step a Lyapunov solve).
+// Verification: interval Krawczyk on the residual map with the Lyapunov machinery for the Frechet
+// derivative E -> (A - G X)^T E + E (A - G X) (synthesis/lyapunov_operator.hpp), which proves a
+// unique solution inside the enclosure; then a verified Lyapunov certificate proves A - G X Hurwitz
+// for every X in the enclosure ("stabilizing": proved), so the enclosed solution is the stabilizing
+// one, hence symmetric, and positive definiteness is decided on the enclosure's symmetric members.
+// Interval data: every claim holds for all point data (A, B, Q, R) in the input intervals (symmetric
+// Q, R). All functions are safe to call in any rounding mode.
+#pragma once
+
+#include <Eigen/Core>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+
+#include "numerics/eigen_interval.hpp"
+#include "synthesis/certainty.hpp"
+#include "synthesis/lyapunov.hpp"
+
+namespace sliver {
+
+// A well-formed CARE without a stabilizing solution (what() is the one-line reason).
+class NoStabilizingSolution : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct RiccatiOptions {
+  // Hamiltonian eigenvalues with |Re lambda| <= this times ||H||_F count as on the imaginary axis.
+  // (An eigenvalue pair that meets on the axis splits by about sqrt(eps) ||H|| in floating point, so
+  // margins below ~1e-8 relative cannot be told apart from the boundary case.)
+  double imaginary_axis_tolerance = 1e-8;
+  // PBH test: a mode lambda of A with Re lambda >= -tol ||A||_F is uncontrollable when
+  // sigma_min([A - lambda I, B]) <= tol ||[A, B]||_F.
+  double stabilizability_tolerance = 1e-9;
+  // sigma_min(U11) below this (U has orthonormal columns) means "the stable subspace is not a graph".
+  double graph_tolerance = 1e-10;
+  // Newton (Kleinman) refinement steps after the Schur solve; stops early when the residual stalls.
+  int newton_steps = 3;
+  LyapunovOptions lyapunov;
+};
+
+struct CareResult {
+  Eigen::MatrixXd X;         // float stabilizing solution (midpoint data), exactly symmetric
+  IntervalMatrix enclosure;  // proven to contain the solution when verified; entire otherwise
+  bool verified;
+  double max_rel_width;
+  Certainty positive_definite;
+  Certainty stabilizing;     // A - G X Hurwitz for all X in the enclosure (and all data)
+  // Upper bound of ||A^T X + X A - X G X + Q||_F / (||Q||_F + 2 ||A||_F ||X||_F + ||G||_F ||X||_F^2).
+  double residual;
+  Eigen::MatrixXd K;         // R^-1 B^T X (float), u = -K x
+  double hamiltonian_margin; // min |Re lambda(H)| (float)
+};
+
+// Throws std::invalid_argument for malformed input (sizes, non-finite entries, Q or R not
+// symmetric, R not positive definite) and NoStabilizingSolution when (A, B) is not stabilizable, the
+// Hamiltonian has eigenvalues on the imaginary axis, or its stable subspace is not a graph.
+CareResult solve_care(const IntervalMatrix& A, const IntervalMatrix& B, const IntervalMatrix& Q,
+                      const IntervalMatrix& R, const RiccatiOptions& options = {});
+// Point data (doubles taken as exact); a template so that Eigen expressions are accepted.
+CareResult solve_care_point(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+                            const Eigen::MatrixXd& R, const RiccatiOptions& options = {});
+template <typename DA, typename DB, typename DQ, typename DR>
+  requires(std::is_same_v<typename DA::Scalar, double> && std::is_same_v<typename DB::Scalar, double> &&
+           std::is_same_v<typename DQ::Scalar, double> && std::is_same_v<typename DR::Scalar, double>)
+CareResult solve_care(const Eigen::MatrixBase<DA>& A, const Eigen::MatrixBase<DB>& B, const Eigen::MatrixBase<DQ>& Q,
+                      const Eigen::MatrixBase<DR>& R, const RiccatiOptions& options = {}) {
+  return solve_care_point(Eigen::MatrixXd(A), Eigen::MatrixXd(B), Eigen::MatrixXd(Q), Eigen::MatrixXd(R), options);
+}
+
+struct DnnRiccatiResult {
+  // A positive definite solution exists (numerically; see positive_definite / verified for proofs).
+  bool feasible;
+  std::string reason;   // one line: why feasible or why not
+  double margin;        // min |Re lambda| of the Hamiltonian [[A, R], [-Q, -A^T]] (float)
+  // The remaining fields are meaningful when feasible.
+  Eigen::MatrixXd P;    // the stabilizing solution (A + R P Hurwitz): the minimal solution
+  IntervalMatrix enclosure;
+  bool verified;
+  double max_rel_width;
+  Certainty positive_definite;
+  Certainty stabilizing;  // A + R P Hurwitz for all P in the enclosure
+  double residual;        // as for the CARE with G = -R
+};
+
+// P A + A^T P + P R P + Q = 0. Throws std::invalid_argument for malformed input (sizes, non-finite,
+// R or Q not symmetric, R not positive semidefinite, Q not positive definite). Infeasibility is an
+// answer, not an error: A not Hurwitz (a positive definite P would make A^T P + P A = -(Q + P R P)
+// negative definite), imaginary-axis Hamiltonian eigenvalues, or a stable subspace that is not a graph.
+DnnRiccatiResult solve_dnn_riccati(const IntervalMatrix& A, const IntervalMatrix& R, const IntervalMatrix& Q,
+                                   const RiccatiOptions& options = {});
+
+}  // namespace sliver

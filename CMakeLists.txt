@@ -37,7 +37,7 @@ if(SLIVER_BUILD_TESTS)
 endif()
 
 add_subdirectory(numerics)
-foreach(layer verify synthesis runtime plants proofs_checks)
+foreach(layer verify synthesis plants runtime proofs_checks)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()

@@ -3,7 +3,7 @@ list(FILTER SLIVER_APP_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
 # Everything the command line is made of, also linked into the tests.
 add_library(sliver_all STATIC ${SLIVER_APP_SOURCES})
 target_link_libraries(sliver_all PUBLIC sliver_numerics nlohmann_json::nlohmann_json CLI11::CLI11 TBB::tbb)
-foreach(layer verify synthesis runtime plants proofs_checks)
+foreach(layer verify synthesis plants runtime)
   if(TARGET sliver_${layer})
     target_link_libraries(sliver_all PUBLIC sliver_${layer})
   endif()

@@ -12,3 +12,7 @@ target_link_libraries(bench_numerics PRIVATE sliver_numerics benchmark::benchmar
 # bench_verify: the verify issue's problems in-process (docs/benchmarks.md).
 add_executable(bench_verify bench_verify.cpp)
 target_link_libraries(bench_verify PRIVATE sliver_all benchmark::benchmark)
+
+# bench_runtime: closed-loop steps per second (docs/runtime.md).
+add_executable(bench_runtime bench_runtime.cpp)
+target_link_libraries(bench_runtime PRIVATE sliver_all)

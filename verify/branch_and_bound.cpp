@@ -155,6 +155,25 @@ BoxOutcome BoxProcessor::process(const Box& box, const std::vector<SideRole>& ro
       return out;
     }
   }
+  // The vertex where the linearisation of F is largest: violations often sit at corners of the
+  // parameter box, far from the midpoint.
+  if (!e.gradient.empty()) {
+    std::vector<double> vertex = e.center;
+    bool moved = false;
+    for (std::size_t i = 0; i < box.size(); ++i) {
+      if (is_empty(e.gradient[i]) || width(box[i]) == 0) continue;
+      const double g = midpoint(e.gradient[i]);
+      if (g > 0) vertex[i] = box[i].upper(), moved = true;
+      else if (g < 0) vertex[i] = box[i].lower(), moved = true;
+    }
+    if (moved) {
+      if (auto w = check_witness(vertex, box, {})) {
+        out.verdict = BoxVerdict::refuted;
+        out.witness = std::move(w);
+        return out;
+      }
+    }
+  }
   evaluator_.refine_with_affine(box, e);
   if (proved()) {
     out.verdict = BoxVerdict::proved;

@@ -21,7 +21,7 @@ struct PaveOptions {
   std::vector<std::size_t> paved;          // variable indices (states first, then parameters) to pave
   double tolerance = 1e-2;                 // paved sides at most this wide are not split
   double min_width = 1e-3;                 // state / other-parameter sides at most this wide are not split
-  std::size_t max_inner_boxes = 20'000;    // per paver box; beyond it the paver box is undecided
+  std::size_t max_inner_boxes = 4'000;     // per paver box; beyond it the paver box is undecided
   std::size_t max_paver_boxes = 200'000;   // total paver boxes; the rest stay undecided
   EnclosureOptions enclosure;
   int threads = 0;                         // 0: all cores

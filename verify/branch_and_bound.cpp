@@ -1,9 +1,6 @@
 #include "verify/branch_and_bound.hpp"
 
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
+#include "verify/wave.hpp"
 
 #include <chrono>
 #include <optional>
@@ -217,9 +214,7 @@ CertifyResult certify_ito_condition(const ItoProblem& problem, const CompiledCon
   const Box root = initial_box(problem);
   const double total_volume = box_volume(root);
 
-  const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
-  // The arena (worker threads) is only made once a wave is large enough to be worth it.
-  std::optional<tbb::task_arena> arena;
+  WaveExecutor executor(options.threads, 64, 16);
   tbb::enumerable_thread_specific<BoxProcessor> processors(
       [&] { return BoxProcessor(problem, condition, options.enclosure, options.min_width); });
 
@@ -228,28 +223,9 @@ CertifyResult certify_ito_condition(const ItoProblem& problem, const CompiledCon
   std::size_t processed = 0;
   double proved_volume = 0, undecided_volume = 0;
   while (!wave.empty()) {
-    std::size_t budget = options.max_boxes > processed ? options.max_boxes - processed : 0;
-    std::vector<Box> over_budget;
-    if (wave.size() > budget) {
-      over_budget.assign(std::make_move_iterator(wave.begin() + static_cast<std::ptrdiff_t>(budget)),
-                         std::make_move_iterator(wave.end()));
-      wave.resize(budget);
-    }
-    outcomes.assign(wave.size(), BoxOutcome{});
-    auto work = [&](std::size_t begin, std::size_t end) {
-      UpwardRounding up;
-      BoxProcessor& processor = processors.local();
-      for (std::size_t i = begin; i < end; ++i) outcomes[i] = processor.process(wave[i]);
-    };
-    if (wave.size() < 64 || threads == 1) {
-      work(0, wave.size());
-    } else {
-      if (!arena) arena.emplace(threads);
-      arena->execute([&] {
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, wave.size(), 16),
-                          [&](const tbb::blocked_range<std::size_t>& r) { work(r.begin(), r.end()); });
-      });
-    }
+    const std::size_t budget = options.max_boxes > processed ? options.max_boxes - processed : 0;
+    const std::vector<Box> over_budget = split_off_over_budget(wave, budget);
+    executor.run(wave, outcomes, processors, [](BoxProcessor& p, const Box& b) { return p.process(b); });
     processed += wave.size();
     std::vector<Box> next;
     for (std::size_t i = 0; i < wave.size(); ++i) {

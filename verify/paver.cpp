@@ -1,8 +1,6 @@
 #include "verify/paver.hpp"
 
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
+#include "verify/wave.hpp"
 
 #include <chrono>
 #include <optional>
@@ -133,9 +131,7 @@ PaveResult pave_parameters(const ItoProblem& problem, const CompiledCondition& c
   }
   const double total_volume = box_volume(paved_root);
 
-  const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
-  // The arena (worker threads) is only made once a wave is large enough to be worth it.
-  std::optional<tbb::task_arena> arena;
+  WaveExecutor executor(options.threads, 16, 4);
   tbb::enumerable_thread_specific<InnerSolver> solvers([&] { return InnerSolver(problem, condition, options); });
 
   PaveResult result;
@@ -144,26 +140,8 @@ PaveResult pave_parameters(const ItoProblem& problem, const CompiledCondition& c
   std::size_t processed = 0;
   while (!wave.empty()) {
     const std::size_t budget = options.max_paver_boxes > processed ? options.max_paver_boxes - processed : 0;
-    std::vector<Box> over;
-    if (wave.size() > budget) {
-      over.assign(wave.begin() + static_cast<std::ptrdiff_t>(budget), wave.end());
-      wave.resize(budget);
-    }
-    outcomes.assign(wave.size(), InnerOutcome{});
-    auto work = [&](std::size_t b, std::size_t e) {
-      UpwardRounding up;
-      InnerSolver& solver = solvers.local();
-      for (std::size_t i = b; i < e; ++i) outcomes[i] = solver.run(wave[i]);
-    };
-    if (wave.size() < 16 || threads == 1) {
-      work(0, wave.size());
-    } else {
-      if (!arena) arena.emplace(threads);
-      arena->execute([&] {
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, wave.size(), 4),
-                          [&](const tbb::blocked_range<std::size_t>& r) { work(r.begin(), r.end()); });
-      });
-    }
+    std::vector<Box> over = split_off_over_budget(wave, budget);
+    executor.run(wave, outcomes, solvers, [](InnerSolver& s, const Box& b) { return s.run(b); });
     processed += wave.size();
     std::vector<Box> next;
     for (std::size_t i = 0; i < wave.size(); ++i) {

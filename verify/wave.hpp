@@ -1,0 +1,65 @@
+// Breadth-first waves of boxes, decided in parallel with results in box order.
+//
+// WaveExecutor::run sets outcomes[i] = decide(worker, wave[i]) for every box of a wave: serially for
+// small waves, otherwise on oneTBB worker threads, each with its own Worker (per-thread evaluators)
+// and its own UpwardRounding scope. Outcomes are stored by index, so whatever the caller does with
+// them in order does not depend on the number of threads.
+#pragma once
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <optional>
+#include <vector>
+
+#include "verify/box.hpp"
+
+namespace sliver::verify {
+
+class WaveExecutor {
+ public:
+  // threads <= 0: all cores. Waves smaller than parallel_from run on the calling thread.
+  WaveExecutor(int threads, std::size_t parallel_from, std::size_t grain)
+      : threads_(threads > 0 ? threads : tbb::this_task_arena::max_concurrency()),
+        parallel_from_(parallel_from), grain_(grain) {}
+
+  template <class Worker, class Outcome, class Decide>
+  void run(const std::vector<Box>& wave, std::vector<Outcome>& outcomes, tbb::enumerable_thread_specific<Worker>& workers,
+           Decide decide) {
+    outcomes.assign(wave.size(), Outcome{});
+    auto work = [&](std::size_t begin, std::size_t end) {
+      UpwardRounding up;
+      Worker& worker = workers.local();
+      for (std::size_t i = begin; i < end; ++i) outcomes[i] = decide(worker, wave[i]);
+    };
+    if (wave.size() < parallel_from_ || threads_ == 1) {
+      work(0, wave.size());
+      return;
+    }
+    // The arena (worker threads) is only made once a wave is large enough to be worth it.
+    if (!arena_) arena_.emplace(threads_);
+    arena_->execute([&] {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, wave.size(), grain_),
+                        [&](const tbb::blocked_range<std::size_t>& r) { work(r.begin(), r.end()); });
+    });
+  }
+
+ private:
+  int threads_;
+  std::size_t parallel_from_, grain_;
+  std::optional<tbb::task_arena> arena_;
+};
+
+// Moves the boxes of `wave` beyond the first `budget` into the returned vector.
+inline std::vector<Box> split_off_over_budget(std::vector<Box>& wave, std::size_t budget) {
+  std::vector<Box> over;
+  if (wave.size() > budget) {
+    over.assign(std::make_move_iterator(wave.begin() + static_cast<std::ptrdiff_t>(budget)),
+                std::make_move_iterator(wave.end()));
+    wave.resize(budget);
+  }
+  return over;
+}
+
+}  // namespace sliver::verify

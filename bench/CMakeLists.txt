@@ -16,3 +16,11 @@ target_link_libraries(bench_verify PRIVATE sliver_all benchmark::benchmark)
 # bench_runtime: closed-loop steps per second (docs/runtime.md).
 add_executable(bench_runtime bench_runtime.cpp)
 target_link_libraries(bench_runtime PRIVATE sliver_all)
+
+# bench_synthesis: Lyapunov float solve and enclosure against SLICOT's SB03MD (libslicot-dev, Fortran;
+# linked only here). Built when SLICOT is installed.
+find_library(SLICOT_LIBRARY slicot)
+if(SLICOT_LIBRARY)
+  add_executable(bench_synthesis bench_synthesis.cpp)
+  target_link_libraries(bench_synthesis PRIVATE sliver_synthesis benchmark::benchmark ${SLICOT_LIBRARY})
+endif()

@@ -23,6 +23,10 @@
 #include <string>
 #include <vector>
 
+#if defined(__x86_64__) || defined(__i386__)
+#include <xmmintrin.h>
+#endif
+
 #include "numerics/fast_kernels.hpp"
 #include "numerics/interval.hpp"
 #include "numerics/mpfr_kernels.hpp"
@@ -46,7 +50,9 @@ class Reference {
   Reference(const Reference&) = delete;
   Reference& operator=(const Reference&) = delete;
 
-  // false when f(x) is undefined (NaN).
+  // false when f(x) is undefined (NaN). Two directed evaluations, not one to nearest: near tiny or
+  // huge arguments f(x) can lie within 2^-256 of a double (sin x = x(1 - x^2/6) for subnormal x),
+  // where only directed rounding yields that double as a proven bound.
   bool compute(Function f, double x) {
     sliver::NearestRounding nearest;
     if (std::isnan(x)) return false;
@@ -85,6 +91,16 @@ class Reference {
   }
   mpfr_t t;
 };
+
+// The SSE control state the kernels switch (rounding, flush-to-zero, denormals-are-zero; the sticky
+// exception flags excluded). glibc's fegetround reads only the x87 control word, so it cannot tell.
+unsigned sse_control() {
+#if defined(__x86_64__) || defined(__i386__)
+  return _mm_getcsr() & ~0x3fu;
+#else
+  return static_cast<unsigned>(std::fegetround());
+#endif
+}
 
 // Position of a double on the ordered line of doubles (-0 and +0 coincide).
 std::int64_t ordinal(double v) {
@@ -304,9 +320,10 @@ KernelStats check_kernel(Function f, const std::vector<double>& xs, const std::f
       const int saved = std::fegetround();
       std::fesetround(modes[mode_index++ & 3]);
       const int set = std::fegetround();
+      const unsigned control = sse_control();
       b = sliver::point_kernels::enclose(f, x);
       t = fk::try_enclose(f, x);
-      const bool restored = std::fegetround() == set;
+      const bool restored = std::fegetround() == set && sse_control() == control;
       std::fesetround(saved);
       if (!restored && st.first_failure.empty()) st.first_failure = "rounding mode not restored";
       if (!restored) ++st.containment_failures;

@@ -66,6 +66,8 @@ Interval enclose_decimal(std::string_view text) {
   return Interval(lo, hi, true);
 }
 
+double decimal_nearest(std::string_view text) { return round_text(std::string(text), MPFR_RNDN); }
+
 double decimal_lower(std::string_view text) { return enclose_decimal(text).lower(); }
 double decimal_upper(std::string_view text) { return enclose_decimal(text).upper(); }
 

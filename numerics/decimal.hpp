@@ -21,6 +21,8 @@ Interval enclose_decimal(std::string_view text);
 // Rounded down / up to a double (enclose_decimal(text).lower() / .upper()).
 double decimal_lower(std::string_view text);
 double decimal_upper(std::string_view text);
+// The double nearest to a number text (ties to even). The text must be valid (is_number_text).
+double decimal_nearest(std::string_view text);
 // Is `text` a number sliver accepts (decimal, hex float, inf)?
 bool is_number_text(std::string_view text);
 

@@ -1,5 +1,4 @@
 // Text -> Expr: number literals (exact decimal text) and a recursive-descent parser with columns.
-#include <mpfr.h>
 
 #include <algorithm>
 #include <cmath>
@@ -21,17 +20,6 @@ bool is_digit(char c) { return c >= '0' && c <= '9'; }
 bool is_hex_digit(char c) { return is_digit(c) || (c >= 'a' && c <= 'f') || (c >= 'A' && c <= 'F'); }
 bool is_ident_start(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; }
 bool is_ident_char(char c) { return is_ident_start(c) || is_digit(c); }
-
-// The double nearest to the (unsigned) literal, by MPFR.
-double nearest_by_mpfr(const std::string& literal) {
-  NearestRounding nearest;
-  mpfr_t v;
-  mpfr_init2(v, 53);
-  mpfr_strtofr(v, literal.c_str(), nullptr, 0, MPFR_RNDN);
-  const double d = mpfr_get_d(v, MPFR_RNDN);
-  mpfr_clear(v);
-  return d;
-}
 
 const double kPowersOfTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                                1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
@@ -87,7 +75,7 @@ ConstantInfo decimal_info(const std::string& text, const std::string& digits, lo
     const Interval enc = enclose_decimal(positive_text);
     lo = enc.lower();
     hi = enc.upper();
-    mid = std::clamp(nearest_by_mpfr(positive_text), lo, hi);
+    mid = std::clamp(decimal_nearest(positive_text), lo, hi);
   }
   if (negative) {
     c.enclosure = Interval(-hi, -lo, true);
@@ -157,7 +145,7 @@ Expr literal_constant(std::string_view literal, bool negative) {
     return intern_constant(text, [&] {
       ConstantInfo c;
       c.text = text;
-      const double mid = std::clamp(nearest_by_mpfr(lower), enc.lower(), enc.upper());
+      const double mid = std::clamp(decimal_nearest(lower), enc.lower(), enc.upper());
       c.enclosure = negative ? Interval(-enc.upper(), -enc.lower(), true) : enc;
       c.nearest = negative ? -mid : mid;
       return c;

@@ -91,4 +91,13 @@ SimulateOutcome simulate_to_directory(const nlohmann::json& scenario_json, const
   return out;
 }
 
+nlohmann::json simulate_metrics(const nlohmann::json& scenario_json) {
+  Scenario sc = build_scenario(scenario_json);
+  sc.options.keep_rows = false;
+  const SimResult result = simulate(*sc.plant, *sc.controller, sc.monitor_pointers(), sc.options);
+  nlohmann::json metrics = metrics_json(result.metrics);
+  metrics["diverged"] = result.diverged;
+  return metrics;
+}
+
 }  // namespace sliver::runtime

@@ -24,6 +24,10 @@ struct SimulateOutcome {
 // Throws ScenarioError for bad input, std::runtime_error for I/O failures.
 SimulateOutcome simulate_to_directory(const nlohmann::json& scenario, const std::string& directory, bool progress);
 
+// Runs the scenario in memory (no rows kept, no files) and returns its metrics (metrics_json) with
+// "diverged" (bool) added. Throws ScenarioError for bad input. Used by gain tuning's simulation cost.
+nlohmann::json simulate_metrics(const nlohmann::json& scenario);
+
 // The generic figures of one run (states, input and error, law signals).
 std::vector<Figure> default_figures(const SimResult& result, const std::string& csv, const std::string& prefix);
 

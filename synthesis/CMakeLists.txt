@@ -1,5 +1,9 @@
 # sliver_synthesis: Lyapunov / Riccati solvers with verified enclosures, DNN-observer Riccati
-# feasibility, gains (pole placement, LQR/LQE, feedforward). Depends only on numerics.
+# feasibility, gains (pole placement, LQR/LQE, feedforward), and gain tuning (NLopt global search,
+# Ipopt / NLopt local refinement) whose candidates go back through the verifier. Depends on numerics
+# and verify (a sibling layer that does not depend on synthesis).
+find_package(NLopt REQUIRED CONFIG HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 file(GLOB SLIVER_SYNTHESIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(sliver_synthesis STATIC ${SLIVER_SYNTHESIS_SOURCES})
-target_link_libraries(sliver_synthesis PUBLIC sliver_numerics)
+target_link_libraries(sliver_synthesis PUBLIC sliver_numerics sliver_verify PRIVATE NLopt::nlopt_cxx PkgConfig::IPOPT)

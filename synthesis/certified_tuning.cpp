@@ -1,0 +1,551 @@
+#include "synthesis/certified_tuning.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+#include "numerics/decimal.hpp"
+#include "numerics/rounding.hpp"
+#include "verify/paver.hpp"
+#include "verify/supremum_bound.hpp"
+
+namespace sliver::synthesis {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr std::size_t kMaxCornerDimension = 12;
+
+// Where the gains and the sampled variables sit in the problem's variable vector (states, params).
+struct Layout {
+  std::vector<std::size_t> gain;     // variable index of gain i
+  std::vector<std::size_t> sampled;  // every other variable
+  std::size_t num_states = 0, num_variables = 0;
+};
+
+Layout make_layout(const verify::ItoProblem& problem, const std::vector<GainRange>& gains) {
+  Layout l;
+  l.num_states = problem.states.size();
+  l.num_variables = problem.num_variables();
+  const auto names = problem.variable_names();
+  for (const auto& g : gains) {
+    std::size_t at = names.size();
+    for (std::size_t p = 0; p < problem.params.size(); ++p)
+      if (problem.params[p].name == g.name) at = l.num_states + p;
+    if (at == names.size()) throw std::invalid_argument("gain '" + g.name + "' is not a parameter of the problem");
+    if (std::find(l.gain.begin(), l.gain.end(), at) != l.gain.end())
+      throw std::invalid_argument("gain '" + g.name + "' is listed twice");
+    if (!(std::isfinite(g.lower) && std::isfinite(g.upper)) || g.lower > g.upper)
+      throw std::invalid_argument("gain '" + g.name + "' has an empty, inverted or unbounded range");
+    l.gain.push_back(at);
+  }
+  if (gains.empty()) throw std::invalid_argument("no gains to tune");
+  for (std::size_t v = 0; v < l.num_variables; ++v)
+    if (std::find(l.gain.begin(), l.gain.end(), v) == l.gain.end()) l.sampled.push_back(v);
+  return l;
+}
+
+const verify::VariableRange& range_of(const verify::ItoProblem& problem, std::size_t v) {
+  return v < problem.states.size() ? problem.states[v] : problem.params[v - problem.states.size()];
+}
+
+// A double inside the written range for sampling: the inner range when it exists, else the nearest
+// double of the enclosure's midpoint (a thin decimal range such as [0.1, 0.1]).
+std::pair<double, double> sample_bounds(const verify::VariableRange& r) {
+  if (!is_empty(r.inner)) return {r.inner.lower(), r.inner.upper()};
+  const double m = 0.5 * r.outer.lower() + 0.5 * r.outer.upper();
+  return {m, m};
+}
+
+// The problem's sample points and the weights that make F / w comparable across the region.
+class SampleSet {
+ public:
+  SampleSet(const verify::ItoProblem& problem, const verify::CompiledCondition& condition, const Layout& layout,
+            std::size_t random_count, std::uint64_t seed)
+      : problem_(problem), condition_(condition), layout_(layout) {
+    for (std::size_t i = 0; i < layout.num_states; ++i) {
+      const auto [lo, hi] = sample_bounds(problem.states[i]);
+      half_width_.push_back(std::max({std::abs(lo), std::abs(hi), 1e-300}));
+    }
+    add_corners(false);
+    if (!problem.exclude.empty()) add_corners(true);
+    std::mt19937_64 rng(seed * 0x9E3779B97F4A7C15ULL + 0x5DEECE66DULL);
+    std::vector<double> point(layout.num_variables, 0.0);
+    for (std::size_t tries = 0; count() < corners_ + random_count && tries < 50 * random_count + 50; ++tries) {
+      for (std::size_t v : layout.sampled) {
+        const auto [lo, hi] = sample_bounds(range_of(problem, v));
+        point[v] = std::uniform_real_distribution<double>(lo, std::nextafter(hi, kInf))(rng);
+        point[v] = std::min(point[v], hi);
+      }
+      add(point);
+    }
+  }
+
+  std::size_t count() const { return points_.size(); }
+  const std::vector<double>& point(std::size_t j) const { return points_[j]; }
+  double weight(std::size_t j) const { return weights_[j]; }
+
+  // Adds a region point (values of the gain slots are ignored); false if outside or already there.
+  bool add(std::vector<double> point) {
+    for (std::size_t g : layout_.gain) point[g] = 0;
+    if (!in_region(point)) return false;
+    if (std::find(points_.begin(), points_.end(), point) != points_.end()) return false;
+    double z2 = 0;
+    for (std::size_t i = 0; i < layout_.num_states; ++i) z2 += (point[i] / half_width_[i]) * (point[i] / half_width_[i]);
+    points_.push_back(std::move(point));
+    weights_.push_back(std::max(z2, 1e-6));
+    return true;
+  }
+
+ private:
+  // The corners of the state x parameter box, or of the exclude box x parameter box.
+  void add_corners(bool exclude_box) {
+    const auto& s = layout_.sampled;
+    if (s.size() > kMaxCornerDimension) return;
+    std::vector<double> point(layout_.num_variables, 0.0);
+    for (std::size_t mask = 0; mask < (std::size_t{1} << s.size()); ++mask) {
+      for (std::size_t b = 0; b < s.size(); ++b) {
+        const std::size_t v = s[b];
+        const bool high = (mask >> b) & 1u;
+        if (exclude_box && v < layout_.num_states) {
+          const Interval e = problem_.exclude[v].outer;  // its boundary belongs to the region
+          point[v] = high ? e.upper() : e.lower();
+        } else {
+          const auto [lo, hi] = sample_bounds(range_of(problem_, v));
+          point[v] = high ? hi : lo;
+        }
+      }
+      add(point);
+    }
+    corners_ = points_.size();
+  }
+
+  bool in_region(const std::vector<double>& point) const {
+    if (!problem_.exclude.empty()) {
+      bool inside = true;
+      for (std::size_t i = 0; i < layout_.num_states; ++i) {
+        const Interval e = problem_.exclude[i].outer;
+        inside = inside && point[i] > e.lower() && point[i] < e.upper();
+      }
+      if (inside) return false;
+    }
+    for (const auto& h : condition_.constraints) {
+      double value = 0;
+      expr::Workspace<double> ws;
+      h.evaluate(point.data(), &value, ws);
+      if (!(value <= 0)) return false;
+    }
+    return true;
+  }
+
+  const verify::ItoProblem& problem_;
+  const verify::CompiledCondition& condition_;
+  const Layout& layout_;
+  std::vector<double> half_width_;
+  std::vector<std::vector<double>> points_;
+  std::vector<double> weights_;
+  std::size_t corners_ = 0;
+};
+
+// Double-precision evaluation of tapes whose gradient outputs follow the value (value_and_gradient
+// layout), at a sample point with the gains inserted.
+class PointEvaluator {
+ public:
+  PointEvaluator(const expr::Tape& value_and_gradient, const Layout& layout)
+      : tape_(value_and_gradient), layout_(layout), outputs_(static_cast<std::size_t>(value_and_gradient.num_outputs())) {}
+
+  // Value at the point; dvalue/dk into `gradient` when not null.
+  double operator()(std::vector<double>& point, const Eigen::VectorXd& k, double* gradient) {
+    for (std::size_t i = 0; i < layout_.gain.size(); ++i) point[layout_.gain[i]] = k[static_cast<Eigen::Index>(i)];
+    tape_.evaluate(point.data(), outputs_.data(), ws_);
+    if (gradient != nullptr)
+      for (std::size_t i = 0; i < layout_.gain.size(); ++i) gradient[i] = outputs_[1 + layout_.gain[i]];
+    return outputs_[0];
+  }
+
+ private:
+  const expr::Tape& tape_;
+  const Layout& layout_;
+  std::vector<double> outputs_;
+  expr::Workspace<double> ws_;
+};
+
+expr::Tape value_and_gradient_tape(const expr::Expr& e, std::size_t num_variables) {
+  std::vector<expr::Expr> outputs{e};
+  for (std::size_t v = 0; v < num_variables; ++v) outputs.push_back(expr::differentiate(e, static_cast<int>(v)));
+  return expr::Tape::compile(outputs, static_cast<int>(num_variables));
+}
+
+std::string gains_text(const Eigen::VectorXd& k) {
+  std::string s = "(";
+  for (Eigen::Index i = 0; i < k.size(); ++i) s += (i ? ", " : "") + format_double(k[i]);
+  return s + ")";
+}
+
+class Tuner {
+ public:
+  Tuner(const verify::ItoProblem& problem, const std::vector<GainRange>& gains, const TuningObjective& objective,
+        const TuningOptions& options)
+      : problem_(problem),
+        gains_(gains),
+        objective_(objective),
+        options_(options),
+        layout_(make_layout(problem, gains)),
+        condition_(verify::compile_condition(problem)),
+        samples_(problem, condition_, layout_, options.samples, options.search.seed),
+        condition_eval_(condition_.value_and_gradient, layout_) {
+    const std::size_t n = gains.size();
+    lower_.resize(static_cast<Eigen::Index>(n));
+    upper_.resize(static_cast<Eigen::Index>(n));
+    for (std::size_t i = 0; i < n; ++i) {
+      lower_[static_cast<Eigen::Index>(i)] = gains[i].lower;
+      upper_[static_cast<Eigen::Index>(i)] = gains[i].upper;
+    }
+    switch (objective.kind) {
+      case TuningObjectiveKind::amplitude: {
+        if (objective.amplitude.empty()) throw std::invalid_argument("the amplitude objective has no expression");
+        expr::Expr a;
+        try {
+          a = expr::parse_expression(objective.amplitude, problem.variable_names(), problem.constants);
+        } catch (const std::exception& e) {
+          throw std::invalid_argument(std::string("objective expression: ") + e.what());
+        }
+        amplitude_tape_ = expr::Tape::compile({a}, static_cast<int>(layout_.num_variables));
+        amplitude_gradient_tape_ = value_and_gradient_tape(a, layout_.num_variables);
+        amplitude_eval_.emplace(amplitude_gradient_tape_, layout_);
+        break;
+      }
+      case TuningObjectiveKind::black_box:
+        if (!objective.black_box) throw std::invalid_argument("the black-box objective has no function");
+        break;
+      case TuningObjectiveKind::certified_box:
+        if (objective.paved.empty()) throw std::invalid_argument("the certified-box objective paves no parameter");
+        for (const auto& name : objective.paved) {
+          std::size_t at = layout_.num_variables;
+          for (std::size_t p = 0; p < problem.params.size(); ++p)
+            if (problem.params[p].name == name) at = layout_.num_states + p;
+          if (at == layout_.num_variables || std::find(layout_.gain.begin(), layout_.gain.end(), at) != layout_.gain.end())
+            throw std::invalid_argument("paved name '" + name + "' is not a parameter other than the gains");
+          paved_.push_back(at);
+          paved_width_ = std::max(paved_width_, range_of(problem, at).outer.upper() - range_of(problem, at).outer.lower());
+        }
+        break;
+    }
+  }
+
+  TuningResult run() {
+    const auto start = std::chrono::steady_clock::now();
+    margin_ = options_.margin;
+    const bool uses_samples = objective_.kind != TuningObjectiveKind::certified_box;
+
+    const GlobalSearchResult global = global_search(global_nlp(), options_.search);
+    result_.evaluations += global.evaluations;
+    note("global search " + to_string(options_.search.global) + ": " + std::to_string(global.evaluations) +
+         " evaluations, best " + gains_text(global.best.k) + " objective " + format_double(global.best.objective));
+    Eigen::VectorXd k = global.best.k;
+    verify_candidate(k, "global");
+
+    LocalMethod local = options_.search.local;
+    if (local == LocalMethod::automatic)
+      local = objective_.kind == TuningObjectiveKind::certified_box ? LocalMethod::none
+              : objective_.kind == TuningObjectiveKind::amplitude   ? LocalMethod::ipopt
+                                                                    : LocalMethod::cobyla;
+    result_.local = local;
+    if (objective_.kind == TuningObjectiveKind::certified_box && local != LocalMethod::none) {
+      int evaluations = 0;
+      BoxSearchOptions o = options_.search;
+      o.local = local;
+      k = local_refine(global_nlp(), k, o, evaluations).k;
+      result_.evaluations += evaluations;
+      verify_candidate(k, "local");
+      tighten();
+      return finish(start);
+    }
+    if (!uses_samples) {
+      tighten();
+      return finish(start);
+    }
+
+    // Counterexample rounds: refine, verify, learn from the witness, deepen the margin.
+    const double scale = typical_condition_scale(k);
+    for (int round = 1; round <= options_.rounds; ++round) {
+      result_.rounds = round;
+      Eigen::VectorXd next;
+      if (local == LocalMethod::none) {
+        const GlobalSearchResult g = global_search(global_nlp(), options_.search);
+        result_.evaluations += g.evaluations;
+        next = g.best.k;
+      } else {
+        next = refine(k, local);
+      }
+      k = next;
+      if (verify_candidate(k, "round " + std::to_string(round))) break;
+      const TunedCandidate& c = result_.candidates.back();
+      if (c.witness) samples_.add(c.witness->point);
+      // The samples alone converge slowly onto a boundary that is a continuum: the margin grows too.
+      margin_ = margin_ <= 0 ? 1e-3 * scale : std::min(3 * margin_, scale);
+    }
+
+    // Still nothing proved: walk from the best point toward the deepest one the global search saw.
+    if (!result_.any_proved() && global.most_feasible.k.size() == k.size()) {
+      const Eigen::VectorXd deep = global.most_feasible.k;
+      for (double theta : {0.25, 0.5, 1.0})
+        if (verify_candidate(k + theta * (deep - k), "backoff " + format_double(theta))) break;
+    }
+    tighten();
+    return finish(start);
+  }
+
+ private:
+  void note(const std::string& line) const {
+    if (options_.progress) options_.progress(line);
+  }
+
+  // Median of |F_j / w_j| at k: the unit of the margin.
+  double typical_condition_scale(const Eigen::VectorXd& k) {
+    std::vector<double> v;
+    for (std::size_t j = 0; j < samples_.count(); ++j) {
+      std::vector<double> p = samples_.point(j);
+      v.push_back(std::abs(condition_eval_(p, k, nullptr) / samples_.weight(j)));
+    }
+    if (v.empty()) return 1;
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+    const double m = v[v.size() / 2];
+    return std::isfinite(m) && m > 0 ? m : 1;
+  }
+
+  // c_j(k) = F(s_j; k) / w_j + margin, with dc_j/dk.
+  void sample_constraints(const Eigen::VectorXd& k, Eigen::Ref<Eigen::VectorXd> c, Eigen::MatrixXd* jac,
+                          Eigen::Index row0, Eigen::Index jac_cols) {
+    std::vector<double> grad(gains_.size());
+    for (std::size_t j = 0; j < samples_.count(); ++j) {
+      std::vector<double> p = samples_.point(j);
+      const double w = samples_.weight(j);
+      const auto row = static_cast<Eigen::Index>(j);
+      c[row] = condition_eval_(p, k, jac != nullptr ? grad.data() : nullptr) / w + margin_;
+      if (jac != nullptr) {
+        jac->row(row0 + row).head(jac_cols).setZero();
+        for (std::size_t i = 0; i < gains_.size(); ++i) (*jac)(row0 + row, static_cast<Eigen::Index>(i)) = grad[i] / w;
+      }
+    }
+  }
+
+  double sampled_amplitude(const Eigen::VectorXd& k) {
+    double worst = 0;
+    for (std::size_t j = 0; j < samples_.count(); ++j) {
+      std::vector<double> p = samples_.point(j);
+      worst = std::max(worst, std::abs((*amplitude_eval_)(p, k, nullptr)));
+    }
+    return worst;
+  }
+
+  double search_objective(const Eigen::VectorXd& k) {
+    switch (objective_.kind) {
+      case TuningObjectiveKind::amplitude: return sampled_amplitude(k);
+      case TuningObjectiveKind::black_box: {
+        const double f = objective_.black_box(k);
+        return std::isfinite(f) ? f : kInf;
+      }
+      case TuningObjectiveKind::certified_box: return -pave_fraction(k);
+    }
+    return kInf;
+  }
+
+  // The problem the global search sees: the objective over k, the sample constraints.
+  BoxNlp global_nlp() {
+    BoxNlp nlp;
+    nlp.lower = lower_;
+    nlp.upper = upper_;
+    nlp.objective = [this](const Eigen::VectorXd& k, Eigen::VectorXd*) { return search_objective(k); };
+    if (objective_.kind != TuningObjectiveKind::certified_box) {
+      nlp.num_constraints = samples_.count();
+      nlp.constraints = [this](const Eigen::VectorXd& k, Eigen::VectorXd& c, Eigen::MatrixXd* jac) {
+        c.resize(static_cast<Eigen::Index>(samples_.count()));
+        if (jac != nullptr) jac->resize(c.size(), k.size());
+        sample_constraints(k, c, jac, 0, k.size());
+      };
+    }
+    return nlp;
+  }
+
+  // Local refinement. The amplitude objective is a max over samples: refined in epigraph form,
+  // minimise t subject to -t <= a(s_j; k) <= t and the sample constraints, which is smooth where
+  // a and F are (Ipopt or SLSQP get the expression layer's derivatives).
+  Eigen::VectorXd refine(const Eigen::VectorXd& k, LocalMethod method) {
+    BoxSearchOptions o = options_.search;
+    o.local = method;
+    int evaluations = 0;
+    if (objective_.kind != TuningObjectiveKind::amplitude) {
+      BoxNlp nlp = global_nlp();
+      const SearchPoint p = local_refine(nlp, k, o, evaluations);
+      result_.evaluations += evaluations;
+      return p.k;
+    }
+    const auto n = k.size();
+    const double t0 = sampled_amplitude(k);
+    BoxNlp nlp;
+    nlp.lower.resize(n + 1);
+    nlp.upper.resize(n + 1);
+    nlp.lower << lower_, 0.0;
+    nlp.upper << upper_, 2 * t0 + 1;
+    nlp.has_derivatives = true;
+    nlp.objective = [n](const Eigen::VectorXd& z, Eigen::VectorXd* g) {
+      if (g != nullptr) {
+        g->setZero(n + 1);
+        (*g)[n] = 1;
+      }
+      return z[n];
+    };
+    const std::size_t m = samples_.count();
+    nlp.num_constraints = 3 * m;
+    nlp.constraints = [this, n, m](const Eigen::VectorXd& z, Eigen::VectorXd& c, Eigen::MatrixXd* jac) {
+      const Eigen::VectorXd kk = z.head(n);
+      const double t = z[n];
+      c.resize(static_cast<Eigen::Index>(3 * m));
+      if (jac != nullptr) jac->setZero(static_cast<Eigen::Index>(3 * m), n + 1);
+      sample_constraints(kk, c.head(static_cast<Eigen::Index>(m)), jac, 0, n + 1);
+      std::vector<double> grad(gains_.size());
+      for (std::size_t j = 0; j < m; ++j) {
+        std::vector<double> p = samples_.point(j);
+        const double a = (*amplitude_eval_)(p, kk, jac != nullptr ? grad.data() : nullptr);
+        const auto up = static_cast<Eigen::Index>(m + j), down = static_cast<Eigen::Index>(2 * m + j);
+        c[up] = a - t;
+        c[down] = -a - t;
+        if (jac != nullptr) {
+          for (std::size_t i = 0; i < gains_.size(); ++i) {
+            (*jac)(up, static_cast<Eigen::Index>(i)) = grad[i];
+            (*jac)(down, static_cast<Eigen::Index>(i)) = -grad[i];
+          }
+          (*jac)(up, n) = -1;
+          (*jac)(down, n) = -1;
+        }
+      }
+    };
+    Eigen::VectorXd z0(n + 1);
+    z0 << k, t0;
+    const SearchPoint p = local_refine(nlp, z0, o, evaluations);
+    result_.evaluations += evaluations;
+    return p.k.head(n);
+  }
+
+  // The problem with the gains fixed at k (exact doubles).
+  verify::ItoProblem fixed_problem(const Eigen::VectorXd& k) const {
+    verify::ItoProblem p = problem_;
+    for (std::size_t i = 0; i < layout_.gain.size(); ++i) {
+      auto& r = p.params[layout_.gain[i] - layout_.num_states];
+      r.outer = r.inner = Interval(k[static_cast<Eigen::Index>(i)]);
+    }
+    return p;
+  }
+
+  double pave_fraction(const Eigen::VectorXd& k) {
+    const verify::ItoProblem p = fixed_problem(k);
+    verify::PaveOptions o;
+    o.paved = paved_;
+    o.tolerance = objective_.pave_tolerance > 0 ? objective_.pave_tolerance : paved_width_ / 20;
+    o.min_width = min_width();
+    o.quiet = true;
+    return verify::pave_parameters(p, condition_, o).volume_certified;
+  }
+
+  double min_width() const { return options_.min_width > 0 ? options_.min_width : problem_.min_width; }
+
+  // Verifies k, records the candidate; true when proved.
+  bool verify_candidate(const Eigen::VectorXd& k, const std::string& origin) {
+    TunedCandidate c;
+    c.gains = k;
+    c.origin = origin;
+    c.search_objective = search_objective(k);
+    if (objective_.kind != TuningObjectiveKind::certified_box) {
+      double worst = -kInf;
+      for (std::size_t j = 0; j < samples_.count(); ++j) {
+        std::vector<double> p = samples_.point(j);
+        worst = std::max(worst, condition_eval_(p, k, nullptr) / samples_.weight(j));
+      }
+      c.sample_violation = std::max(0.0, worst);
+    }
+    const verify::ItoProblem fixed = fixed_problem(k);
+    verify::CertifyOptions o;
+    o.min_width = min_width();
+    o.max_boxes = options_.verify_boxes;
+    o.quiet = true;
+    const verify::CertifyResult r = verify::certify_ito_condition(fixed, condition_, o);
+    c.status = r.status;
+    c.witness = r.witness;
+    c.boxes = r.boxes;
+    switch (objective_.kind) {
+      case TuningObjectiveKind::amplitude: {
+        verify::SupremumOptions so;
+        so.relative_tolerance = 1e-9;
+        c.objective = verify::bound_supremum(amplitude_tape_, verify::initial_box(fixed), true, so).upper;
+        break;
+      }
+      case TuningObjectiveKind::black_box: c.objective = c.search_objective; break;
+      case TuningObjectiveKind::certified_box: c.objective = c.search_objective; break;
+    }
+    note(origin + ": gains " + gains_text(k) + ", objective " + format_double(c.objective) + ", verifier " +
+         verify::to_string(c.status) + " (" + std::to_string(r.boxes.proved + r.boxes.refuted + r.boxes.undecided) +
+         " boxes)");
+    result_.candidates.push_back(std::move(c));
+    return result_.candidates.back().status == verify::CertificateStatus::proved;
+  }
+
+  // Bisection on the segment from the best proved candidate toward the best unproved one with a
+  // lower objective: the proved end moves toward the boundary of what the verifier can prove.
+  void tighten() {
+    std::optional<std::size_t> proved, unproved;
+    for (std::size_t i = 0; i < result_.candidates.size(); ++i) {
+      const auto& c = result_.candidates[i];
+      auto& slot = c.status == verify::CertificateStatus::proved ? proved : unproved;
+      if (!slot || c.objective < result_.candidates[*slot].objective) slot = i;
+    }
+    if (!proved || !unproved || !(result_.candidates[*unproved].objective < result_.candidates[*proved].objective))
+      return;
+    Eigen::VectorXd good = result_.candidates[*proved].gains, bad = result_.candidates[*unproved].gains;
+    for (int step = 1; step <= options_.tighten_steps; ++step) {
+      const Eigen::VectorXd mid = 0.5 * (good + bad);
+      (verify_candidate(mid, "bisection " + std::to_string(step)) ? good : bad) = mid;
+    }
+  }
+
+  TuningResult finish(std::chrono::steady_clock::time_point start) {
+    for (std::size_t i = 0; i < result_.candidates.size(); ++i) {
+      const auto& c = result_.candidates[i];
+      auto& slot = c.status == verify::CertificateStatus::proved ? result_.best_certified : result_.best_uncertified;
+      if (!slot || c.objective < result_.candidates[*slot].objective) slot = i;
+    }
+    result_.samples = samples_.count();
+    result_.final_margin = margin_;
+    result_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return result_;
+  }
+
+  const verify::ItoProblem& problem_;
+  const std::vector<GainRange>& gains_;
+  const TuningObjective& objective_;
+  const TuningOptions& options_;
+  Layout layout_;
+  verify::CompiledCondition condition_;
+  SampleSet samples_;
+  PointEvaluator condition_eval_;
+  expr::Tape amplitude_tape_, amplitude_gradient_tape_;
+  std::optional<PointEvaluator> amplitude_eval_;
+  std::vector<std::size_t> paved_;
+  double paved_width_ = 0;
+  Eigen::VectorXd lower_, upper_;
+  double margin_ = 0;
+  TuningResult result_;
+};
+
+}  // namespace
+
+TuningResult tune_certified_gains(const verify::ItoProblem& problem, const std::vector<GainRange>& gains,
+                                  const TuningObjective& objective, const TuningOptions& options) {
+  NearestRounding nearest;
+  Tuner tuner(problem, gains, objective, options);
+  return tuner.run();
+}
+
+}  // namespace sliver::synthesis

@@ -1,0 +1,178 @@
+// `sliver tune SPEC.json [--json] [--quiet] [--seed N] [--out FILE]`: exit codes (0 certified,
+// 20 none certified, 2 bad input, 1 output not written), JSON fields, determinism, one-line errors.
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Run {
+  int code;
+  std::string out, err;
+};
+
+fs::path scratch_dir() {
+  static const fs::path dir = [] {
+    fs::path d = fs::temp_directory_path() / ("sliver_tune_cli_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+Run sliver(const std::string& args) {
+  static int counter = 0;
+  const std::string id = std::to_string(counter++);
+  const fs::path out = scratch_dir() / ("out" + id), err = scratch_dir() / ("err" + id);
+  const std::string cmd = std::string("'") + SLIVER_BINARY + "' " + args + " > '" + out.string() + "' 2> '" + err.string() + "'";
+  const int status = std::system(cmd.c_str());
+  return Run{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+}
+
+std::string write_spec(const std::string& text) {
+  static int counter = 0;
+  const fs::path p = scratch_dir() / ("spec" + std::to_string(counter++) + ".json");
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+bool one_line(const std::string& s) { return !s.empty() && s.find('\n') == s.size() - 1; }
+
+const char* kItoProblem = R"({"states": {"x": [-10, 10]}, "exclude": {"x": [-0.01, 0.01]},
+  "params": {"p": [-1.2, 1.2]}, "constants": {"a": 1}, "drift": ["-a*x"], "diffusion": [["p*x"]], "V": "0.5*x^2"})";
+
+std::string ito_spec(const std::string& extra) {
+  return std::string(R"({"problem": )") + kItoProblem + R"(, "gains": {"a": [0, 3]},
+    "objective": {"kind": "amplitude", "expr": "a*x"})" + extra + "}";
+}
+
+}  // namespace
+
+TEST_CASE("tune: the Itô example gives the certified closed-form threshold", "[tune-cli]") {
+  const Run r = sliver("tune builtin:ito-scalar-gain --json --quiet");
+  REQUIRE(r.code == 0);
+  CHECK(r.err.empty());
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["certified"] == true);
+  const double a = j["gains"]["a"].get<double>();
+  CHECK(a > 0.72);
+  CHECK(a < 0.7201);
+  CHECK(j["objective"]["kind"] == "amplitude");
+  CHECK(j["objective"]["value"].get<double>() >= 10 * a);
+  CHECK(j["best_certified"]["verification"]["status"] == "proved");
+  CHECK(j["search"]["global"] == "GN_ISRES");
+  CHECK(j["search"]["local"] == "ipopt");
+  CHECK(j["candidates"].size() >= 1);
+  // Human-readable form and progress lines.
+  const Run h = sliver("tune builtin:ito-scalar-gain");
+  CHECK(h.code == 0);
+  CHECK(h.out.find("best certified:   a = ") != std::string::npos);
+  CHECK(h.err.find("tune: global search GN_ISRES") != std::string::npos);
+}
+
+TEST_CASE("tune: same seed, same answer; --out writes the JSON atomically", "[tune-cli]") {
+  const std::string spec = write_spec(ito_spec(R"(, "search": {"global": "GN_CRS2_LM", "evaluations": 300})"));
+  const fs::path out = scratch_dir() / "tuned.json";
+  const Run a = sliver("tune '" + spec + "' --json --quiet --seed 3 --out '" + out.string() + "'");
+  const Run b = sliver("tune '" + spec + "' --json --quiet --seed 3");
+  REQUIRE(a.code == 0);
+  REQUIRE(b.code == 0);
+  auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+  ja.erase("seconds");
+  jb.erase("seconds");
+  CHECK(ja == jb);
+  CHECK(ja["search"]["seed"] == 3);
+  auto jf = nlohmann::json::parse(slurp(out));
+  jf.erase("seconds");
+  CHECK(jf == ja);
+  const Run bad_out = sliver("tune '" + spec + "' --json --quiet --out /nonexistent-dir/x.json");
+  CHECK(bad_out.code == 1);
+  CHECK(one_line(bad_out.err));
+}
+
+TEST_CASE("tune: no certified gain exits 20 and reports the best uncertified one", "[tune-cli]") {
+  // a in [0, 0.7]: every a is below the threshold 0.72, so every candidate is refuted.
+  const std::string spec = write_spec(std::string(R"({"problem": )") + kItoProblem + R"(, "gains": {"a": [0, 0.7]},
+    "objective": {"kind": "amplitude", "expr": "a*x"}, "search": {"rounds": 2}})");
+  const Run r = sliver("tune '" + spec + "' --json --quiet");
+  REQUIRE(r.code == 20);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["certified"] == false);
+  CHECK(j["best_certified"].is_null());
+  CHECK(j["best_uncertified"]["verification"]["status"] == "refuted");
+  CHECK(j["best_uncertified"]["verification"].contains("witness"));
+  CHECK(j["gains"]["a"].get<double>() <= 0.7);
+}
+
+TEST_CASE("tune: a simulation cost through the runtime", "[tune-cli]") {
+  const std::string spec = write_spec(R"({
+    "problem": "builtin:motor-rig-gains",
+    "gains": {"k1": [0.5, 3], "k2": [0.5, 3]},
+    "objective": {"kind": "simulation",
+      "scenario": {"plant": {"name": "motor-rig"}, "law": {"name": "state-feedback", "k": [1, 1]},
+                   "Ts": 0.001, "horizon": 2, "seed": 1},
+      "bind": {"k1": "/law/k/0", "k2": "/law/k/1"},
+      "metric": "rms_tracking_error + 0.02*chattering_index"},
+    "search": {"evaluations": 40, "local_evaluations": 20, "rounds": 1}})");
+  const Run r = sliver("tune '" + spec + "' --json --quiet");
+  REQUIRE((r.code == 0 || r.code == 20));
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["objective"]["kind"] == "simulation");
+  CHECK(j["search"]["local"] == "LN_COBYLA");
+  for (const auto& c : j["candidates"]) {
+    CHECK(c["objective"].get<double>() > 0);
+    CHECK(c["gains"]["k1"].get<double>() >= 0.5);
+    CHECK(c["gains"]["k2"].get<double>() <= 3);
+  }
+  CHECK(j["certified"] == (r.code == 0));
+}
+
+TEST_CASE("tune: bad input is one line and exit 2", "[tune-cli]") {
+  const std::string ok_objective = R"("objective": {"kind": "amplitude", "expr": "a*x"})";
+  const std::vector<std::string> bad = {
+      "{",                                                                                   // malformed JSON
+      std::string(R"({"problem": )") + kItoProblem + R"(, "gains": {"a": [0, 3]}, "objective": {"kind": "amplitude", "expr": "a*x"}, "colour": 1})",
+      std::string(R"({"problem": )") + kItoProblem + R"(, "gains": {"b": [0, 3]}, )" + ok_objective + "}",
+      std::string(R"({"problem": )") + kItoProblem + R"(, "gains": {"a": [3, 0]}, )" + ok_objective + "}",
+      std::string(R"({"problem": )") + kItoProblem + R"(, "gains": {"a": [0, "nan"]}, )" + ok_objective + "}",
+      std::string(R"({"problem": )") + kItoProblem + R"(, "gains": {"a": [0, 3]}, "objective": {"kind": "fastest"}})",
+      std::string(R"({"problem": )") + kItoProblem + R"(, "gains": {"a": [0, 3]}, "objective": {"kind": "amplitude", "expr": "a*y"}})",
+      ito_spec(R"(, "search": {"global": "GN_MAGIC"})"),
+      ito_spec(R"(, "search": {"local": "LN_MAGIC"})"),
+      ito_spec(R"(, "search": {"evaluations": 0})"),
+      std::string(R"({"problem": )") + kItoProblem + R"(, "gains": {"a": [0, 3]}, "objective": {"kind": "certified-box", "over": ["p"]}, "search": {"local": "ipopt"}})",
+      std::string(R"({"problem": )") + kItoProblem + R"(, "gains": {"a": [0, 3]}, "objective": {"kind": "certified-box", "over": ["a"]}})",
+      std::string(R"({"problem": )") + kItoProblem + R"(, "gains": {"a": [0, 3]}, "objective": {"kind": "simulation", "scenario": {"plant": "motor-rig"}, "bind": {"a": "/law/k/0"}}})",
+      R"({"problem": "builtin:nope", "gains": {"a": [0, 3]}, "objective": {"kind": "amplitude", "expr": "a"}})",
+  };
+  for (const auto& text : bad) {
+    const Run r = sliver("tune '" + write_spec(text) + "' --json --quiet");
+    INFO(text);
+    CHECK(r.code == 2);
+    CHECK(one_line(r.err));
+    CHECK(r.out.empty());
+  }
+  const Run missing = sliver("tune /nonexistent/spec.json --json");
+  CHECK(missing.code == 2);
+  CHECK(one_line(missing.err));
+  const Run unknown = sliver("tune builtin:nope --json");
+  CHECK(unknown.code == 2);
+  CHECK(unknown.err.find("motor-rig-input") != std::string::npos);
+}

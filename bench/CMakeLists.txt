@@ -13,6 +13,10 @@ target_link_libraries(bench_numerics PRIVATE sliver_numerics benchmark::benchmar
 add_executable(bench_verify bench_verify.cpp)
 target_link_libraries(bench_verify PRIVATE sliver_all benchmark::benchmark)
 
+# bench_tuning: the built-in `sliver tune` specs in-process (docs/synthesis.md, "Tuning").
+add_executable(bench_tuning bench_tuning.cpp)
+target_link_libraries(bench_tuning PRIVATE sliver_all benchmark::benchmark)
+
 # bench_runtime: closed-loop steps per second (docs/runtime.md).
 add_executable(bench_runtime bench_runtime.cpp)
 target_link_libraries(bench_runtime PRIVATE sliver_all)

@@ -71,13 +71,34 @@ class SampleSet {
     }
     add_corners(false);
     if (!problem.exclude.empty()) add_corners(true);
+    // Half the random points are uniform in the region, a quarter on the faces of the exclude box
+    // and a quarter on the faces of the state box: near the exclude box the linear rate q^T|x|
+    // dominates a quadratic decrease, and the extreme states are where the drift is largest, so the
+    // worst points of F tend to lie there. Parameters are at a corner of their box half the time.
     std::mt19937_64 rng(seed * 0x9E3779B97F4A7C15ULL + 0x5DEECE66DULL);
+    auto uniform = [&rng](double lo, double hi) {
+      return std::min(hi, std::uniform_real_distribution<double>(lo, std::nextafter(hi, kInf))(rng));
+    };
     std::vector<double> point(layout.num_variables, 0.0);
     for (std::size_t tries = 0; count() < corners_ + random_count && tries < 50 * random_count + 50; ++tries) {
+      const std::size_t kind = tries % 4;  // 0, 1: uniform; 2: exclude faces; 3: state box faces
       for (std::size_t v : layout.sampled) {
         const auto [lo, hi] = sample_bounds(range_of(problem, v));
-        point[v] = std::uniform_real_distribution<double>(lo, std::nextafter(hi, kInf))(rng);
-        point[v] = std::min(point[v], hi);
+        const bool corner = v >= layout.num_states && kind >= 2 && (rng() & 1u);
+        point[v] = corner ? ((rng() & 1u) ? hi : lo) : uniform(lo, hi);
+      }
+      if (kind >= 2 && layout.num_states > 0) {
+        const bool on_exclude = kind == 2 && !problem.exclude.empty();
+        if (on_exclude)
+          for (std::size_t i = 0; i < layout.num_states; ++i) {
+            const Interval e = problem.exclude[i].outer;
+            point[i] = uniform(e.lower(), e.upper());
+          }
+        const std::size_t face = rng() % layout.num_states;
+        const auto [lo, hi] = on_exclude ? std::pair<double, double>(problem.exclude[face].outer.lower(),
+                                                                      problem.exclude[face].outer.upper())
+                                         : sample_bounds(problem.states[face]);
+        point[face] = (rng() & 1u) ? hi : lo;
       }
       add(point);
     }

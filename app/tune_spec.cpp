@@ -35,6 +35,25 @@ const char* kItoScalarGain = R"json({
   "objective": {"kind": "amplitude", "expr": "a*x"}
 })json";
 
+// A sliding-mode law u = -k x - eta sign(x) for x' = a x + b u + d, a in [-1, 2], b in [1, 3],
+// |d| <= 0.5, V = x^2/2, rate q = 0.05: F = (a - b k) x^2 - b eta |x| + d x + q |x|. The largest
+// input amplitude sup |k x + eta sign x| over |x| <= 10 is 10 k + eta; the worst case a = 2, b = 1,
+// d = 0.5 sign x gives F < 0 iff 10 (2 - k) < eta - 0.55 (for k <= 2), so every optimal gain pair
+// needs exactly 10 k + eta = 20.55: the switching amplitude trades against the feedback gain.
+const char* kSmcScalarAmplitude = R"json({
+  "problem": {
+    "states": {"x": [-10, 10]},
+    "exclude": {"x": [-0.01, 0.01]},
+    "params": {"a": [-1, 2], "b": [1, 3], "d": [-0.5, 0.5]},
+    "constants": {"k": 1, "eta": 1},
+    "drift": ["a*x + b*(-k*x - eta*sign(x)) + d"],
+    "V": "0.5*x^2",
+    "q": [0.05]
+  },
+  "gains": {"k": [0, 5], "eta": [0, 5]},
+  "objective": {"kind": "amplitude", "expr": "k*x + eta*sign(x)"}
+})json";
+
 // The motor rig of paper 000 under u = -(k1 x1 + k2 x2) for every alpha in [-1.5, 4.5], beta in
 // [30, 90] (builtin:motor-rig-gains): the gains that need the least input amplitude
 // sup |k1 x1 + k2 x2| over the state box while the decrease condition is proved.
@@ -83,7 +102,8 @@ const std::map<std::string, const char*>& tune_specs() {
   static const std::map<std::string, const char*> m = {{"ito-scalar-gain", kItoScalarGain},
                                                       {"motor-rig-input", kMotorRigInput},
                                                       {"motor-rig-tracking", kMotorRigTracking},
-                                                      {"motor-rig-robust", kMotorRigRobust}};
+                                                      {"motor-rig-robust", kMotorRigRobust},
+                                                      {"smc-scalar-amplitude", kSmcScalarAmplitude}};
   return m;
 }
 

@@ -87,6 +87,17 @@ TEST_CASE("tune: the Itô example gives the certified closed-form threshold", "[
   CHECK(h.err.find("tune: global search GN_ISRES") != std::string::npos);
 }
 
+TEST_CASE("tune: a sliding-mode law's switching amplitude meets its closed-form optimum", "[tune-cli]") {
+  // Every optimal (k, eta) has 10 k + eta = 20.55 (builtin_specs: the worst case a = 2, b = 1, d = 0.5).
+  const Run r = sliver("tune builtin:smc-scalar-amplitude --json --quiet");
+  REQUIRE(r.code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  const double k = j["gains"]["k"].get<double>(), eta = j["gains"]["eta"].get<double>();
+  CHECK(10 * k + eta >= 20.55 - 1e-9);  // below it the condition fails at x = 10 or x = 0.01
+  CHECK(j["objective"]["value"].get<double>() >= 10 * k + eta);
+  CHECK(j["objective"]["value"].get<double>() <= 20.55 * 1.001);
+}
+
 TEST_CASE("tune: same seed, same answer; --out writes the JSON atomically", "[tune-cli]") {
   const std::string spec = write_spec(ito_spec(R"(, "search": {"global": "GN_CRS2_LM", "evaluations": 300})"));
   const fs::path out = scratch_dir() / "tuned.json";

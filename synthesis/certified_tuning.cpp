@@ -177,10 +177,11 @@ class PointEvaluator {
   PointEvaluator(const expr::Tape& value_and_gradient, const Layout& layout)
       : tape_(value_and_gradient), layout_(layout), outputs_(static_cast<std::size_t>(value_and_gradient.num_outputs())) {}
 
-  // Value at the point; dvalue/dk into `gradient` when not null.
-  double operator()(std::vector<double>& point, const Eigen::VectorXd& k, double* gradient) {
-    for (std::size_t i = 0; i < layout_.gain.size(); ++i) point[layout_.gain[i]] = k[static_cast<Eigen::Index>(i)];
-    tape_.evaluate(point.data(), outputs_.data(), ws_);
+  // Value at the point with the gains k; dvalue/dk into `gradient` when not null.
+  double operator()(const std::vector<double>& point, const Eigen::VectorXd& k, double* gradient) {
+    input_ = point;
+    for (std::size_t i = 0; i < layout_.gain.size(); ++i) input_[layout_.gain[i]] = k[static_cast<Eigen::Index>(i)];
+    tape_.evaluate(input_.data(), outputs_.data(), ws_);
     if (gradient != nullptr)
       for (std::size_t i = 0; i < layout_.gain.size(); ++i) gradient[i] = outputs_[1 + layout_.gain[i]];
     return outputs_[0];
@@ -189,7 +190,7 @@ class PointEvaluator {
  private:
   const expr::Tape& tape_;
   const Layout& layout_;
-  std::vector<double> outputs_;
+  std::vector<double> input_, outputs_;
   expr::Workspace<double> ws_;
 };
 
@@ -328,7 +329,7 @@ class Tuner {
   double typical_condition_scale(const Eigen::VectorXd& k) {
     std::vector<double> v;
     for (std::size_t j = 0; j < samples_.count(); ++j) {
-      std::vector<double> p = samples_.point(j);
+      const std::vector<double>& p = samples_.point(j);
       v.push_back(std::abs(condition_eval_(p, k, nullptr) / samples_.weight(j)));
     }
     if (v.empty()) return 1;
@@ -342,7 +343,7 @@ class Tuner {
                           Eigen::Index row0, Eigen::Index jac_cols) {
     std::vector<double> grad(gains_.size());
     for (std::size_t j = 0; j < samples_.count(); ++j) {
-      std::vector<double> p = samples_.point(j);
+      const std::vector<double>& p = samples_.point(j);
       const double w = samples_.weight(j);
       const auto row = static_cast<Eigen::Index>(j);
       c[row] = condition_eval_(p, k, jac != nullptr ? grad.data() : nullptr) / w + margin_;
@@ -356,7 +357,7 @@ class Tuner {
   double sampled_amplitude(const Eigen::VectorXd& k) {
     double worst = 0;
     for (std::size_t j = 0; j < samples_.count(); ++j) {
-      std::vector<double> p = samples_.point(j);
+      const std::vector<double>& p = samples_.point(j);
       worst = std::max(worst, std::abs((*amplitude_eval_)(p, k, nullptr)));
     }
     return worst;
@@ -429,7 +430,7 @@ class Tuner {
       sample_constraints(kk, c.head(static_cast<Eigen::Index>(m)), jac, 0, n + 1);
       std::vector<double> grad(gains_.size());
       for (std::size_t j = 0; j < m; ++j) {
-        std::vector<double> p = samples_.point(j);
+        const std::vector<double>& p = samples_.point(j);
         const double a = (*amplitude_eval_)(p, kk, jac != nullptr ? grad.data() : nullptr);
         const auto up = static_cast<Eigen::Index>(m + j), down = static_cast<Eigen::Index>(2 * m + j);
         c[up] = a - t;
@@ -482,7 +483,7 @@ class Tuner {
     if (objective_.kind != TuningObjectiveKind::certified_box) {
       double worst = -kInf;
       for (std::size_t j = 0; j < samples_.count(); ++j) {
-        std::vector<double> p = samples_.point(j);
+        const std::vector<double>& p = samples_.point(j);
         worst = std::max(worst, condition_eval_(p, k, nullptr) / samples_.weight(j));
       }
       c.sample_violation = std::max(0.0, worst);

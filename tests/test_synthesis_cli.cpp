@@ -2,56 +2,22 @@
 // outward enclosure of decimal inputs, one-line errors.
 #include <catch2/catch.hpp>
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cmath>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 
-namespace fs = std::filesystem;
+#include "cli_run.hpp"
 
 namespace {
 
-struct Run {
-  int code;
-  std::string out, err;
-};
-
-fs::path scratch_dir() {
-  static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("sliver_synth_cli_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using Run = sliver_test::CliRun;
 
 Run synth(const std::string& kind, const std::string& spec, bool json = true) {
-  static int counter = 0;
-  const fs::path dir = scratch_dir();
-  const std::string id = std::to_string(counter++);
-  const fs::path spec_path = dir / ("spec" + id + ".json");
-  std::ofstream(spec_path) << spec;
-  const fs::path out = dir / ("out" + id), err = dir / ("err" + id);
-  const std::string cmd = std::string("'") + SLIVER_BINARY + "' synth " + kind + " '" + spec_path.string() + "'" +
-                          (json ? " --json" : "") + " > '" + out.string() + "' 2> '" + err.string() + "'";
-  const int status = std::system(cmd.c_str());
-  return Run{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+  return sliver_test::run_sliver("synth " + kind + " '" + sliver_test::write_scratch_file(spec) + "'" +
+                                 (json ? " --json" : ""));
 }
 
-bool one_line(const std::string& s) { return !s.empty() && s.find('\n') == s.size() - 1; }
+bool one_line(const std::string& s) { return sliver_test::is_one_line(s); }
 
 double bound(const nlohmann::json& v) {
   if (v.is_string()) return v.get<std::string>() == "inf" ? INFINITY : -INFINITY;

@@ -2,58 +2,23 @@
 // 20 none certified, 2 bad input, 1 output not written), JSON fields, determinism, one-line errors.
 #include <catch2/catch.hpp>
 
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
+#include <vector>
+
+#include "cli_run.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Run {
-  int code;
-  std::string out, err;
-};
+using sliver_test::CliRun;
+using sliver_test::read_text;
 
-fs::path scratch_dir() {
-  static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("sliver_tune_cli_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-Run sliver(const std::string& args) {
-  static int counter = 0;
-  const std::string id = std::to_string(counter++);
-  const fs::path out = scratch_dir() / ("out" + id), err = scratch_dir() / ("err" + id);
-  const std::string cmd = std::string("'") + SLIVER_BINARY + "' " + args + " > '" + out.string() + "' 2> '" + err.string() + "'";
-  const int status = std::system(cmd.c_str());
-  return Run{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
-}
-
-std::string write_spec(const std::string& text) {
-  static int counter = 0;
-  const fs::path p = scratch_dir() / ("spec" + std::to_string(counter++) + ".json");
-  std::ofstream(p) << text;
-  return p.string();
-}
-
-bool one_line(const std::string& s) { return !s.empty() && s.find('\n') == s.size() - 1; }
+CliRun sliver(const std::string& args) { return sliver_test::run_sliver(args); }
+std::string write_spec(const std::string& text) { return sliver_test::write_scratch_file(text); }
+bool one_line(const std::string& s) { return sliver_test::is_one_line(s); }
+fs::path scratch_dir() { return sliver_test::cli_scratch_dir(); }
 
 const char* kItoProblem = R"({"states": {"x": [-10, 10]}, "exclude": {"x": [-0.01, 0.01]},
   "params": {"p": [-1.2, 1.2]}, "constants": {"a": 1}, "drift": ["-a*x"], "diffusion": [["p*x"]], "V": "0.5*x^2"})";
@@ -66,7 +31,7 @@ std::string ito_spec(const std::string& extra) {
 }  // namespace
 
 TEST_CASE("tune: the Itô example gives the certified closed-form threshold", "[tune-cli]") {
-  const Run r = sliver("tune builtin:ito-scalar-gain --json --quiet");
+  const CliRun r = sliver("tune builtin:ito-scalar-gain --json --quiet");
   REQUIRE(r.code == 0);
   CHECK(r.err.empty());
   const auto j = nlohmann::json::parse(r.out);
@@ -81,7 +46,7 @@ TEST_CASE("tune: the Itô example gives the certified closed-form threshold", "[
   CHECK(j["search"]["local"] == "ipopt");
   CHECK(j["candidates"].size() >= 1);
   // Human-readable form and progress lines.
-  const Run h = sliver("tune builtin:ito-scalar-gain");
+  const CliRun h = sliver("tune builtin:ito-scalar-gain");
   CHECK(h.code == 0);
   CHECK(h.out.find("best certified:   a = ") != std::string::npos);
   CHECK(h.err.find("tune: global search GN_ISRES") != std::string::npos);
@@ -89,7 +54,7 @@ TEST_CASE("tune: the Itô example gives the certified closed-form threshold", "[
 
 TEST_CASE("tune: a sliding-mode law's switching amplitude meets its closed-form optimum", "[tune-cli]") {
   // Every optimal (k, eta) has 10 k + eta = 20.55 (builtin_specs: the worst case a = 2, b = 1, d = 0.5).
-  const Run r = sliver("tune builtin:smc-scalar-amplitude --json --quiet");
+  const CliRun r = sliver("tune builtin:smc-scalar-amplitude --json --quiet");
   REQUIRE(r.code == 0);
   const auto j = nlohmann::json::parse(r.out);
   const double k = j["gains"]["k"].get<double>(), eta = j["gains"]["eta"].get<double>();
@@ -101,8 +66,8 @@ TEST_CASE("tune: a sliding-mode law's switching amplitude meets its closed-form 
 TEST_CASE("tune: same seed, same answer; --out writes the JSON atomically", "[tune-cli]") {
   const std::string spec = write_spec(ito_spec(R"(, "search": {"global": "GN_CRS2_LM", "evaluations": 300})"));
   const fs::path out = scratch_dir() / "tuned.json";
-  const Run a = sliver("tune '" + spec + "' --json --quiet --seed 3 --out '" + out.string() + "'");
-  const Run b = sliver("tune '" + spec + "' --json --quiet --seed 3");
+  const CliRun a = sliver("tune '" + spec + "' --json --quiet --seed 3 --out '" + out.string() + "'");
+  const CliRun b = sliver("tune '" + spec + "' --json --quiet --seed 3");
   REQUIRE(a.code == 0);
   REQUIRE(b.code == 0);
   auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
@@ -110,10 +75,10 @@ TEST_CASE("tune: same seed, same answer; --out writes the JSON atomically", "[tu
   jb.erase("seconds");
   CHECK(ja == jb);
   CHECK(ja["search"]["seed"] == 3);
-  auto jf = nlohmann::json::parse(slurp(out));
+  auto jf = nlohmann::json::parse(read_text(out));
   jf.erase("seconds");
   CHECK(jf == ja);
-  const Run bad_out = sliver("tune '" + spec + "' --json --quiet --out /nonexistent-dir/x.json");
+  const CliRun bad_out = sliver("tune '" + spec + "' --json --quiet --out /nonexistent-dir/x.json");
   CHECK(bad_out.code == 1);
   CHECK(one_line(bad_out.err));
 }
@@ -122,7 +87,7 @@ TEST_CASE("tune: no certified gain exits 20 and reports the best uncertified one
   // a in [0, 0.7]: every a is below the threshold 0.72, so every candidate is refuted.
   const std::string spec = write_spec(std::string(R"({"problem": )") + kItoProblem + R"(, "gains": {"a": [0, 0.7]},
     "objective": {"kind": "amplitude", "expr": "a*x"}, "search": {"rounds": 2}})");
-  const Run r = sliver("tune '" + spec + "' --json --quiet");
+  const CliRun r = sliver("tune '" + spec + "' --json --quiet");
   REQUIRE(r.code == 20);
   const auto j = nlohmann::json::parse(r.out);
   CHECK(j["certified"] == false);
@@ -142,7 +107,7 @@ TEST_CASE("tune: a simulation cost through the runtime", "[tune-cli]") {
       "bind": {"k1": "/law/k/0", "k2": "/law/k/1"},
       "metric": "rms_tracking_error + 0.02*chattering_index"},
     "search": {"evaluations": 40, "local_evaluations": 20, "rounds": 1}})");
-  const Run r = sliver("tune '" + spec + "' --json --quiet");
+  const CliRun r = sliver("tune '" + spec + "' --json --quiet");
   REQUIRE((r.code == 0 || r.code == 20));
   const auto j = nlohmann::json::parse(r.out);
   CHECK(j["objective"]["kind"] == "simulation");
@@ -174,16 +139,16 @@ TEST_CASE("tune: bad input is one line and exit 2", "[tune-cli]") {
       R"({"problem": "builtin:nope", "gains": {"a": [0, 3]}, "objective": {"kind": "amplitude", "expr": "a"}})",
   };
   for (const auto& text : bad) {
-    const Run r = sliver("tune '" + write_spec(text) + "' --json --quiet");
+    const CliRun r = sliver("tune '" + write_spec(text) + "' --json --quiet");
     INFO(text);
     CHECK(r.code == 2);
     CHECK(one_line(r.err));
     CHECK(r.out.empty());
   }
-  const Run missing = sliver("tune /nonexistent/spec.json --json");
+  const CliRun missing = sliver("tune /nonexistent/spec.json --json");
   CHECK(missing.code == 2);
   CHECK(one_line(missing.err));
-  const Run unknown = sliver("tune builtin:nope --json");
+  const CliRun unknown = sliver("tune builtin:nope --json");
   CHECK(unknown.code == 2);
   CHECK(unknown.err.find("motor-rig-input") != std::string::npos);
 }

@@ -4,6 +4,7 @@
 #include <IpTNLP.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <nlopt.hpp>
@@ -49,6 +50,9 @@ struct Recorder {
   int evaluations = 0;
   Eigen::VectorXd last_k, last_c;
 
+  std::function<void(int, double)> progress;
+  std::chrono::steady_clock::time_point last_report = std::chrono::steady_clock::now();
+
   Recorder(const BoxNlp& problem, double tol) : nlp(problem), tolerance(tol) {}
 
   const Eigen::VectorXd& constraints_at(const Eigen::VectorXd& k) {
@@ -72,6 +76,10 @@ struct Recorder {
     if (!std::isfinite(p.objective)) p.objective = kInf;
     if (better_point(p, best, tolerance)) best = p;
     if (p.deepest < most_feasible.deepest || most_feasible.k.size() == 0) most_feasible = p;
+    if (progress && std::chrono::steady_clock::now() - last_report > std::chrono::seconds(1)) {
+      last_report = std::chrono::steady_clock::now();
+      progress(evaluations, best.objective);
+    }
     if (penalty > 0) return p.objective + penalty * (c.array().max(0.0)).sum();
     return p.objective;
   }
@@ -272,6 +280,7 @@ GlobalSearchResult global_search(const BoxNlp& nlp, const BoxSearchOptions& opti
   if (n == 0 || nlp.upper.size() != nlp.lower.size())
     throw std::invalid_argument("the gain box is empty or its bounds differ in size");
   Recorder recorder(nlp, options.feasibility_tolerance);
+  recorder.progress = options.progress;
   nlopt::opt opt(nlopt_global(options.global), n);
   opt.set_lower_bounds(to_std(nlp.lower));
   opt.set_upper_bounds(to_std(nlp.upper));
@@ -310,6 +319,7 @@ SearchPoint local_refine(const BoxNlp& nlp, const Eigen::VectorXd& start_point, 
   } else {
     const auto n = static_cast<unsigned>(start.size());
     Recorder recorder(nlp, options.feasibility_tolerance);
+    recorder.progress = options.progress;
     nlopt::opt opt(method == LocalMethod::cobyla ? nlopt::LN_COBYLA : nlopt::LD_SLSQP, n);
     opt.set_lower_bounds(to_std(nlp.lower));
     opt.set_upper_bounds(to_std(nlp.upper));

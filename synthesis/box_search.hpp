@@ -48,6 +48,8 @@ struct BoxSearchOptions {
   std::uint64_t seed = 1;
   double penalty = 1e3;                        // weight of the violation for methods without constraints
   double feasibility_tolerance = 1e-9;         // c_j <= this counts as satisfied
+  // Called about once a second during a search with the evaluations so far and the best objective.
+  std::function<void(int evaluations, double best_objective)> progress;
 };
 
 struct SearchPoint {

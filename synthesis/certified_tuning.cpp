@@ -259,6 +259,10 @@ class Tuner {
 
   TuningResult run() {
     const auto start = std::chrono::steady_clock::now();
+    if (options_.progress && !options_.search.progress)
+      options_.search.progress = [this](int evaluations, double best) {
+        note("search: " + std::to_string(evaluations) + " evaluations, best objective " + format_double(best));
+      };
     margin_ = options_.margin;
     const bool uses_samples = objective_.kind != TuningObjectiveKind::certified_box;
 
@@ -547,7 +551,7 @@ class Tuner {
   const verify::ItoProblem& problem_;
   const std::vector<GainRange>& gains_;
   const TuningObjective& objective_;
-  const TuningOptions& options_;
+  TuningOptions options_;  // a copy: the search's progress callback is filled in
   Layout layout_;
   verify::CompiledCondition condition_;
   SampleSet samples_;

@@ -9,6 +9,9 @@
 #pragma once
 
 #include <cfenv>
+#if defined(__x86_64__) && defined(__SSE2__)
+#include <xmmintrin.h>
+#endif
 
 namespace sliver {
 
@@ -36,6 +39,13 @@ class NearestRounding {
   int saved_;
 };
 
+#if defined(__x86_64__) && defined(__SSE2__)
+// Double arithmetic on x86-64 runs on SSE, whose mode is the RC field of MXCSR (bits 13-14, 10 =
+// toward +inf); std::fesetround sets it together with the x87 mode. Reading MXCSR is one instruction,
+// std::fegetround a library call (it showed at 5 % of a paving's profile).
+inline bool rounding_is_upward() { return (_mm_getcsr() & 0x6000u) == 0x4000u; }
+#else
 inline bool rounding_is_upward() { return std::fegetround() == FE_UPWARD; }
+#endif
 
 }  // namespace sliver

@@ -217,3 +217,18 @@ TEST_CASE("F is only proved where it is defined") {
   const CertifyResult r = certify_ito_condition(l.problem, l.condition, quiet_options(1e-3));
   REQUIRE(r.status != CertificateStatus::proved);
 }
+
+TEST_CASE("single-use conditions are recognised (the evaluator then skips the centered and affine forms)") {
+  // x^2 (-1 + 0.5 p^2): each variable once after the polynomial normal form.
+  CHECK(builtin("ito-scalar").condition.single_use);
+  // Van der Pol's F has x1 and x2 in several terms.
+  CHECK_FALSE(builtin("vanderpol").condition.single_use);
+  CHECK_FALSE(builtin("motor-rig").condition.single_use);
+  // A shared subexpression used twice counts twice.
+  const Loaded shared = load(R"({"states": {"x": [-1, 1]}, "drift": ["-sin(x) - sin(x)^3"], "V": "0.5*x^2"})");
+  CHECK_FALSE(shared.condition.single_use);
+  // Skipping them changes no verdict: the Itô example is still proved, its wide box still refuted.
+  const Loaded ito = builtin("ito-scalar"), wide = builtin("ito-scalar-wide");
+  CHECK(certify_ito_condition(ito.problem, ito.condition, quiet_options(1e-3)).status == CertificateStatus::proved);
+  CHECK(certify_ito_condition(wide.problem, wide.condition, quiet_options(1e-3)).status == CertificateStatus::refuted);
+}

@@ -21,19 +21,20 @@ Interval BoxEvaluator::constraint(std::size_t k, const Box& box) {
   return out;
 }
 
-BoxEnclosure BoxEvaluator::enclose(const Box& box) {
+BoxEnclosure& BoxEvaluator::enclose(const Box& box) {
   const std::size_t n = box.size();
-  BoxEnclosure e;
+  BoxEnclosure& e = enclosure_;
   // Natural extension of F and of its gradient in one pass (shared subexpressions computed once).
   outputs_.resize(n + 1);
   condition_.value_and_gradient.evaluate(box.data(), outputs_.data(), gradient_ws_);
   e.value = outputs_[0];
   e.gradient.assign(outputs_.begin() + 1, outputs_.end());
-  e.center = box_midpoint(box);
+  e.center.resize(n);
+  for (std::size_t i = 0; i < n; ++i) e.center[i] = midpoint(box[i]);
   scratch_.resize(n);
   for (std::size_t i = 0; i < n; ++i) scratch_[i] = Interval(e.center[i]);
   e.center_value = natural(scratch_);
-  if (is_empty(e.value) || e.value.upper() < 0) return e;
+  if (is_empty(e.value) || e.value.upper() < 0 || condition_.single_use) return e;
 
   if (options_.centered && !is_empty(e.center_value)) {
     // Mean-value form: F(B) in F(c) + sum_i G_i(B) (B_i - c_i). Sound for the nonsmooth functions
@@ -66,7 +67,7 @@ BoxEnclosure BoxEvaluator::enclose(const Box& box) {
 }
 
 void BoxEvaluator::refine_with_affine(const Box& box, BoxEnclosure& e) {
-  if (!options_.affine || is_empty(e.value) || e.value.upper() < 0) return;
+  if (!options_.affine || condition_.single_use || is_empty(e.value) || e.value.upper() < 0) return;
   const std::size_t n = box.size();
   AffineNoiseScope scope(n + 1);
   affine_inputs_.resize(n);

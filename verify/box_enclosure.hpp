@@ -31,7 +31,9 @@ class BoxEvaluator {
 
   // Natural extension and (if enabled) the centered form; affine arithmetic is a separate, later step
   // because it costs the most and is only worth it when the cheaper forms neither prove nor refute.
-  BoxEnclosure enclose(const Box& box);
+  // The result lives in the evaluator (its vectors are reused: no allocation per box) and is valid
+  // until the next call.
+  BoxEnclosure& enclose(const Box& box);
   // Intersects e.value with the affine enclosure (if enabled).
   void refine_with_affine(const Box& box, BoxEnclosure& e);
   // F over a (usually degenerate) box with no refinement: the natural extension.
@@ -52,6 +54,7 @@ class BoxEvaluator {
   std::vector<Interval> outputs_;
   std::vector<Affine> affine_inputs_;
   Box scratch_;
+  BoxEnclosure enclosure_;
 };
 
 }  // namespace sliver::verify

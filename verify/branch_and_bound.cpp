@@ -70,23 +70,23 @@ bool BoxProcessor::violates_constraint(const Box& box) {
 std::optional<Witness> BoxProcessor::check_witness(const std::vector<double>& point, const Box& keep,
                                                    const std::vector<SideRole>& roles) {
   const std::size_t n = problem_.states.size();
-  Box w(point.size());
-  Witness witness;
-  witness.point = point;
+  Box& w = witness_box_;
+  w.resize(point.size());
+  // The reported point: as given, pulled into the inner ranges, midpoints of the sides kept whole.
+  auto reported = [&](std::size_t i) {
+    const VariableRange& range = i < n ? problem_.states[i] : problem_.params[i - n];
+    if (!roles.empty() && roles[i] != SideRole::free) return midpoint(keep[i]);
+    if (is_empty(range.inner)) return point[i];
+    return std::clamp(point[i], range.inner.lower(), range.inner.upper());
+  };
   for (std::size_t i = 0; i < point.size(); ++i) {
     const VariableRange& range = i < n ? problem_.states[i] : problem_.params[i - n];
     if (!roles.empty() && roles[i] != SideRole::free) {
-      // Kept whole: the witness then holds for every value of this side at once.
-      w[i] = keep[i];
-      witness.point[i] = midpoint(keep[i]);
-      continue;
-    }
-    if (is_empty(range.inner)) {
+      w[i] = keep[i];  // kept whole: the witness then holds for every value of this side at once
+    } else if (is_empty(range.inner)) {
       w[i] = range.outer;  // a thin decimal range: its enclosure contains the written value
     } else {
-      const double v = std::clamp(point[i], range.inner.lower(), range.inner.upper());
-      w[i] = Interval(v);
-      witness.point[i] = v;
+      w[i] = Interval(reported(i));
     }
   }
   if (!problem_.exclude.empty()) {
@@ -102,6 +102,9 @@ std::optional<Witness> BoxProcessor::check_witness(const std::vector<double>& po
   if (!evaluator_.defined_on(w)) return std::nullopt;
   const Interval f = evaluator_.natural(w);
   if (is_empty(f) || !(f.lower() >= 0)) return std::nullopt;
+  Witness witness;
+  witness.point.resize(point.size());
+  for (std::size_t i = 0; i < point.size(); ++i) witness.point[i] = reported(i);
   witness.value_lower = f.lower();
   return witness;
 }
@@ -138,7 +141,7 @@ BoxOutcome BoxProcessor::process(const Box& box, const std::vector<SideRole>& ro
     out.verdict = BoxVerdict::discarded;
     return out;
   }
-  BoxEnclosure e = evaluator_.enclose(box);
+  BoxEnclosure& e = evaluator_.enclose(box);
   auto proved = [&] { return !is_empty(e.value) && e.value.upper() < 0 && evaluator_.defined_on(box); };
   if (proved()) {
     out.verdict = BoxVerdict::proved;
@@ -146,7 +149,8 @@ BoxOutcome BoxProcessor::process(const Box& box, const std::vector<SideRole>& ro
     return out;
   }
   if (!is_empty(e.center_value) && e.center_value.upper() >= 0) {
-    if (auto w = check_witness(e.center, box, {})) {
+    candidate_ = e.center;
+    if (auto w = check_witness(candidate_, box, {})) {
       out.verdict = BoxVerdict::refuted;
       out.witness = std::move(w);
       return out;
@@ -155,7 +159,8 @@ BoxOutcome BoxProcessor::process(const Box& box, const std::vector<SideRole>& ro
   // The vertex where the linearisation of F is largest: violations often sit at corners of the
   // parameter box, far from the midpoint.
   if (!e.gradient.empty()) {
-    std::vector<double> vertex = e.center;
+    std::vector<double>& vertex = candidate_;
+    vertex = e.center;
     bool moved = false;
     for (std::size_t i = 0; i < box.size(); ++i) {
       if (is_empty(e.gradient[i]) || width(box[i]) == 0) continue;

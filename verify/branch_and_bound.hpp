@@ -104,6 +104,8 @@ class BoxProcessor {
   const CompiledCondition& condition_;
   BoxEvaluator evaluator_;
   double min_width_;
+  Box witness_box_;               // check_witness's evaluation box (reused)
+  std::vector<double> candidate_;  // witness candidates: midpoint, vertex (reused)
 };
 
 }  // namespace sliver::verify

@@ -39,6 +39,18 @@ expr::Expr lyapunov_function(const ItoProblem& problem) {
   return expr::constant("0.5") * v;
 }
 
+// Counts the occurrences of each variable in the tree that the DAG stands for (a shared
+// subexpression counts once per use); false as soon as one occurs twice or the walk exceeds its budget.
+bool each_variable_once(const expr::Expr& e, std::vector<int>& count, std::size_t& budget) {
+  if (e.is_constant_expression()) return true;
+  if (budget == 0) return false;
+  --budget;
+  if (e.is_variable()) return ++count[static_cast<std::size_t>(e.variable_index())] <= 1;
+  for (int i = 0; i < e.num_args(); ++i)
+    if (!each_variable_once(e.arg(i), count, budget)) return false;
+  return true;
+}
+
 }  // namespace
 
 CompiledCondition compile_condition(const ItoProblem& problem) {
@@ -98,6 +110,9 @@ CompiledCondition compile_condition(const ItoProblem& problem) {
   c.condition = f;
   c.num_variables = static_cast<std::size_t>(num_vars);
   c.smooth = !expr::has_discontinuity(original);
+  std::vector<int> occurrences(static_cast<std::size_t>(num_vars), 0);
+  std::size_t walk_budget = 10'000;
+  c.single_use = each_variable_once(f, occurrences, walk_budget);
   c.value = expr::Tape::compile({f}, num_vars);
   c.domain = collect_domain_guards(original, num_vars);
   std::vector<expr::Expr> outputs{f};

@@ -58,6 +58,10 @@ struct CompiledCondition {
   std::vector<expr::Tape> constraints;  // h_k
   DomainGuards domain;                  // where F is defined
   bool smooth = true;                   // F has no sign/jump: mean-value forms are informative
+  // Every variable occurs at most once in F's expression tree: the natural interval extension is
+  // then the exact range up to rounding (Moore's single-use theorem), and the centered and affine
+  // forms cannot tighten it, so the evaluator skips them.
+  bool single_use = false;
   std::size_t num_variables = 0;
 };
 

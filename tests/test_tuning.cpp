@@ -3,9 +3,11 @@
 // example; determinism; bad input).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
+#include "numerics/mpfr_scalar.hpp"
 #include "numerics/rounding.hpp"
 #include "synthesis/box_search.hpp"
 #include "synthesis/certified_tuning.hpp"
@@ -79,6 +81,37 @@ verify::CertificateStatus recheck(verify::ItoProblem p, const std::vector<std::s
   o.min_width = p.min_width;
   o.quiet = true;
   return verify::certify_ito_condition(p, condition, o).status;
+}
+
+// Max of F over random region points at the gains k, in 256-bit MPFR (an independent check of a
+// certificate: a proved condition must be negative at every point).
+double sampled_max_mpfr(const verify::ItoProblem& p, const std::vector<std::string>& gains, const Eigen::VectorXd& k,
+                        int points) {
+  const auto condition = verify::compile_condition(p);
+  const auto names = p.variable_names();
+  std::mt19937_64 rng(42);
+  MpfrPrecision precision(256);
+  double worst = -INFINITY;
+  for (int n = 0; n < points; ++n) {
+    std::vector<MpfrFloat> in;
+    bool inside_exclude = !p.exclude.empty();
+    for (std::size_t v = 0; v < names.size(); ++v) {
+      double x = 0;
+      const auto gain = std::find(gains.begin(), gains.end(), names[v]);
+      if (gain != gains.end()) {
+        x = k[gain - gains.begin()];
+      } else {
+        const auto& r = v < p.states.size() ? p.states[v] : p.params[v - p.states.size()];
+        x = std::uniform_real_distribution<double>(r.inner.lower(), r.inner.upper())(rng);
+        if (v < p.states.size() && !p.exclude.empty())
+          inside_exclude = inside_exclude && x > p.exclude[v].outer.lower() && x < p.exclude[v].outer.upper();
+      }
+      in.emplace_back(x);
+    }
+    if (inside_exclude) continue;
+    worst = std::max(worst, condition.value.evaluate(in)[0].convert_to<double>());
+  }
+  return worst;
 }
 
 }  // namespace
@@ -158,6 +191,7 @@ TEST_CASE("certified tuning of the Itô example reaches the closed-form threshol
   CHECK(best.objective >= 10 * a);          // a rigorous upper bound of sup |a x| = 10 a
   CHECK(best.objective <= 10 * a * (1 + 1e-8));
   CHECK(recheck(problem, {"a"}, best.gains) == verify::CertificateStatus::proved);
+  CHECK(sampled_max_mpfr(problem, {"a"}, best.gains, 5000) < 0);
   // Below the threshold the verifier must refute.
   CHECK(recheck(problem, {"a"}, Eigen::VectorXd::Constant(1, 0.719)) == verify::CertificateStatus::refuted);
   CHECK(r.local == LocalMethod::ipopt);
@@ -179,10 +213,18 @@ TEST_CASE("certified tuning of the motor rig: every proved candidate re-proves",
       ++proved;
       CHECK(recheck(problem, {"k1", "k2"}, c.gains) == verify::CertificateStatus::proved);
     }
-    if (c.status == verify::CertificateStatus::refuted) CHECK(c.witness.has_value());
+    if (c.status == verify::CertificateStatus::refuted) {
+      REQUIRE(c.witness.has_value());
+      // The witness, re-evaluated in 256-bit MPFR: F >= 0 there.
+      MpfrPrecision precision(256);
+      const auto condition = verify::compile_condition(problem);
+      std::vector<MpfrFloat> in(c.witness->point.begin(), c.witness->point.end());
+      CHECK(condition.value.evaluate(in)[0].convert_to<double>() >= -1e-60);
+    }
   }
   CHECK(proved >= 1);
   const auto& best = r.candidates[*r.best_certified];
+  CHECK(sampled_max_mpfr(problem, {"k1", "k2"}, best.gains, 20000) < 0);
   // The paving of builtin:motor-rig-gains certifies boxes up to k1 + 2 k2 = 2.91; the tuner gets below.
   CHECK(best.objective < 2.91);
   if (r.best_uncertified) CHECK(r.candidates[*r.best_uncertified].objective < best.objective);

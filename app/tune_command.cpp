@@ -1,4 +1,4 @@
-// sliver tune SPEC.json [--json] [--quiet] [--seed N] [--out FILE]
+// sliver tune SPEC.json [--json] [--quiet] [--seed N] [--threads N] [--out FILE]
 //
 // Gains in a box minimising an objective, each candidate sent through the verifier (synthesis/
 // certified_tuning.hpp; spec and output in docs/synthesis.md). Exit codes: 0 a certified gain was
@@ -23,6 +23,7 @@ struct TuneOptions {
   std::string spec, out;
   bool json = false, quiet = false;
   long seed = -1;
+  int threads = 0;
 };
 
 Json gains_json(const TuneSpec& t, const Eigen::VectorXd& k) {
@@ -120,6 +121,8 @@ int run_tune(const TuneOptions& o) {
     std::string dir;
     t = tune_spec_from_json(load_tune_spec(o.spec, dir), dir);
     if (o.seed >= 0) t.options.search.seed = static_cast<std::uint64_t>(o.seed);
+    if (o.threads < 0) throw std::invalid_argument("--threads must be >= 0");
+    t.options.threads = o.threads;
   } catch (const std::exception& e) {
     std::cerr << "sliver tune: " << e.what() << "\n";
     return kExitBadInput;
@@ -159,6 +162,7 @@ void add_tune_command(CLI::App& cli, Action& action) {
   cmd->add_flag("--json", o->json, "Print the result as JSON");
   cmd->add_flag("--quiet", o->quiet, "No progress on stderr");
   cmd->add_option("--seed", o->seed, "Seed of the global search (default: the spec's, else 1)");
+  cmd->add_option("--threads", o->threads, "Verifier threads (default: all cores; the answer does not depend on it)");
   cmd->add_option("--out", o->out, "Also write the JSON result to this file (atomically)");
   cmd->callback([&action, o] { action = [o] { return run_tune(*o); }; });
 }

@@ -473,6 +473,7 @@ class Tuner {
     o.tolerance = objective_.pave_tolerance > 0 ? objective_.pave_tolerance : paved_width_ / 20;
     o.min_width = min_width();
     o.quiet = true;
+    o.threads = options_.threads;
     return verify::pave_parameters(p, condition_, o).volume_certified;
   }
 
@@ -497,6 +498,7 @@ class Tuner {
     o.min_width = min_width();
     o.max_boxes = options_.verify_boxes;
     o.quiet = true;
+    o.threads = options_.threads;
     const verify::CertifyResult r = verify::certify_ito_condition(fixed, condition_, o);
     c.status = r.status;
     c.witness = r.witness;

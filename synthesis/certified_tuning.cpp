@@ -113,10 +113,32 @@ class SampleSet {
     for (std::size_t g : layout_.gain) point[g] = 0;
     if (!in_region(point)) return false;
     if (std::find(points_.begin(), points_.end(), point) != points_.end()) return false;
+    weights_.push_back(weight_of(point));
+    points_.push_back(std::move(point));
+    return true;
+  }
+
+  double weight_of(const std::vector<double>& point) const {
     double z2 = 0;
     for (std::size_t i = 0; i < layout_.num_states; ++i) z2 += (point[i] / half_width_[i]) * (point[i] / half_width_[i]);
-    points_.push_back(std::move(point));
-    weights_.push_back(std::max(z2, 1e-6));
+    return std::max(z2, 1e-6);
+  }
+
+  bool in_region(const std::vector<double>& point) const {
+    if (!problem_.exclude.empty()) {
+      bool inside = true;
+      for (std::size_t i = 0; i < layout_.num_states; ++i) {
+        const Interval e = problem_.exclude[i].outer;
+        inside = inside && point[i] > e.lower() && point[i] < e.upper();
+      }
+      if (inside) return false;
+    }
+    for (const auto& h : condition_.constraints) {
+      double value = 0;
+      expr::Workspace<double> ws;
+      h.evaluate(point.data(), &value, ws);
+      if (!(value <= 0)) return false;
+    }
     return true;
   }
 
@@ -141,24 +163,6 @@ class SampleSet {
       add(point);
     }
     corners_ = points_.size();
-  }
-
-  bool in_region(const std::vector<double>& point) const {
-    if (!problem_.exclude.empty()) {
-      bool inside = true;
-      for (std::size_t i = 0; i < layout_.num_states; ++i) {
-        const Interval e = problem_.exclude[i].outer;
-        inside = inside && point[i] > e.lower() && point[i] < e.upper();
-      }
-      if (inside) return false;
-    }
-    for (const auto& h : condition_.constraints) {
-      double value = 0;
-      expr::Workspace<double> ws;
-      h.evaluate(point.data(), &value, ws);
-      if (!(value <= 0)) return false;
-    }
-    return true;
   }
 
   const verify::ItoProblem& problem_;
@@ -309,7 +313,10 @@ class Tuner {
       k = next;
       if (verify_candidate(k, "round " + std::to_string(round))) break;
       const TunedCandidate& c = result_.candidates.back();
-      if (c.witness) samples_.add(c.witness->point);
+      if (c.witness) {
+        samples_.add(c.witness->point);
+        add_worst_point_near(c.witness->point, k);
+      }
       // The samples alone converge slowly onto a boundary that is a continuum: the margin grows too.
       margin_ = margin_ <= 0 ? 1e-3 * scale : std::min(3 * margin_, scale);
     }
@@ -327,6 +334,41 @@ class Tuner {
  private:
   void note(const std::string& line) const {
     if (options_.progress) options_.progress(line);
+  }
+
+  // The exchange step of semi-infinite programming: from a witness, a local maximum of F / w over
+  // the state x parameter box at the gains k (LN_COBYLA on the box) becomes a sample too, so the
+  // next candidate has to satisfy the worst nearby point, not just the one the verifier met first.
+  void add_worst_point_near(const std::vector<double>& witness, const Eigen::VectorXd& k) {
+    const auto m = static_cast<Eigen::Index>(layout_.sampled.size());
+    if (m == 0) return;
+    BoxNlp nlp;
+    nlp.lower.resize(m);
+    nlp.upper.resize(m);
+    Eigen::VectorXd start(m);
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const auto [lo, hi] = sample_bounds(range_of(problem_, layout_.sampled[static_cast<std::size_t>(i)]));
+      nlp.lower[i] = lo;
+      nlp.upper[i] = hi;
+      start[i] = std::clamp(witness[layout_.sampled[static_cast<std::size_t>(i)]], lo, hi);
+    }
+    std::vector<double> point = witness;
+    auto place = [this, &point](const Eigen::VectorXd& v) {
+      for (std::size_t i = 0; i < layout_.sampled.size(); ++i) point[layout_.sampled[i]] = v[static_cast<Eigen::Index>(i)];
+    };
+    nlp.objective = [&](const Eigen::VectorXd& v, Eigen::VectorXd*) {
+      place(v);
+      if (!samples_.in_region(point)) return kInf;  // outside the region: not a counterexample
+      return -condition_eval_(point, k, nullptr) / samples_.weight_of(point);
+    };
+    BoxSearchOptions o;
+    o.local = LocalMethod::cobyla;
+    o.local_evaluations = 100 * static_cast<int>(m);
+    int evaluations = 0;
+    const SearchPoint worst = local_refine(nlp, start, o, evaluations);
+    if (!std::isfinite(worst.objective) || worst.objective > 0) return;  // F < 0 there: nothing to learn
+    place(worst.k);
+    samples_.add(point);
   }
 
   // Median of |F_j / w_j| at k: the unit of the margin.

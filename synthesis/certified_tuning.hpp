@@ -7,10 +7,11 @@
 // corners of the state x parameter box, the corners of the exclude box): constraints
 //     F(s_j; k) / w_j + margin <= 0,   w_j = max(|x_j ./ h|^2, 1e-6) (h the state box half-widths),
 // so a candidate is a floating-point guess until the verifier proves it. A refuted candidate's
-// witness becomes a new sample point (a counterexample-guided loop); a candidate that does not move
-// raises the margin as well. If no candidate is proved, points between the last one and the deepest
-// point of the global search (least max_j F_j / w_j) are tried. Finally the segment from the best
-// proved candidate toward the best unproved one of lower objective is bisected (each midpoint verified).
+// witness becomes a new sample point (a counterexample-guided loop), with a local maximum of F / w
+// near it (the exchange step), and the margin grows. If no candidate is proved, points between the
+// last one and the deepest point of the global search (least max_j F_j / w_j) are tried. Finally
+// the segment from the best proved candidate toward the best unproved one of lower objective is
+// bisected (each midpoint verified).
 //
 // Objectives (all minimised):
 //   amplitude      sup |a(x, p; k)| over the state box x parameter box, a an expression (the largest

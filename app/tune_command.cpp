@@ -2,10 +2,11 @@
 //
 // Gains in a box minimising an objective, each candidate sent through the verifier (synthesis/
 // certified_tuning.hpp; spec and output in docs/synthesis.md). Exit codes: 0 a certified gain was
-// found, 20 none of the candidates was proved (the best uncertified one is still reported), 2 bad
-// input (one line on stderr), 1 the --out file could not be written.
+// found, 20 none of the candidates was certified (the best uncertified one is still reported), 2 bad
+// input (one line on stderr), 1 the run failed (out of memory, an optimiser) or --out was not written.
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "app/json_decimal.hpp"
 #include "app/output_files.hpp"
@@ -17,12 +18,12 @@ namespace sliver::app {
 namespace {
 
 constexpr int kExitNotCertified = 20;
-constexpr int kExitOutputFailed = 1;
+constexpr int kExitFailed = 1;  // the run failed (out of memory, an optimiser) or --out was not written
 
 struct TuneOptions {
   std::string spec, out;
   bool json = false, quiet = false;
-  long seed = -1;
+  std::optional<std::int64_t> seed;
   int threads = 0;
 };
 
@@ -42,6 +43,7 @@ Json candidate_json(const TuneSpec& t, const synthesis::TunedCandidate& c) {
     j["sample_violation"] = json_from_double(c.sample_violation);
   Json v = Json::object();
   v["status"] = verify::to_string(c.status);
+  if (c.vacuous) v["vacuous"] = true;  // proved over an empty region: not certified
   v["boxes"] = Json{{"proved", c.boxes.proved},
                     {"refuted", c.boxes.refuted},
                     {"undecided", c.boxes.undecided},
@@ -104,7 +106,7 @@ void print_summary(const TuneSpec& t, const synthesis::TuningResult& r) {
     for (std::size_t g = 0; g < t.gains.size(); ++g)
       std::cout << (g ? ", " : "") << t.gains[g].name << " = " << format_double(c.gains[static_cast<Eigen::Index>(g)]);
     std::cout << "; objective " << format_double(c.objective) << " (" << c.origin << ", verifier "
-              << verify::to_string(c.status) << ")\n";
+              << verify::to_string(c.status) << (c.vacuous ? ", vacuous: the region is empty" : "") << ")\n";
   };
   std::cout << "objective: " << objective_meaning(t) << "\n";
   line("best certified:   ", r.best_certified);
@@ -120,8 +122,11 @@ int run_tune(const TuneOptions& o) {
   try {
     std::string dir;
     t = tune_spec_from_json(load_tune_spec(o.spec, dir), dir);
-    if (o.seed >= 0) t.options.search.seed = static_cast<std::uint64_t>(o.seed);
-    if (o.threads < 0) throw std::invalid_argument("--threads must be >= 0");
+    if (o.seed) {
+      if (*o.seed < 0) throw std::invalid_argument("--seed must be >= 0");
+      t.options.search.seed = static_cast<std::uint64_t>(*o.seed);
+    }
+    if (o.threads < 0 || o.threads > 1024) throw std::invalid_argument("--threads must be from 0 to 1024");
     t.options.threads = o.threads;
   } catch (const std::exception& e) {
     std::cerr << "sliver tune: " << e.what() << "\n";
@@ -134,6 +139,12 @@ int run_tune(const TuneOptions& o) {
   } catch (const std::invalid_argument& e) {
     std::cerr << "sliver tune: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "sliver tune: out of memory\n";
+    return kExitFailed;
+  } catch (const std::exception& e) {
+    std::cerr << "sliver tune: " << e.what() << "\n";
+    return kExitFailed;
   }
   const Json out = result_json(t, r);
   if (!o.out.empty()) {
@@ -141,7 +152,7 @@ int run_tune(const TuneOptions& o) {
       write_file_atomically(o.out, out.dump(2) + "\n");
     } catch (const std::exception& e) {
       std::cerr << "sliver tune: " << e.what() << "\n";
-      return kExitOutputFailed;
+      return kExitFailed;
     }
   }
   if (o.json)

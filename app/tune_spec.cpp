@@ -1,6 +1,7 @@
 #include "app/tune_spec.hpp"
 
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -125,9 +126,15 @@ double number(const Json& v, const std::string& what) {
   return x;
 }
 
-long integer(const Json& v, const std::string& what, long min) {
-  if (!v.is_number_integer() || v.get<long>() < min)
-    throw std::invalid_argument(what + " must be an integer >= " + std::to_string(min));
+long integer(const Json& v, const std::string& what, long min, long max) {
+  // nlohmann stores non-negative integers as unsigned: compare those as unsigned (no overflow).
+  const bool in_range =
+      v.is_number_unsigned()  ? (min <= 0 || v.get<unsigned long>() >= static_cast<unsigned long>(min)) &&
+                                    v.get<unsigned long>() <= static_cast<unsigned long>(max)
+      : v.is_number_integer() ? v.get<long>() >= min && v.get<long>() <= max
+                              : false;
+  if (!in_range)
+    throw std::invalid_argument(what + " must be an integer from " + std::to_string(min) + " to " + std::to_string(max));
   return v.get<long>();
 }
 
@@ -285,13 +292,18 @@ TuneSpec tune_spec_from_json(const Json& spec, const std::string& dir) {
                                           "' (auto, ipopt, LN_COBYLA, LD_SLSQP, none)");
       s.local = *m;
     }
-    if (so.contains("evaluations")) s.global_evaluations = static_cast<int>(integer(so["evaluations"], "'evaluations'", 1));
+    constexpr long kMaxEvaluations = 100'000'000;
+    if (so.contains("evaluations"))
+      s.global_evaluations = static_cast<int>(integer(so["evaluations"], "'evaluations'", 1, kMaxEvaluations));
     if (so.contains("local_evaluations"))
-      s.local_evaluations = static_cast<int>(integer(so["local_evaluations"], "'local_evaluations'", 1));
-    if (so.contains("population")) s.population = static_cast<unsigned>(integer(so["population"], "'population'", 0));
-    if (so.contains("seed")) s.seed = static_cast<std::uint64_t>(integer(so["seed"], "'seed'", 0));
-    if (so.contains("rounds")) t.options.rounds = static_cast<int>(integer(so["rounds"], "'rounds'", 0));
-    if (so.contains("samples")) t.options.samples = static_cast<std::size_t>(integer(so["samples"], "'samples'", 0));
+      s.local_evaluations = static_cast<int>(integer(so["local_evaluations"], "'local_evaluations'", 1, kMaxEvaluations));
+    if (so.contains("population"))
+      s.population = static_cast<unsigned>(integer(so["population"], "'population'", 0, 1'000'000));
+    if (so.contains("seed"))
+      s.seed = static_cast<std::uint64_t>(integer(so["seed"], "'seed'", 0, std::numeric_limits<long>::max()));
+    if (so.contains("rounds")) t.options.rounds = static_cast<int>(integer(so["rounds"], "'rounds'", 0, 1000));
+    // Ipopt's time per round grows fast with the samples (dense constraint Jacobian).
+    if (so.contains("samples")) t.options.samples = static_cast<std::size_t>(integer(so["samples"], "'samples'", 0, 10'000));
     if (so.contains("margin")) {
       t.options.margin = number(so["margin"], "'margin'");
       if (t.options.margin < 0) throw std::invalid_argument("'margin' must be >= 0");
@@ -304,7 +316,8 @@ TuneSpec tune_spec_from_json(const Json& spec, const std::string& dir) {
   if (spec.contains("verify")) {
     const Json& v = spec["verify"];
     check_keys(v, {"max_boxes", "min_width"}, "verify");
-    if (v.contains("max_boxes")) t.options.verify_boxes = static_cast<std::size_t>(integer(v["max_boxes"], "'max_boxes'", 1));
+    if (v.contains("max_boxes"))
+      t.options.verify_boxes = static_cast<std::size_t>(integer(v["max_boxes"], "'max_boxes'", 1, 1'000'000'000));
     if (v.contains("min_width")) {
       t.options.min_width = number(v["min_width"], "'min_width'");
       if (!(t.options.min_width > 0)) throw std::invalid_argument("'min_width' must be > 0");

@@ -80,7 +80,11 @@ struct Recorder {
       last_report = std::chrono::steady_clock::now();
       progress(evaluations, best.objective);
     }
-    if (penalty > 0) return p.objective + penalty * (c.array().max(0.0)).sum();
+    if (penalty > 0) {
+      double violation = 0;
+      for (Eigen::Index j = 0; j < c.size(); ++j) violation += std::isfinite(c[j]) ? std::max(0.0, c[j]) : 1e300;
+      return p.objective + penalty * violation;
+    }
     return p.objective;
   }
 };
@@ -124,17 +128,19 @@ nlopt::algorithm nlopt_global(GlobalMethod m) {
 
 std::vector<double> to_std(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
-// Runs one NLopt optimisation; NLopt's own failures (round-off limited, a forced stop) end the run
-// and leave what the recorder saw.
+// Runs one NLopt optimisation. NLopt's refusal of its arguments (a population too small for the
+// method, say) is bad input and propagates as std::invalid_argument; its other failures (round-off
+// limited, a forced stop) end the run and leave what the recorder saw.
 void run_nlopt(nlopt::opt& opt, const Eigen::VectorXd& start) {
   std::vector<double> x = to_std(start);
   double f = 0;
   try {
     opt.optimize(x, f);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("NLopt ") + opt.get_algorithm_name() + " rejected the search: " + e.what());
   } catch (const std::bad_alloc&) {
     throw;
   } catch (const std::exception&) {
-    // nlopt::roundoff_limited and friends: the recorded points stand.
   }
 }
 
@@ -228,7 +234,8 @@ Eigen::VectorXd run_ipopt(const BoxNlp& nlp, const Eigen::VectorXd& start, const
   opts->SetNumericValue("tol", 1e-10);
   opts->SetNumericValue("constr_viol_tol", std::max(1e-12, options.feasibility_tolerance));
   opts->SetNumericValue("bound_relax_factor", 0.0);  // stay inside the gain box
-  if (app->Initialize() != Ipopt::Solve_Succeeded) throw std::runtime_error("Ipopt failed to initialise");
+  // An empty file name: no ./ipopt.opt is read (it could switch on printing to stdout).
+  if (app->Initialize(std::string()) != Ipopt::Solve_Succeeded) throw std::runtime_error("Ipopt failed to initialise");
   app->OptimizeTNLP(adapter);
   evaluations += adapter->evaluations;
   return adapter->solution.size() == start.size() ? clamp_to_box(nlp, adapter->solution) : start;
@@ -294,6 +301,7 @@ GlobalSearchResult global_search(const BoxNlp& nlp, const BoxSearchOptions& opti
   opt.set_min_objective(nlopt_objective, &recorder);
   nlopt::srand(options.seed);
   run_nlopt(opt, (nlp.lower + nlp.upper) / 2);
+  if (recorder.evaluations == 0) throw std::invalid_argument("the global search evaluated no point");
   GlobalSearchResult result;
   result.best = recorder.best;
   result.most_feasible = recorder.most_feasible;

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <random>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -23,6 +24,7 @@ struct Layout {
   std::vector<std::size_t> gain;     // variable index of gain i
   std::vector<std::size_t> sampled;  // every other variable
   std::size_t num_states = 0, num_variables = 0;
+  std::vector<bool> gain_constraint;  // constraint k depends on a gain: the region moves with k
 };
 
 Layout make_layout(const verify::ItoProblem& problem, const std::vector<GainRange>& gains) {
@@ -44,6 +46,16 @@ Layout make_layout(const verify::ItoProblem& problem, const std::vector<GainRang
   if (gains.empty()) throw std::invalid_argument("no gains to tune");
   for (std::size_t v = 0; v < l.num_variables; ++v)
     if (std::find(l.gain.begin(), l.gain.end(), v) == l.gain.end()) l.sampled.push_back(v);
+  for (const auto& text : problem.constraints) {
+    bool depends = false;
+    try {
+      const expr::Expr h = expr::parse_expression(text, names, problem.constants);
+      for (std::size_t g : l.gain) depends = depends || h.depends_on(static_cast<int>(g));
+    } catch (const std::exception&) {
+      depends = true;  // compile_condition reports the error
+    }
+    l.gain_constraint.push_back(depends);
+  }
   return l;
 }
 
@@ -112,7 +124,7 @@ class SampleSet {
   bool add(std::vector<double> point) {
     for (std::size_t g : layout_.gain) point[g] = 0;
     if (!in_region(point)) return false;
-    if (std::find(points_.begin(), points_.end(), point) != points_.end()) return false;
+    if (!known_.insert(point).second) return false;
     weights_.push_back(weight_of(point));
     points_.push_back(std::move(point));
     return true;
@@ -133,10 +145,26 @@ class SampleSet {
       }
       if (inside) return false;
     }
-    for (const auto& h : condition_.constraints) {
+    return constraints_hold(point, false);
+  }
+
+  // Is sample j in the region at the gains k? Only the constraints that depend on the gains can
+  // say no (the others were checked when it was added).
+  bool in_region_at(std::size_t j, const Eigen::VectorXd& k) {
+    if (std::find(layout_.gain_constraint.begin(), layout_.gain_constraint.end(), true) == layout_.gain_constraint.end())
+      return true;
+    scratch_ = points_[j];
+    for (std::size_t i = 0; i < layout_.gain.size(); ++i) scratch_[layout_.gain[i]] = k[static_cast<Eigen::Index>(i)];
+    return constraints_hold(scratch_, true);
+  }
+
+  // The point with its gain slots filled: the constraints of one kind (gain-dependent or not) hold.
+  bool constraints_hold(const std::vector<double>& point, bool gain_dependent) const {
+    for (std::size_t c = 0; c < condition_.constraints.size(); ++c) {
+      if (layout_.gain_constraint[c] != gain_dependent) continue;
       double value = 0;
       expr::Workspace<double> ws;
-      h.evaluate(point.data(), &value, ws);
+      condition_.constraints[c].evaluate(point.data(), &value, ws);
       if (!(value <= 0)) return false;
     }
     return true;
@@ -169,7 +197,9 @@ class SampleSet {
   const verify::CompiledCondition& condition_;
   const Layout& layout_;
   std::vector<double> half_width_;
+  std::vector<double> scratch_;
   std::vector<std::vector<double>> points_;
+  std::set<std::vector<double>> known_;  // points_ as a set, for the duplicate test
   std::vector<double> weights_;
   std::size_t corners_ = 0;
 };
@@ -239,6 +269,7 @@ class Tuner {
           throw std::invalid_argument(std::string("objective expression: ") + e.what());
         }
         amplitude_tape_ = expr::Tape::compile({a}, static_cast<int>(layout_.num_variables));
+        amplitude_guards_ = verify::collect_domain_guards(a, static_cast<int>(layout_.num_variables));
         amplitude_gradient_tape_ = value_and_gradient_tape(a, layout_.num_variables);
         amplitude_eval_.emplace(amplitude_gradient_tape_, layout_);
         break;
@@ -275,6 +306,7 @@ class Tuner {
     note("global search " + to_string(options_.search.global) + ": " + std::to_string(global.evaluations) +
          " evaluations, best " + gains_text(global.best.k) + " objective " + format_double(global.best.objective));
     Eigen::VectorXd k = global.best.k;
+    if (k.size() != static_cast<Eigen::Index>(gains_.size())) throw std::invalid_argument("the global search returned no point");
     verify_candidate(k, "global");
 
     LocalMethod local = options_.search.local;
@@ -358,7 +390,8 @@ class Tuner {
     };
     nlp.objective = [&](const Eigen::VectorXd& v, Eigen::VectorXd*) {
       place(v);
-      if (!samples_.in_region(point)) return kInf;  // outside the region: not a counterexample
+      // Outside the region (at these gains): not a counterexample.
+      if (!samples_.in_region(point) || !samples_.constraints_hold(point, true)) return kInf;
       return -condition_eval_(point, k, nullptr) / samples_.weight_of(point);
     };
     BoxSearchOptions o;
@@ -375,6 +408,7 @@ class Tuner {
   double typical_condition_scale(const Eigen::VectorXd& k) {
     std::vector<double> v;
     for (std::size_t j = 0; j < samples_.count(); ++j) {
+      if (!samples_.in_region_at(j, k)) continue;
       const std::vector<double>& p = samples_.point(j);
       v.push_back(std::abs(condition_eval_(p, k, nullptr) / samples_.weight(j)));
     }
@@ -384,27 +418,34 @@ class Tuner {
     return std::isfinite(m) && m > 0 ? m : 1;
   }
 
-  // c_j(k) = F(s_j; k) / w_j + margin, with dc_j/dk.
+  // c_j(k) = F(s_j; k) / w_j + margin, with dc_j/dk; -1 (satisfied) for a sample that the gains
+  // k move out of the region (a constraint that depends on the gains).
   void sample_constraints(const Eigen::VectorXd& k, Eigen::Ref<Eigen::VectorXd> c, Eigen::MatrixXd* jac,
                           Eigen::Index row0, Eigen::Index jac_cols) {
     std::vector<double> grad(gains_.size());
     for (std::size_t j = 0; j < samples_.count(); ++j) {
+      const auto row = static_cast<Eigen::Index>(j);
+      if (jac != nullptr) jac->row(row0 + row).head(jac_cols).setZero();
+      if (!samples_.in_region_at(j, k)) {
+        c[row] = -1;
+        continue;
+      }
       const std::vector<double>& p = samples_.point(j);
       const double w = samples_.weight(j);
-      const auto row = static_cast<Eigen::Index>(j);
       c[row] = condition_eval_(p, k, jac != nullptr ? grad.data() : nullptr) / w + margin_;
-      if (jac != nullptr) {
-        jac->row(row0 + row).head(jac_cols).setZero();
+      if (jac != nullptr)
         for (std::size_t i = 0; i < gains_.size(); ++i) (*jac)(row0 + row, static_cast<Eigen::Index>(i)) = grad[i] / w;
-      }
     }
   }
 
+  // Over every sample, in the region or not: the amplitude's sup is over the whole box. An
+  // undefined value (NaN) makes it +inf: such gains are not rewarded.
   double sampled_amplitude(const Eigen::VectorXd& k) {
     double worst = 0;
     for (std::size_t j = 0; j < samples_.count(); ++j) {
-      const std::vector<double>& p = samples_.point(j);
-      worst = std::max(worst, std::abs((*amplitude_eval_)(p, k, nullptr)));
+      const double a = std::abs((*amplitude_eval_)(samples_.point(j), k, nullptr));
+      if (std::isnan(a)) return kInf;
+      worst = std::max(worst, a);
     }
     return worst;
   }
@@ -453,11 +494,13 @@ class Tuner {
     }
     const auto n = k.size();
     const double t0 = sampled_amplitude(k);
+    if (!std::isfinite(t0)) return k;  // the amplitude is undefined at the start: nothing to refine
     BoxNlp nlp;
     nlp.lower.resize(n + 1);
     nlp.upper.resize(n + 1);
     nlp.lower << lower_, 0.0;
-    nlp.upper << upper_, 2 * t0 + 1;
+    // Room above t0: from an infeasible start the feasible gains may need a larger amplitude.
+    nlp.upper << upper_, 100 * (t0 + 1);
     nlp.has_derivatives = true;
     nlp.objective = [n](const Eigen::VectorXd& z, Eigen::VectorXd* g) {
       if (g != nullptr) {
@@ -516,7 +559,23 @@ class Tuner {
     o.min_width = min_width();
     o.quiet = true;
     o.threads = options_.threads;
-    return verify::pave_parameters(p, condition_, o).volume_certified;
+    const verify::PaveResult r = verify::pave_parameters(p, condition_, o);
+    // A lower bound of the certified fraction: volumes in interval arithmetic (the paver's own
+    // fractions are rounded to nearest).
+    UpwardRounding up;
+    auto volume = [](const verify::Box& b) {
+      Interval v(1.0);
+      for (const Interval& side : b) v *= Interval(side.upper()) - Interval(side.lower());
+      return v;
+    };
+    verify::Box root;
+    for (std::size_t v : paved_) root.push_back(range_of(p, v).outer);
+    Interval certified(0.0);
+    for (const auto& b : r.boxes)
+      if (b.cls == verify::PaveClass::certified) certified += volume(b.box);
+    const Interval total = volume(root);
+    if (!(total.lower() > 0)) return 0;
+    return std::max(0.0, (certified / total).lower());
   }
 
   double min_width() const { return options_.min_width > 0 ? options_.min_width : problem_.min_width; }
@@ -529,10 +588,9 @@ class Tuner {
     c.search_objective = search_objective(k);
     if (objective_.kind != TuningObjectiveKind::certified_box) {
       double worst = -kInf;
-      for (std::size_t j = 0; j < samples_.count(); ++j) {
-        const std::vector<double>& p = samples_.point(j);
-        worst = std::max(worst, condition_eval_(p, k, nullptr) / samples_.weight(j));
-      }
+      for (std::size_t j = 0; j < samples_.count(); ++j)
+        if (samples_.in_region_at(j, k))
+          worst = std::max(worst, condition_eval_(samples_.point(j), k, nullptr) / samples_.weight(j));
       c.sample_violation = std::max(0.0, worst);
     }
     const verify::ItoProblem fixed = fixed_problem(k);
@@ -545,21 +603,33 @@ class Tuner {
     c.status = r.status;
     c.witness = r.witness;
     c.boxes = r.boxes;
+    // Proved with no proved box: every box was outside the region, which these gains made empty.
+    c.vacuous = r.status == verify::CertificateStatus::proved && r.boxes.proved == 0;
     switch (objective_.kind) {
       case TuningObjectiveKind::amplitude: {
+        const verify::Box box = verify::initial_box(fixed);
+        bool defined = true;
+        if (!amplitude_guards_.empty()) {
+          UpwardRounding up;
+          std::vector<Interval> values;
+          expr::Workspace<Interval> ws;
+          defined = verify::domain_holds(amplitude_guards_, box, values, ws);
+        }
         verify::SupremumOptions so;
         so.relative_tolerance = 1e-9;
-        c.objective = verify::bound_supremum(amplitude_tape_, verify::initial_box(fixed), true, so).upper;
+        // Undefined somewhere on the box: no finite bound of sup |a| over all of it.
+        c.objective = defined ? verify::bound_supremum(amplitude_tape_, box, true, so).upper : kInf;
         break;
       }
       case TuningObjectiveKind::black_box: c.objective = c.search_objective; break;
       case TuningObjectiveKind::certified_box: c.objective = c.search_objective; break;
     }
+    if (c.objective == 0) c.objective = 0.0;  // -0 (a bound of |a| that is exactly 0) reads badly
     note(origin + ": gains " + gains_text(k) + ", objective " + format_double(c.objective) + ", verifier " +
-         verify::to_string(c.status) + " (" + std::to_string(r.boxes.proved + r.boxes.refuted + r.boxes.undecided) +
-         " boxes)");
+         verify::to_string(c.status) + (c.vacuous ? " (vacuous: the region is empty)" : "") + " (" +
+         std::to_string(r.boxes.proved + r.boxes.refuted + r.boxes.undecided) + " boxes)");
     result_.candidates.push_back(std::move(c));
-    return result_.candidates.back().status == verify::CertificateStatus::proved;
+    return result_.candidates.back().certified();
   }
 
   // Bisection on the segment from the best proved candidate toward the best unproved one with a
@@ -568,7 +638,7 @@ class Tuner {
     std::optional<std::size_t> proved, unproved;
     for (std::size_t i = 0; i < result_.candidates.size(); ++i) {
       const auto& c = result_.candidates[i];
-      auto& slot = c.status == verify::CertificateStatus::proved ? proved : unproved;
+      auto& slot = c.certified() ? proved : unproved;
       if (!slot || c.objective < result_.candidates[*slot].objective) slot = i;
     }
     if (!proved || !unproved || !(result_.candidates[*unproved].objective < result_.candidates[*proved].objective))
@@ -583,7 +653,7 @@ class Tuner {
   TuningResult finish(std::chrono::steady_clock::time_point start) {
     for (std::size_t i = 0; i < result_.candidates.size(); ++i) {
       const auto& c = result_.candidates[i];
-      auto& slot = c.status == verify::CertificateStatus::proved ? result_.best_certified : result_.best_uncertified;
+      auto& slot = c.certified() ? result_.best_certified : result_.best_uncertified;
       if (!slot || c.objective < result_.candidates[*slot].objective) slot = i;
     }
     result_.samples = samples_.count();
@@ -601,6 +671,7 @@ class Tuner {
   SampleSet samples_;
   PointEvaluator condition_eval_;
   expr::Tape amplitude_tape_, amplitude_gradient_tape_;
+  verify::DomainGuards amplitude_guards_;
   std::optional<PointEvaluator> amplitude_eval_;
   std::vector<std::size_t> paved_;
   double paved_width_ = 0;

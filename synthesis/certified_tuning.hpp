@@ -16,10 +16,14 @@
 // Objectives (all minimised):
 //   amplitude      sup |a(x, p; k)| over the state box x parameter box, a an expression (the largest
 //                  switching or input amplitude the gains need); the search uses the samples, the
-//                  reported value is a rigorous upper bound (interval branch and bound);
+//                  reported value is a rigorous upper bound (interval branch and bound), +inf
+//                  where a is not defined on the whole box;
 //   black_box      a function of k (a simulation cost; +inf when it fails), reported as computed;
-//   certified_box  minus the certified volume fraction of a paving of some parameters
-//                  (verify/paver.hpp; rigorous); the search needs no sample constraints.
+//   certified_box  minus a lower bound of the certified volume fraction of a paving of some
+//                  parameters (verify/paver.hpp); the search needs no sample constraints.
+// A constraint h(x, p; k) <= 0 that involves the gains moves the region with k: a sample outside
+// it at k counts as satisfied. A proof over a region that the gains make empty is "vacuous" and
+// never labelled certified.
 // Deterministic for a given seed, independent of the thread count.
 #pragma once
 
@@ -71,11 +75,14 @@ struct TunedCandidate {
   verify::CertificateStatus status = verify::CertificateStatus::unknown;
   std::optional<verify::Witness> witness;
   verify::BoxCounts boxes;
+  bool vacuous = false;  // proved, but every box lay outside the region: these gains empty it
+  // The label: proved, over a region that is not empty.
+  bool certified() const { return status == verify::CertificateStatus::proved && !vacuous; }
 };
 
 struct TuningResult {
   std::vector<TunedCandidate> candidates;  // every verified candidate, in the order tried
-  std::optional<std::size_t> best_certified;    // least objective among the proved
+  std::optional<std::size_t> best_certified;    // least objective among the certified
   std::optional<std::size_t> best_uncertified;  // least objective among the others
   LocalMethod local = LocalMethod::none;        // the local method used (automatic resolved)
   int evaluations = 0;                          // objective evaluations of the searches
@@ -85,7 +92,7 @@ struct TuningResult {
   double seconds = 0;
   bool any_proved() const {
     for (const auto& c : candidates)
-      if (c.status == verify::CertificateStatus::proved) return true;
+      if (c.certified()) return true;
     return false;
   }
 };

@@ -120,6 +120,37 @@ TEST_CASE("tune: a simulation cost through the runtime", "[tune-cli]") {
   CHECK(j["certified"] == (r.code == 0));
 }
 
+TEST_CASE("tune: constraints that depend on the gains move the region; empty regions are not certified", "[tune-cli]") {
+  // x <= 3a with the drift -a x + 0.5 (x + |x|): on x > 0, F = x^2 (1 - a + p^2/2) needs a > 1.72.
+  const CliRun moving = sliver("tune '" + write_spec(R"json({"problem": {"states": {"x": [-10, 10]},
+    "exclude": {"x": [-0.01, 0.01]}, "params": {"p": [-1.2, 1.2]}, "constants": {"a": 1},
+    "drift": ["-a*x + 0.5*(x+abs(x))"], "diffusion": [["p*x"]], "V": "0.5*x^2", "constraints": ["x - 3*a"]},
+    "gains": {"a": [0.1, 3]}, "objective": {"kind": "amplitude", "expr": "a*x"}})json") + "' --json --quiet");
+  REQUIRE(moving.code == 0);
+  const auto m = nlohmann::json::parse(moving.out);
+  CHECK(m["gains"]["a"].get<double>() > 1.72);
+  CHECK(m["gains"]["a"].get<double>() < 1.73);
+  // c -> 1 shrinks {x^2 <= 100 (1 - c)} into the exclude box: proofs there are vacuous.
+  const CliRun vacuous = sliver("tune '" + write_spec(R"json({"problem": {"states": {"x": [-10, 10]},
+    "exclude": {"x": [-0.01, 0.01]}, "params": {"p": [-1.2, 1.2]}, "constants": {"a": 1, "c": 0},
+    "drift": ["-a*x"], "diffusion": [["p*x"]], "V": "0.5*x^2", "constraints": ["x^2 - 100*(1-c)"]},
+    "gains": {"a": [0, 3], "c": [0, 1]}, "objective": {"kind": "amplitude", "expr": "a*x*(1-c)"}})json") +
+                                      "' --json --quiet");
+  const auto v = nlohmann::json::parse(vacuous.out);
+  for (const auto& c : v["candidates"])
+    if (c["verification"].contains("vacuous")) CHECK(c["verification"]["boxes"]["proved"] == 0);
+  if (vacuous.code == 0) {
+    CHECK(v["best_certified"]["verification"]["boxes"]["proved"].get<int>() > 0);
+    CHECK_FALSE(v["best_certified"]["verification"].contains("vacuous"));
+  }
+  // An amplitude undefined on part of the box (sqrt of negative x) has no finite bound.
+  const CliRun undefined = sliver("tune '" + write_spec(std::string(R"({"problem": )") + kItoProblem +
+                                                        R"json(, "gains": {"a": [0, 3]}, "objective": {"kind": "amplitude", "expr": "a*sqrt(x)"}})json") +
+                                  "' --json --quiet");
+  const auto u = nlohmann::json::parse(undefined.out);
+  CHECK(u["objective"]["value"] == "inf");
+}
+
 TEST_CASE("tune: bad input is one line and exit 2", "[tune-cli]") {
   const std::string ok_objective = R"("objective": {"kind": "amplitude", "expr": "a*x"})";
   const std::vector<std::string> bad = {
@@ -133,6 +164,9 @@ TEST_CASE("tune: bad input is one line and exit 2", "[tune-cli]") {
       ito_spec(R"(, "search": {"global": "GN_MAGIC"})"),
       ito_spec(R"(, "search": {"local": "LN_MAGIC"})"),
       ito_spec(R"(, "search": {"evaluations": 0})"),
+      ito_spec(R"(, "search": {"evaluations": 4294967295})"),
+      ito_spec(R"(, "search": {"samples": 1000000000000})"),
+      ito_spec(R"(, "search": {"global": "GN_CRS2_LM", "population": 1})"),  // NLopt: population >= n + 1
       std::string(R"({"problem": )") + kItoProblem + R"(, "gains": {"a": [0, 3]}, "objective": {"kind": "certified-box", "over": ["p"]}, "search": {"local": "ipopt"}})",
       std::string(R"({"problem": )") + kItoProblem + R"(, "gains": {"a": [0, 3]}, "objective": {"kind": "certified-box", "over": ["a"]}})",
       std::string(R"({"problem": )") + kItoProblem + R"(, "gains": {"a": [0, 3]}, "objective": {"kind": "simulation", "scenario": {"plant": "motor-rig"}, "bind": {"a": "/law/k/0"}}})",
@@ -148,6 +182,12 @@ TEST_CASE("tune: bad input is one line and exit 2", "[tune-cli]") {
   const CliRun missing = sliver("tune /nonexistent/spec.json --json");
   CHECK(missing.code == 2);
   CHECK(one_line(missing.err));
+  for (const char* flag : {"--seed -5", "--threads -1", "--threads 100000"}) {
+    const CliRun r = sliver(std::string("tune builtin:ito-scalar-gain --json --quiet ") + flag);
+    INFO(flag);
+    CHECK(r.code == 2);
+    CHECK(one_line(r.err));
+  }
   const CliRun unknown = sliver("tune builtin:nope --json");
   CHECK(unknown.code == 2);
   CHECK(unknown.err.find("motor-rig-input") != std::string::npos);

@@ -10,6 +10,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <optional>
 #include <vector>
 
@@ -21,7 +22,9 @@ class WaveExecutor {
  public:
   // threads <= 0: all cores. Waves smaller than parallel_from run on the calling thread.
   WaveExecutor(int threads, std::size_t parallel_from, std::size_t grain)
-      : threads_(threads > 0 ? threads : tbb::this_task_arena::max_concurrency()),
+      // More threads than the arena allows would only be refused by TBB (results never depend on it).
+      : threads_(threads > 0 ? std::min(threads, tbb::this_task_arena::max_concurrency())
+                             : tbb::this_task_arena::max_concurrency()),
         parallel_from_(parallel_from), grain_(grain) {}
 
   template <class Worker, class Outcome, class Decide>

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <random>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include "numerics/decimal.hpp"
 #include "numerics/rounding.hpp"
@@ -25,7 +27,20 @@ struct Layout {
   std::vector<std::size_t> sampled;  // every other variable
   std::size_t num_states = 0, num_variables = 0;
   std::vector<bool> gain_constraint;  // constraint k depends on a gain: the region moves with k
+  bool moving_region = false;         // some constraint does
+
+  // Writes the gains k into their slots of a full variable vector.
+  void insert_gains(std::vector<double>& point, const Eigen::VectorXd& k) const {
+    for (std::size_t i = 0; i < gain.size(); ++i) point[gain[i]] = k[static_cast<Eigen::Index>(i)];
+  }
 };
+
+// The variable index of the parameter `name`, or nullopt.
+std::optional<std::size_t> parameter_variable(const verify::ItoProblem& problem, const std::string& name) {
+  for (std::size_t p = 0; p < problem.params.size(); ++p)
+    if (problem.params[p].name == name) return problem.states.size() + p;
+  return std::nullopt;
+}
 
 Layout make_layout(const verify::ItoProblem& problem, const std::vector<GainRange>& gains) {
   Layout l;
@@ -33,15 +48,13 @@ Layout make_layout(const verify::ItoProblem& problem, const std::vector<GainRang
   l.num_variables = problem.num_variables();
   const auto names = problem.variable_names();
   for (const auto& g : gains) {
-    std::size_t at = names.size();
-    for (std::size_t p = 0; p < problem.params.size(); ++p)
-      if (problem.params[p].name == g.name) at = l.num_states + p;
-    if (at == names.size()) throw std::invalid_argument("gain '" + g.name + "' is not a parameter of the problem");
-    if (std::find(l.gain.begin(), l.gain.end(), at) != l.gain.end())
+    const auto at = parameter_variable(problem, g.name);
+    if (!at) throw std::invalid_argument("gain '" + g.name + "' is not a parameter of the problem");
+    if (std::find(l.gain.begin(), l.gain.end(), *at) != l.gain.end())
       throw std::invalid_argument("gain '" + g.name + "' is listed twice");
     if (!(std::isfinite(g.lower) && std::isfinite(g.upper)) || g.lower > g.upper)
       throw std::invalid_argument("gain '" + g.name + "' has an empty, inverted or unbounded range");
-    l.gain.push_back(at);
+    l.gain.push_back(*at);
   }
   if (gains.empty()) throw std::invalid_argument("no gains to tune");
   for (std::size_t v = 0; v < l.num_variables; ++v)
@@ -55,12 +68,9 @@ Layout make_layout(const verify::ItoProblem& problem, const std::vector<GainRang
       depends = true;  // compile_condition reports the error
     }
     l.gain_constraint.push_back(depends);
+    l.moving_region = l.moving_region || depends;
   }
   return l;
-}
-
-const verify::VariableRange& range_of(const verify::ItoProblem& problem, std::size_t v) {
-  return v < problem.states.size() ? problem.states[v] : problem.params[v - problem.states.size()];
 }
 
 // A double inside the written range for sampling: the inner range when it exists, else the nearest
@@ -76,7 +86,7 @@ class SampleSet {
  public:
   SampleSet(const verify::ItoProblem& problem, const verify::CompiledCondition& condition, const Layout& layout,
             std::size_t random_count, std::uint64_t seed)
-      : problem_(problem), condition_(condition), layout_(layout) {
+      : problem_(problem), condition_(condition), layout_(layout), constraint_ws_(condition.constraints.size()) {
     for (std::size_t i = 0; i < layout.num_states; ++i) {
       const auto [lo, hi] = sample_bounds(problem.states[i]);
       half_width_.push_back(std::max({std::abs(lo), std::abs(hi), 1e-300}));
@@ -95,7 +105,7 @@ class SampleSet {
     for (std::size_t tries = 0; count() < corners_ + random_count && tries < 50 * random_count + 50; ++tries) {
       const std::size_t kind = tries % 4;  // 0, 1: uniform; 2: exclude faces; 3: state box faces
       for (std::size_t v : layout.sampled) {
-        const auto [lo, hi] = sample_bounds(range_of(problem, v));
+        const auto [lo, hi] = sample_bounds(problem.variable(v));
         const bool corner = v >= layout.num_states && kind >= 2 && (rng() & 1u);
         point[v] = corner ? ((rng() & 1u) ? hi : lo) : uniform(lo, hi);
       }
@@ -151,10 +161,9 @@ class SampleSet {
   // Is sample j in the region at the gains k? Only the constraints that depend on the gains can
   // say no (the others were checked when it was added).
   bool in_region_at(std::size_t j, const Eigen::VectorXd& k) {
-    if (std::find(layout_.gain_constraint.begin(), layout_.gain_constraint.end(), true) == layout_.gain_constraint.end())
-      return true;
+    if (!layout_.moving_region) return true;
     scratch_ = points_[j];
-    for (std::size_t i = 0; i < layout_.gain.size(); ++i) scratch_[layout_.gain[i]] = k[static_cast<Eigen::Index>(i)];
+    layout_.insert_gains(scratch_, k);
     return constraints_hold(scratch_, true);
   }
 
@@ -163,8 +172,7 @@ class SampleSet {
     for (std::size_t c = 0; c < condition_.constraints.size(); ++c) {
       if (layout_.gain_constraint[c] != gain_dependent) continue;
       double value = 0;
-      expr::Workspace<double> ws;
-      condition_.constraints[c].evaluate(point.data(), &value, ws);
+      condition_.constraints[c].evaluate(point.data(), &value, constraint_ws_[c]);
       if (!(value <= 0)) return false;
     }
     return true;
@@ -184,7 +192,7 @@ class SampleSet {
           const Interval e = problem_.exclude[v].outer;  // its boundary belongs to the region
           point[v] = high ? e.upper() : e.lower();
         } else {
-          const auto [lo, hi] = sample_bounds(range_of(problem_, v));
+          const auto [lo, hi] = sample_bounds(problem_.variable(v));
           point[v] = high ? hi : lo;
         }
       }
@@ -200,6 +208,7 @@ class SampleSet {
   std::vector<double> scratch_;
   std::vector<std::vector<double>> points_;
   std::set<std::vector<double>> known_;  // points_ as a set, for the duplicate test
+  mutable std::vector<expr::Workspace<double>> constraint_ws_;  // one per constraint tape
   std::vector<double> weights_;
   std::size_t corners_ = 0;
 };
@@ -214,7 +223,7 @@ class PointEvaluator {
   // Value at the point with the gains k; dvalue/dk into `gradient` when not null.
   double operator()(const std::vector<double>& point, const Eigen::VectorXd& k, double* gradient) {
     input_ = point;
-    for (std::size_t i = 0; i < layout_.gain.size(); ++i) input_[layout_.gain[i]] = k[static_cast<Eigen::Index>(i)];
+    layout_.insert_gains(input_, k);
     tape_.evaluate(input_.data(), outputs_.data(), ws_);
     if (gradient != nullptr)
       for (std::size_t i = 0; i < layout_.gain.size(); ++i) gradient[i] = outputs_[1 + layout_.gain[i]];
@@ -280,13 +289,12 @@ class Tuner {
       case TuningObjectiveKind::certified_box:
         if (objective.paved.empty()) throw std::invalid_argument("the certified-box objective paves no parameter");
         for (const auto& name : objective.paved) {
-          std::size_t at = layout_.num_variables;
-          for (std::size_t p = 0; p < problem.params.size(); ++p)
-            if (problem.params[p].name == name) at = layout_.num_states + p;
-          if (at == layout_.num_variables || std::find(layout_.gain.begin(), layout_.gain.end(), at) != layout_.gain.end())
+          const auto at = parameter_variable(problem, name);
+          if (!at || std::find(layout_.gain.begin(), layout_.gain.end(), *at) != layout_.gain.end())
             throw std::invalid_argument("paved name '" + name + "' is not a parameter other than the gains");
-          paved_.push_back(at);
-          paved_width_ = std::max(paved_width_, range_of(problem, at).outer.upper() - range_of(problem, at).outer.lower());
+          paved_.push_back(*at);
+          const Interval r = problem.variable(*at).outer;
+          paved_width_ = std::max(paved_width_, r.upper() - r.lower());
         }
         break;
     }
@@ -379,7 +387,7 @@ class Tuner {
     nlp.upper.resize(m);
     Eigen::VectorXd start(m);
     for (Eigen::Index i = 0; i < m; ++i) {
-      const auto [lo, hi] = sample_bounds(range_of(problem_, layout_.sampled[static_cast<std::size_t>(i)]));
+      const auto [lo, hi] = sample_bounds(problem_.variable(layout_.sampled[static_cast<std::size_t>(i)]));
       nlp.lower[i] = lo;
       nlp.upper[i] = hi;
       start[i] = std::clamp(witness[layout_.sampled[static_cast<std::size_t>(i)]], lo, hi);
@@ -569,7 +577,7 @@ class Tuner {
       return v;
     };
     verify::Box root;
-    for (std::size_t v : paved_) root.push_back(range_of(p, v).outer);
+    for (std::size_t v : paved_) root.push_back(p.variable(v).outer);
     Interval certified(0.0);
     for (const auto& b : r.boxes)
       if (b.cls == verify::PaveClass::certified) certified += volume(b.box);
@@ -635,12 +643,7 @@ class Tuner {
   // Bisection on the segment from the best proved candidate toward the best unproved one with a
   // lower objective: the proved end moves toward the boundary of what the verifier can prove.
   void tighten() {
-    std::optional<std::size_t> proved, unproved;
-    for (std::size_t i = 0; i < result_.candidates.size(); ++i) {
-      const auto& c = result_.candidates[i];
-      auto& slot = c.certified() ? proved : unproved;
-      if (!slot || c.objective < result_.candidates[*slot].objective) slot = i;
-    }
+    const auto [proved, unproved] = best_candidates();
     if (!proved || !unproved || !(result_.candidates[*unproved].objective < result_.candidates[*proved].objective))
       return;
     Eigen::VectorXd good = result_.candidates[*proved].gains, bad = result_.candidates[*unproved].gains;
@@ -650,12 +653,19 @@ class Tuner {
     }
   }
 
-  TuningResult finish(std::chrono::steady_clock::time_point start) {
+  // The least-objective certified candidate and the least-objective other one (first on ties).
+  std::pair<std::optional<std::size_t>, std::optional<std::size_t>> best_candidates() const {
+    std::optional<std::size_t> certified, other;
     for (std::size_t i = 0; i < result_.candidates.size(); ++i) {
       const auto& c = result_.candidates[i];
-      auto& slot = c.certified() ? result_.best_certified : result_.best_uncertified;
+      auto& slot = c.certified() ? certified : other;
       if (!slot || c.objective < result_.candidates[*slot].objective) slot = i;
     }
+    return {certified, other};
+  }
+
+  TuningResult finish(std::chrono::steady_clock::time_point start) {
+    std::tie(result_.best_certified, result_.best_uncertified) = best_candidates();
     result_.samples = samples_.count();
     result_.final_margin = margin_;
     result_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -101,7 +101,7 @@ double sampled_max_mpfr(const verify::ItoProblem& p, const std::vector<std::stri
       if (gain != gains.end()) {
         x = k[gain - gains.begin()];
       } else {
-        const auto& r = v < p.states.size() ? p.states[v] : p.params[v - p.states.size()];
+        const auto& r = p.variable(v);
         x = std::uniform_real_distribution<double>(r.inner.lower(), r.inner.upper())(rng);
         if (v < p.states.size() && !p.exclude.empty())
           inside_exclude = inside_exclude && x > p.exclude[v].outer.lower() && x < p.exclude[v].outer.upper();

@@ -74,13 +74,13 @@ std::optional<Witness> BoxProcessor::check_witness(const std::vector<double>& po
   w.resize(point.size());
   // The reported point: as given, pulled into the inner ranges, midpoints of the sides kept whole.
   auto reported = [&](std::size_t i) {
-    const VariableRange& range = i < n ? problem_.states[i] : problem_.params[i - n];
+    const VariableRange& range = problem_.variable(i);
     if (!roles.empty() && roles[i] != SideRole::free) return midpoint(keep[i]);
     if (is_empty(range.inner)) return point[i];
     return std::clamp(point[i], range.inner.lower(), range.inner.upper());
   };
   for (std::size_t i = 0; i < point.size(); ++i) {
-    const VariableRange& range = i < n ? problem_.states[i] : problem_.params[i - n];
+    const VariableRange& range = problem_.variable(i);
     if (!roles.empty() && roles[i] != SideRole::free) {
       w[i] = keep[i];  // kept whole: the witness then holds for every value of this side at once
     } else if (is_empty(range.inner)) {

@@ -48,6 +48,10 @@ struct ItoProblem {
 
   std::size_t num_variables() const { return states.size() + params.size(); }
   std::vector<std::string> variable_names() const;
+  // Variable i in the order of the compiled tapes: the states, then the parameters.
+  const VariableRange& variable(std::size_t i) const {
+    return i < states.size() ? states[i] : params[i - states.size()];
+  }
 };
 
 // F and its derivatives, compiled once. Variables: the states in order, then the parameters.

@@ -128,6 +128,21 @@ nlopt::algorithm nlopt_global(GlobalMethod m) {
 
 std::vector<double> to_std(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
+// An NLopt run over the box with the recorder as objective and, when `constrained`, the problem's
+// constraints as one vector constraint.
+nlopt::opt make_nlopt(nlopt::algorithm algorithm, const BoxNlp& nlp, Recorder& recorder, int max_evaluations,
+                      bool constrained, double feasibility_tolerance) {
+  nlopt::opt opt(algorithm, static_cast<unsigned>(nlp.lower.size()));
+  opt.set_lower_bounds(to_std(nlp.lower));
+  opt.set_upper_bounds(to_std(nlp.upper));
+  opt.set_maxeval(std::max(1, max_evaluations));
+  if (constrained && nlp.num_constraints > 0)
+    opt.add_inequality_mconstraint(nlopt_constraints, &recorder,
+                                   std::vector<double>(nlp.num_constraints, feasibility_tolerance));
+  opt.set_min_objective(nlopt_objective, &recorder);
+  return opt;
+}
+
 // Runs one NLopt optimisation. NLopt's refusal of its arguments (a population too small for the
 // method, say) is bad input and propagates as std::invalid_argument; its other failures (round-off
 // limited, a forced stop) end the run and leave what the recorder saw.
@@ -288,17 +303,11 @@ GlobalSearchResult global_search(const BoxNlp& nlp, const BoxSearchOptions& opti
     throw std::invalid_argument("the gain box is empty or its bounds differ in size");
   Recorder recorder(nlp, options.feasibility_tolerance);
   recorder.progress = options.progress;
-  nlopt::opt opt(nlopt_global(options.global), n);
-  opt.set_lower_bounds(to_std(nlp.lower));
-  opt.set_upper_bounds(to_std(nlp.upper));
-  opt.set_maxeval(std::max(1, options.global_evaluations));
-  if (options.population > 0) opt.set_population(options.population);
   const bool native_constraints = options.global == GlobalMethod::isres;
-  if (native_constraints && nlp.num_constraints > 0)
-    opt.add_inequality_mconstraint(nlopt_constraints, &recorder,
-                                   std::vector<double>(nlp.num_constraints, options.feasibility_tolerance));
   if (!native_constraints) recorder.penalty = options.penalty;
-  opt.set_min_objective(nlopt_objective, &recorder);
+  nlopt::opt opt = make_nlopt(nlopt_global(options.global), nlp, recorder, options.global_evaluations,
+                              native_constraints, options.feasibility_tolerance);
+  if (options.population > 0) opt.set_population(options.population);
   nlopt::srand(options.seed);
   run_nlopt(opt, (nlp.lower + nlp.upper) / 2);
   if (recorder.evaluations == 0) throw std::invalid_argument("the global search evaluated no point");
@@ -321,30 +330,23 @@ SearchPoint local_refine(const BoxNlp& nlp, const Eigen::VectorXd& start_point, 
   SearchPoint best = evaluate_point(nlp, start);
   ++evaluations;
   if (method == LocalMethod::none) return best;
-  Eigen::VectorXd refined;
+  SearchPoint candidate;
   if (method == LocalMethod::ipopt) {
-    refined = run_ipopt(nlp, start, options, evaluations);
+    candidate = evaluate_point(nlp, run_ipopt(nlp, start, options, evaluations));
+    ++evaluations;
   } else {
-    const auto n = static_cast<unsigned>(start.size());
+    // The recorder's best is the refined point, already evaluated.
     Recorder recorder(nlp, options.feasibility_tolerance);
     recorder.progress = options.progress;
-    nlopt::opt opt(method == LocalMethod::cobyla ? nlopt::LN_COBYLA : nlopt::LD_SLSQP, n);
-    opt.set_lower_bounds(to_std(nlp.lower));
-    opt.set_upper_bounds(to_std(nlp.upper));
-    opt.set_maxeval(std::max(1, options.local_evaluations));
+    nlopt::opt opt = make_nlopt(method == LocalMethod::cobyla ? nlopt::LN_COBYLA : nlopt::LD_SLSQP, nlp, recorder,
+                                options.local_evaluations, true, options.feasibility_tolerance);
     opt.set_xtol_rel(1e-10);
     if (method == LocalMethod::cobyla)
       opt.set_initial_step(to_std(((nlp.upper - nlp.lower) * 0.01).cwiseMax(1e-12)));
-    if (nlp.num_constraints > 0)
-      opt.add_inequality_mconstraint(nlopt_constraints, &recorder,
-                                     std::vector<double>(nlp.num_constraints, options.feasibility_tolerance));
-    opt.set_min_objective(nlopt_objective, &recorder);
     run_nlopt(opt, start);
     evaluations += recorder.evaluations;
-    refined = recorder.best.k.size() == start.size() ? recorder.best.k : start;
+    candidate = recorder.best;
   }
-  const SearchPoint candidate = evaluate_point(nlp, refined);
-  ++evaluations;
   return better_point(candidate, best, options.feasibility_tolerance) ? candidate : best;
 }
 

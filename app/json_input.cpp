@@ -119,4 +119,11 @@ Json restore_numbers(const Json& value) {
   return value;
 }
 
+void require_known_keys(const Json& object, const std::set<std::string>& allowed, const std::string& where) {
+  if (!object.is_object()) throw std::invalid_argument("'" + where + "' must be an object");
+  for (const auto& [key, value] : object.items())
+    if (!allowed.count(key))
+      throw std::invalid_argument("unknown key '" + key + "'" + (where.empty() ? "" : " in '" + where + "'"));
+}
+
 }  // namespace sliver::app

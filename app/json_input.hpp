@@ -9,6 +9,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -35,5 +36,8 @@ std::string decimal_text(const Json& value, const std::string& what);
 Interval json_enclosure(const Json& value, const std::string& what);
 // A copy with decimal numbers turned back into JSON numbers (nearest double), e.g. to echo an id.
 Json restore_numbers(const Json& value);
+// Throws std::invalid_argument ("unknown key 'k'", plus " in 'where'" when `where` is given) for a
+// key of `object` outside `allowed`, and ("'where' must be an object") if it is not an object.
+void require_known_keys(const Json& object, const std::set<std::string>& allowed, const std::string& where = "");
 
 }  // namespace sliver::app

@@ -108,12 +108,6 @@ const std::map<std::string, const char*>& tune_specs() {
   return m;
 }
 
-void check_keys(const Json& object, const std::set<std::string>& allowed, const std::string& where) {
-  if (!object.is_object()) throw std::invalid_argument("'" + where + "' must be an object");
-  for (const auto& [key, value] : object.items())
-    if (!allowed.count(key)) throw std::invalid_argument("unknown key '" + key + "' in '" + where + "'");
-}
-
 std::string resolve(const std::string& path, const std::string& dir) {
   if (fs::path(path).is_absolute() || dir.empty()) return path;
   const fs::path local = fs::path(dir) / path;
@@ -161,7 +155,7 @@ void make_gains_parameters(verify::ItoProblem& problem, const std::vector<synthe
 // The simulation cost: the scenario with the gains written at their JSON pointers, run in memory.
 synthesis::TuningObjective simulation_objective(const Json& o, const std::vector<synthesis::GainRange>& gains,
                                                 const std::string& dir) {
-  check_keys(o, {"kind", "scenario", "bind", "metric"}, "objective");
+  require_known_keys(o, {"kind", "scenario", "bind", "metric"}, "objective");
   if (!o.contains("scenario") || !o.contains("bind"))
     throw std::invalid_argument("the simulation objective needs 'scenario' and 'bind'");
   nlohmann::json scenario;
@@ -172,7 +166,7 @@ synthesis::TuningObjective simulation_objective(const Json& o, const std::vector
   const std::string metric = o.contains("metric") ? text(o["metric"], "'metric'") : "rms_tracking_error";
   std::set<std::string> gain_names;
   for (const auto& g : gains) gain_names.insert(g.name);
-  check_keys(o["bind"], gain_names, "bind");
+  require_known_keys(o["bind"], gain_names, "bind");
   std::vector<nlohmann::json::json_pointer> pointers;
   for (const auto& g : gains) {
     if (!o["bind"].contains(g.name)) throw std::invalid_argument("'bind' has no JSON pointer for gain '" + g.name + "'");
@@ -230,7 +224,7 @@ synthesis::TuningObjective simulation_objective(const Json& o, const std::vector
 }  // namespace
 
 TuneSpec tune_spec_from_json(const Json& spec, const std::string& dir) {
-  check_keys(spec, {"problem", "gains", "objective", "search", "verify", "name", "description"}, "spec");
+  require_known_keys(spec, {"problem", "gains", "objective", "search", "verify", "name", "description"}, "spec");
   for (const char* key : {"problem", "gains", "objective"})
     if (!spec.contains(key)) throw std::invalid_argument(std::string("missing key '") + key + "'");
   TuneSpec t;
@@ -252,7 +246,7 @@ TuneSpec tune_spec_from_json(const Json& spec, const std::string& dir) {
   if (!o.is_object() || !o.contains("kind")) throw std::invalid_argument("'objective' must be an object with a 'kind'");
   t.objective_kind = text(o["kind"], "objective 'kind'");
   if (t.objective_kind == "amplitude") {
-    check_keys(o, {"kind", "expr"}, "objective");
+    require_known_keys(o, {"kind", "expr"}, "objective");
     if (!o.contains("expr")) throw std::invalid_argument("the amplitude objective needs 'expr'");
     t.objective.kind = synthesis::TuningObjectiveKind::amplitude;
     t.objective.amplitude = text(o["expr"], "objective 'expr'");
@@ -260,7 +254,7 @@ TuneSpec tune_spec_from_json(const Json& spec, const std::string& dir) {
   } else if (t.objective_kind == "simulation") {
     t.objective = simulation_objective(o, t.gains, dir);
   } else if (t.objective_kind == "certified-box") {
-    check_keys(o, {"kind", "over", "tolerance"}, "objective");
+    require_known_keys(o, {"kind", "over", "tolerance"}, "objective");
     if (!o.contains("over") || !o["over"].is_array() || o["over"].empty())
       throw std::invalid_argument("the certified-box objective needs 'over': [parameter names]");
     t.objective.kind = synthesis::TuningObjectiveKind::certified_box;
@@ -278,7 +272,7 @@ TuneSpec tune_spec_from_json(const Json& spec, const std::string& dir) {
   auto& s = t.options.search;
   if (spec.contains("search")) {
     const Json& so = spec["search"];
-    check_keys(so, {"global", "local", "evaluations", "local_evaluations", "population", "seed", "rounds", "samples", "margin"},
+    require_known_keys(so, {"global", "local", "evaluations", "local_evaluations", "population", "seed", "rounds", "samples", "margin"},
                "search");
     if (so.contains("global")) {
       const auto m = synthesis::global_method_from_name(text(so["global"], "'global'"));
@@ -315,7 +309,7 @@ TuneSpec tune_spec_from_json(const Json& spec, const std::string& dir) {
                                 t.objective_kind + " objective has none (use LN_COBYLA or none)");
   if (spec.contains("verify")) {
     const Json& v = spec["verify"];
-    check_keys(v, {"max_boxes", "min_width"}, "verify");
+    require_known_keys(v, {"max_boxes", "min_width"}, "verify");
     if (v.contains("max_boxes"))
       t.options.verify_boxes = static_cast<std::size_t>(integer(v["max_boxes"], "'max_boxes'", 1, 1'000'000'000));
     if (v.contains("min_width")) {

@@ -62,8 +62,7 @@ verify::ItoProblem problem_from_json(const json& spec) {
   static const std::set<std::string> known = {"states", "exclude", "params", "constants", "drift",
                                               "diffusion", "V", "P", "q", "constraints", "min_width",
                                               "name", "description"};
-  for (const auto& [key, value] : spec.items())
-    if (!known.count(key)) throw std::invalid_argument("unknown key '" + key + "'");
+  require_known_keys(spec, known);
   for (const char* key : {"states", "drift"})
     if (!spec.contains(key)) throw std::invalid_argument(std::string("missing '") + key + "'");
   if (spec.contains("V") == spec.contains("P")) throw std::invalid_argument("give exactly one of 'V' and 'P'");

@@ -3,7 +3,7 @@
 #include <map>
 #include <stdexcept>
 
-#include "app/verify_spec.hpp"
+#include "verify/spec_json.hpp"
 
 namespace sliver::app {
 namespace {
@@ -108,7 +108,7 @@ Json load_spec(const std::string& name_or_path) {
     if (text.empty()) throw std::invalid_argument("unknown built-in spec '" + name + "' (known: " + builtin_spec_names() + ")");
     return parse_json_keeping_decimals(text);
   }
-  return read_spec_file(name_or_path);
+  return read_json_file(name_or_path);
 }
 
 }  // namespace sliver::app

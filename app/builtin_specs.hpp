@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "app/json_input.hpp"
+#include "numerics/json_input.hpp"
 
 namespace sliver::app {
 

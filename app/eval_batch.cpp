@@ -1,6 +1,6 @@
 #include "app/eval_batch.hpp"
 
-#include "app/json_decimal.hpp"
+#include "numerics/json_decimal.hpp"
 
 #include "numerics/affine.hpp"
 #include "numerics/decimal.hpp"

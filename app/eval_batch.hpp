@@ -11,7 +11,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "app/json_input.hpp"
+#include "numerics/json_input.hpp"
 #include "numerics/tape.hpp"
 
 namespace sliver::app {

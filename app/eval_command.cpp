@@ -4,7 +4,7 @@
 #include <iostream>
 
 #include "app/eval_batch.hpp"
-#include "app/json_input.hpp"
+#include "numerics/json_input.hpp"
 #include "app/subcommands.hpp"
 #include "numerics/decimal.hpp"
 #include "numerics/expression.hpp"

@@ -3,11 +3,11 @@
 #include <sstream>
 
 #include "app/builtin_specs.hpp"
-#include "app/json_decimal.hpp"
+#include "numerics/json_decimal.hpp"
 #include "app/output_files.hpp"
 #include "app/pave_plot.hpp"
 #include "app/subcommands.hpp"
-#include "app/verify_spec.hpp"
+#include "verify/spec_json.hpp"
 #include "numerics/decimal.hpp"
 #include "verify/paver.hpp"
 
@@ -92,7 +92,7 @@ int run_pave(const PaveCliOptions& o) {
   std::vector<std::string> over, axes_names;
   std::vector<std::size_t> axes;
   try {
-    problem = problem_from_json(load_spec(o.spec));
+    problem = verify::problem_from_json(load_spec(o.spec));
     condition = verify::compile_condition(problem);
     over = split_names(o.over);
     if (over.empty()) throw std::invalid_argument("--over needs at least one parameter");

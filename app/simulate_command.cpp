@@ -10,7 +10,7 @@
 #include <memory>
 
 #include "app/subcommands.hpp"
-#include "app/verify_spec.hpp"
+#include "verify/spec_json.hpp"
 #include "runtime/output.hpp"
 #include "runtime/simulate_run.hpp"
 #include "verify/branch_and_bound.hpp"
@@ -21,7 +21,7 @@ namespace sliver::app {
 // fractions, witness). Deterministic (the verifier's answer does not depend on the thread count).
 // Also used by `sliver reproduce`. Throws std::exception on a spec the verifier rejects.
 nlohmann::json certify_spec_file(const std::string& path, std::size_t max_boxes) {
-  const verify::ItoProblem problem = problem_from_json(read_spec_file(path));
+  const verify::ItoProblem problem = verify::problem_from_json(read_json_file(path));
   const verify::CompiledCondition condition = verify::compile_condition(problem);
   verify::CertifyOptions options;
   options.min_width = problem.min_width;

@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "app/json_decimal.hpp"
-#include "app/json_input.hpp"
+#include "numerics/json_decimal.hpp"
+#include "numerics/json_input.hpp"
 #include "app/subcommands.hpp"
 #include "numerics/decimal.hpp"
 #include "synthesis/dnn_observer.hpp"

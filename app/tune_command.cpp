@@ -8,7 +8,7 @@
 #include <memory>
 #include <optional>
 
-#include "app/json_decimal.hpp"
+#include "numerics/json_decimal.hpp"
 #include "app/output_files.hpp"
 #include "app/subcommands.hpp"
 #include "app/tune_spec.hpp"

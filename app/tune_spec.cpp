@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "app/builtin_specs.hpp"
-#include "app/verify_spec.hpp"
+#include "verify/spec_json.hpp"
 #include "numerics/decimal.hpp"
 #include "numerics/expression.hpp"
 #include "numerics/tape.hpp"
@@ -229,14 +229,14 @@ TuneSpec tune_spec_from_json(const Json& spec, const std::string& dir) {
     if (!spec.contains(key)) throw std::invalid_argument(std::string("missing key '") + key + "'");
   TuneSpec t;
   const Json& p = spec["problem"];
-  t.problem = problem_from_json(p.is_string() ? load_spec(p.get<std::string>().rfind("builtin:", 0) == 0
+  t.problem = verify::problem_from_json(p.is_string() ? load_spec(p.get<std::string>().rfind("builtin:", 0) == 0
                                                               ? p.get<std::string>()
                                                               : resolve(p.get<std::string>(), dir))
                                               : p);
   if (!spec["gains"].is_object() || spec["gains"].empty())
     throw std::invalid_argument("'gains' must be an object of name: [lo, hi]");
   for (const auto& [name, range] : spec["gains"].items()) {
-    const verify::VariableRange r = read_range(name, range);
+    const verify::VariableRange r = verify::read_range(name, range);
     if (is_empty(r.inner)) throw std::invalid_argument("gain '" + name + "': the range holds no double");
     t.gains.push_back({name, r.inner.lower(), r.inner.upper()});
   }
@@ -331,7 +331,7 @@ Json load_tune_spec(const std::string& name_or_path, std::string& spec_dir) {
     return parse_json_keeping_decimals(it->second);
   }
   spec_dir = fs::path(name_or_path).parent_path().string();
-  return read_spec_file(name_or_path);
+  return read_json_file(name_or_path);
 }
 
 std::string builtin_tune_spec_names() {

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "app/json_input.hpp"
+#include "numerics/json_input.hpp"
 #include "synthesis/certified_tuning.hpp"
 #include "verify/ito_problem.hpp"
 

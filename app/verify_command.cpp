@@ -3,9 +3,9 @@
 #include <iostream>
 
 #include "app/builtin_specs.hpp"
-#include "app/json_decimal.hpp"
+#include "numerics/json_decimal.hpp"
 #include "app/subcommands.hpp"
-#include "app/verify_spec.hpp"
+#include "verify/spec_json.hpp"
 #include "numerics/decimal.hpp"
 #include "verify/branch_and_bound.hpp"
 
@@ -54,7 +54,7 @@ int run_verify(const VerifyOptions& o) {
   verify::ItoProblem problem;
   verify::CompiledCondition condition;
   try {
-    problem = problem_from_json(load_spec(o.spec));
+    problem = verify::problem_from_json(load_spec(o.spec));
     condition = verify::compile_condition(problem);
   } catch (const std::exception& e) {
     std::cerr << "sliver verify: " << e.what() << "\n";

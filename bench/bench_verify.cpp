@@ -7,7 +7,7 @@
 #include <string>
 
 #include "app/builtin_specs.hpp"
-#include "app/verify_spec.hpp"
+#include "verify/spec_json.hpp"
 #include "verify/branch_and_bound.hpp"
 #include "verify/paver.hpp"
 
@@ -22,7 +22,7 @@ struct Problem {
 
 Problem load(const std::string& text) {
   Problem p;
-  p.problem = app::problem_from_json(app::parse_json_keeping_decimals(text));
+  p.problem = verify::problem_from_json(parse_json_keeping_decimals(text));
   p.condition = verify::compile_condition(p.problem);
   return p;
 }

@@ -3,11 +3,4 @@
 file(GLOB SLIVER_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(sliver_runtime STATIC ${SLIVER_RUNTIME_SOURCES})
 target_link_libraries(sliver_runtime PUBLIC sliver_numerics nlohmann_json::nlohmann_json TBB::tbb)
-# Plant models (plants/) are plain data + expressions; the folder is added after this one, and CMake
-# resolves the target name at generation time.
-if(EXISTS ${PROJECT_SOURCE_DIR}/plants/CMakeLists.txt)
-  target_link_libraries(sliver_runtime PUBLIC sliver_plants)
-endif()
-if(EXISTS ${PROJECT_SOURCE_DIR}/synthesis/CMakeLists.txt)
-  target_link_libraries(sliver_runtime PUBLIC sliver_synthesis)
-endif()
+target_link_libraries(sliver_runtime PUBLIC sliver_plants sliver_synthesis)

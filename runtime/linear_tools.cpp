@@ -4,12 +4,7 @@
 
 #include "numerics/eigen_interval.hpp"
 
-// The synthesis layer's verified Lyapunov solver when it is there (SLIVER_RUNTIME_LOCAL_LYAPUNOV forces
-// the local solve, for builds of the runtime alone).
-#if __has_include("synthesis/lyapunov.hpp") && !defined(SLIVER_RUNTIME_LOCAL_LYAPUNOV)
 #include "synthesis/lyapunov.hpp"
-#define SLIVER_RUNTIME_SYNTHESIS_LYAPUNOV 1
-#endif
 
 namespace sliver::runtime {
 
@@ -48,27 +43,8 @@ Eigen::Vector3d place_motor_eso(double alpha, double beta, double pole) {
 Eigen::MatrixXd lyapunov_AtP_PA(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q) {
   const Eigen::Index n = A.rows();
   if (A.cols() != n || Q.rows() != n || Q.cols() != n) throw std::invalid_argument("Lyapunov: sizes differ");
-#ifdef SLIVER_RUNTIME_SYNTHESIS_LYAPUNOV
-  {
-    // Exact symmetry matters downstream (verify specs reject an asymmetric P).
-    const Eigen::MatrixXd P = solve_lyapunov(A, Q, LyapunovForm::AtP_PA).P;  // throws std::invalid_argument
-    return 0.5 * (P + P.transpose());
-  }
-#endif
-  // vec(AᵀP + PA) = (I ⊗ Aᵀ + Aᵀ ⊗ I) vec(P), column-major vec.
-  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n * n, n * n);
-  const Eigen::MatrixXd At = A.transpose();
-  for (Eigen::Index i = 0; i < n; ++i)
-    for (Eigen::Index j = 0; j < n; ++j) {
-      K.block(j * n, i * n, n, n) += At(j, i) * Eigen::MatrixXd::Identity(n, n);  // Aᵀ ⊗ I
-    }
-  for (Eigen::Index i = 0; i < n; ++i) K.block(i * n, i * n, n, n) += At;  // I ⊗ Aᵀ
-  Eigen::VectorXd rhs = -Eigen::Map<const Eigen::VectorXd>(Q.data(), n * n);
-  Eigen::FullPivLU<Eigen::MatrixXd> lu(K);
-  if (!lu.isInvertible() || lu.rcond() < 1e-13)
-    throw std::invalid_argument("Lyapunov equation has no unique solution (eigenvalues with λi + λj ≈ 0)");
-  const Eigen::VectorXd p = lu.solve(rhs);
-  Eigen::MatrixXd P = Eigen::Map<const Eigen::MatrixXd>(p.data(), n, n);
+  // Exact symmetry matters downstream (verify specs reject an asymmetric P).
+  const Eigen::MatrixXd P = solve_lyapunov(A, Q, LyapunovForm::AtP_PA).P;  // throws std::invalid_argument
   return 0.5 * (P + P.transpose());
 }
 

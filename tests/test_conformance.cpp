@@ -24,7 +24,7 @@ std::int64_t ordinal(double v) {
   return bits < 0 ? -(bits & 0x7fffffffffffffff) : bits;
 }
 
-double bound_value(const app::Json& b) {
+double bound_value(const Json& b) {
   if (b.is_string()) return b.get<std::string>() == "inf" ? kInf : -kInf;
   return b.get<double>();
 }
@@ -57,24 +57,24 @@ TEST_CASE("ITF1788 conformance: containment and ulps of overestimation") {
   int cases = 0;
   for (std::string line; std::getline(in, line);) {
     if (line.empty()) continue;
-    const app::Json input = app::parse_json_keeping_decimals(line);
-    const app::Json out = app::evaluate_batch_line(line, cache);
+    const Json input = parse_json_keeping_decimals(line);
+    const Json out = app::evaluate_batch_line(line, cache);
     INFO(line << "\n -> " << out.dump());
     REQUIRE_FALSE(out.contains("error"));
-    const double expect_lo = decimal_lower(app::json_decimal_string(input["expect"][0]));
-    const double expect_hi = decimal_upper(app::json_decimal_string(input["expect"][1]));
+    const double expect_lo = decimal_lower(json_decimal_string(input["expect"][0]));
+    const double expect_hi = decimal_upper(json_decimal_string(input["expect"][1]));
     REQUIRE(out["interval"].is_array());
     const double lo = bound_value(out["interval"][0]), hi = bound_value(out["interval"][1]);
     REQUIRE(lo <= expect_lo);
     REQUIRE(hi >= expect_hi);
-    const std::string op = operation_of(app::json_decimal_string(input["expr"]));
+    const std::string op = operation_of(json_decimal_string(input["expr"]));
     const std::int64_t ulps = std::max(ordinal(expect_lo) - ordinal(lo), ordinal(hi) - ordinal(expect_hi));
     // A decimal input that is not a double (13.1) is enclosed by two doubles, which widens any result
     // beyond the expected one (computed from the nearest double): the ulp targets count exact inputs.
     bool exact_input = true;
     for (const auto& [name, range] : input["vars"].items())
       for (const auto& bound : range) {
-        const Interval b = enclose_decimal(app::json_decimal_string(bound));
+        const Interval b = enclose_decimal(json_decimal_string(bound));
         exact_input = exact_input && b.lower() == b.upper();
       }
     (exact_input ? worst : worst_inexact)[op] = std::max((exact_input ? worst : worst_inexact)[op], ulps);

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "app/builtin_specs.hpp"
-#include "app/verify_spec.hpp"
+#include "verify/spec_json.hpp"
 #include "numerics/decimal.hpp"
 #include "numerics/mpfr_scalar.hpp"
 #include "verify/branch_and_bound.hpp"
@@ -25,7 +25,7 @@ struct Loaded {
 
 Loaded load(const std::string& json_text) {
   Loaded l;
-  l.problem = app::problem_from_json(app::parse_json_keeping_decimals(json_text));
+  l.problem = verify::problem_from_json(parse_json_keeping_decimals(json_text));
   l.condition = compile_condition(l.problem);
   return l;
 }

@@ -1,11 +1,11 @@
-#include "app/json_decimal.hpp"
+#include "numerics/json_decimal.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
 #include "numerics/decimal.hpp"
 
-namespace sliver::app {
+namespace sliver {
 
 namespace {
 
@@ -153,4 +153,4 @@ std::string dump_json(const Json& value, int indent) {
   return out;
 }
 
-}  // namespace sliver::app
+}  // namespace sliver

@@ -1,17 +1,16 @@
-#include "app/verify_spec.hpp"
+#include "verify/spec_json.hpp"
 
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 
 #include "numerics/decimal.hpp"
+#include "numerics/json_input.hpp"
 
-namespace sliver::app {
+namespace sliver::verify {
 
 using json = Json;
 
-verify::VariableRange read_range(const std::string& name, const json& value) {
+VariableRange read_range(const std::string& name, const json& value) {
   if (!value.is_array() || value.size() != 2)
     throw std::invalid_argument("'" + name + "': expected [lo, hi]");
   const Interval lo = enclose_decimal(decimal_text(value[0], "'" + name + "' lower bound"));
@@ -19,7 +18,7 @@ verify::VariableRange read_range(const std::string& name, const json& value) {
   if (lo.lower() > hi.upper()) throw std::invalid_argument("'" + name + "': empty or inverted interval");
   if (!std::isfinite(lo.lower()) || !std::isfinite(hi.upper()))
     throw std::invalid_argument("'" + name + "': bounds must be finite");
-  verify::VariableRange r;
+  VariableRange r;
   r.name = name;
   r.outer = Interval(lo.lower(), hi.upper(), true);
   r.inner = lo.upper() <= hi.lower() ? Interval(lo.upper(), hi.lower(), true) : empty_interval();
@@ -57,7 +56,7 @@ const json& require_array(const json& spec, const char* key) {
 
 }  // namespace
 
-verify::ItoProblem problem_from_json(const json& spec) {
+ItoProblem problem_from_json(const json& spec) {
   if (!spec.is_object()) throw std::invalid_argument("spec must be a JSON object");
   static const std::set<std::string> known = {"states", "exclude", "params", "constants", "drift",
                                               "diffusion", "V", "P", "q", "constraints", "min_width",
@@ -67,7 +66,7 @@ verify::ItoProblem problem_from_json(const json& spec) {
     if (!spec.contains(key)) throw std::invalid_argument(std::string("missing '") + key + "'");
   if (spec.contains("V") == spec.contains("P")) throw std::invalid_argument("give exactly one of 'V' and 'P'");
 
-  verify::ItoProblem p;
+  ItoProblem p;
   std::set<std::string> names;
   const json& states = spec.at("states");
   if (!states.is_object() || states.empty()) throw std::invalid_argument("'states' must be a non-empty object");
@@ -102,12 +101,12 @@ verify::ItoProblem problem_from_json(const json& spec) {
     }
     for (const auto& s : p.states) {
       if (!exclude.contains(s.name)) throw std::invalid_argument("exclude: missing a range for state '" + s.name + "'");
-      const verify::VariableRange r = read_range(s.name, exclude.at(s.name));
+      const VariableRange r = read_range(s.name, exclude.at(s.name));
       // Written bounds rounded inward give the removed interior; it must lie strictly inside the
       // state range (then every boundary point of the exclude box is covered by kept boxes).
       if (!(r.outer.lower() > s.inner.lower() && r.outer.upper() < s.inner.upper()))
         throw std::invalid_argument("exclude: the range of '" + s.name + "' is not strictly inside the state range");
-      verify::ExcludeRange e;
+      ExcludeRange e;
       e.interior = is_empty(r.inner) ? Interval(midpoint(r.outer)) : r.inner;
       e.outer = r.outer;
       p.exclude.push_back(e);
@@ -171,16 +170,4 @@ verify::ItoProblem problem_from_json(const json& spec) {
   return p;
 }
 
-json read_spec_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument("cannot read " + path);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  try {
-    return parse_json_keeping_decimals(buffer.str());
-  } catch (const std::exception& e) {
-    throw std::invalid_argument(path + ": " + e.what());
-  }
-}
-
-}  // namespace sliver::app
+}  // namespace sliver::verify

@@ -1,6 +1,6 @@
 // Matrices in sliver's JSON specs, and JSON output whose numbers are printed with format_double.
 //
-// Input: documents are parsed with parse_json_keeping_decimals (app/json_input.hpp), which keeps the
+// Input: documents are parsed with parse_json_keeping_decimals (numerics/json_input.hpp), which keeps the
 // decimal text of every non-integer JSON number, so an entry 0.1 is enclosed outward as the two
 // doubles around 1/10 (CONTRACTS 1); integers are exact; strings such as "0.1", "0x1p-3", "-inf" are
 // accepted wherever a number is (json_enclosure). The readers here add the matrix shapes:
@@ -16,10 +16,10 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "app/json_input.hpp"
+#include "numerics/json_input.hpp"
 #include "numerics/eigen_interval.hpp"
 
-namespace sliver::app {
+namespace sliver {
 
 // Throws std::invalid_argument naming `what` (e.g. "A", "A[1][0]") for a wrong shape or a non-number.
 IntervalMatrix json_to_interval_matrix(const Json& value, const std::string& what);
@@ -35,4 +35,4 @@ Json json_from_interval_matrix(const IntervalMatrix& m);
 // Serializes like nlohmann's dump(indent) (indent < 0: one line), numbers by format_double.
 std::string dump_json(const Json& value, int indent = 2);
 
-}  // namespace sliver::app
+}  // namespace sliver

@@ -16,7 +16,7 @@
 
 #include "numerics/interval.hpp"
 
-namespace sliver::app {
+namespace sliver {
 
 using Json = nlohmann::ordered_json;
 
@@ -40,4 +40,8 @@ Json restore_numbers(const Json& value);
 // key of `object` outside `allowed`, and ("'where' must be an object") if it is not an object.
 void require_known_keys(const Json& object, const std::set<std::string>& allowed, const std::string& where = "");
 
-}  // namespace sliver::app
+// Reads a JSON file with parse_json_keeping_decimals; throws std::invalid_argument naming the path on
+// I/O or JSON errors.
+Json read_json_file(const std::string& path);
+
+}  // namespace sliver

@@ -1,11 +1,13 @@
-#include "app/json_input.hpp"
+#include "numerics/json_input.hpp"
 
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "numerics/decimal.hpp"
 #include "numerics/rounding.hpp"
 
-namespace sliver::app {
+namespace sliver {
 namespace {
 
 // Builds an ordered_json DOM; floats become decimal strings.
@@ -126,4 +128,16 @@ void require_known_keys(const Json& object, const std::set<std::string>& allowed
       throw std::invalid_argument("unknown key '" + key + "'" + (where.empty() ? "" : " in '" + where + "'"));
 }
 
-}  // namespace sliver::app
+Json read_json_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument("cannot read " + path);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  try {
+    return parse_json_keeping_decimals(buffer.str());
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(path + ": " + e.what());
+  }
+}
+
+}  // namespace sliver

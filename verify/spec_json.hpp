@@ -1,4 +1,4 @@
-// Reading the JSON spec of `sliver verify` / `sliver pave` into a verify::ItoProblem.
+// Reading the JSON spec of `sliver verify` / `sliver pave` into a ItoProblem.
 //
 // Spec keys (issue contract): states (required), exclude, params, constants, drift (required),
 // diffusion, V or P (exactly one), q, constraints, min_width; also "name" and "description" (ignored).
@@ -8,18 +8,17 @@
 
 #include <string>
 
-#include "app/json_input.hpp"
+#include "numerics/json_input.hpp"
 
 #include "verify/ito_problem.hpp"
 
-namespace sliver::app {
+namespace sliver::verify {
+
 
 // [lo, hi] bounds: outer = enclosure of the written range, inner = doubles surely inside it.
-verify::VariableRange read_range(const std::string& name, const Json& value);
+VariableRange read_range(const std::string& name, const Json& value);
 
-verify::ItoProblem problem_from_json(const Json& spec);
+ItoProblem problem_from_json(const Json& spec);
 
-// Reads a spec file (decimal texts kept); throws std::invalid_argument on I/O or JSON errors.
-Json read_spec_file(const std::string& path);
 
-}  // namespace sliver::app
+}  // namespace sliver::verify

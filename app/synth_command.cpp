@@ -1,4 +1,4 @@
-// sliver synth lyap|care|dnn-riccati|place SPEC.json [--json]
+// sliver synth lyap|care|dnn-riccati|place|robust-lyap SPEC.json [--json]
 //
 // Verified Lyapunov / Riccati solutions, the DNN-observer Riccati conditions of paper 001 and gains
 // (docs/synthesis.md has the spec and output fields). Exit codes (CONTRACTS 7): 0 with an answer (an
@@ -18,6 +18,7 @@
 #include "numerics/json_decimal.hpp"
 #include "numerics/json_input.hpp"
 #include "app/subcommands.hpp"
+#include "app/synth_robust_lyap.hpp"
 #include "numerics/decimal.hpp"
 #include "synthesis/dnn_observer.hpp"
 #include "synthesis/gains.hpp"
@@ -314,6 +315,7 @@ int run(const std::string& kind, const SynthOptions& o) {
     if (kind == "lyap") return run_lyap(spec, o.json);
     if (kind == "care") return run_care(spec, o.json);
     if (kind == "dnn-riccati") return run_dnn_riccati(spec, o.json);
+    if (kind == "robust-lyap") return run_synth_robust_lyap(spec, o.json);
     return run_place(spec, o.json);
   } catch (const NoStabilizingSolution& e) {
     std::cerr << "sliver synth " << kind << ": " << e.what() << "\n";
@@ -337,6 +339,7 @@ void add_synth_command(CLI::App& cli, Action& action) {
       {"care", "CARE A^T X + X A - X B R^-1 B^T X + Q = 0: stabilizing solution, enclosure, K = R^-1 B^T X"},
       {"dnn-riccati", "DNN-observer Riccati condition P A + A^T P + P R P + Q = 0 (paper 001, eq. 17)"},
       {"place", "pole placement (u = -K x), feedforward S and observer gain L"},
+      {"robust-lyap", "common P (and gain k or H_p) over a parameter box, proved at every vertex"},
   };
   for (const auto& k : kinds) {
     auto options = std::make_shared<SynthOptions>();

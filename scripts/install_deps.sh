@@ -5,7 +5,7 @@ packages=(
   cmake g++ make pkg-config
   libboost-dev libeigen3-dev coinor-libipopt-dev libnlopt-cxx-dev catch2 libginac-dev
   nlohmann-json3-dev libcli11-dev libtbb-dev libmpfr-dev libgmp-dev gnuplot-nox
-  libmpfi-dev libbenchmark-dev libslicot-dev
+  libmpfi-dev libbenchmark-dev libslicot-dev libdsdp-dev
 )
 missing=()
 for p in "${packages[@]}"; do

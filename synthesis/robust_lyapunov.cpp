@@ -11,6 +11,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "numerics/decimal.hpp"
 #include "numerics/rounding.hpp"
 #include "numerics/tape.hpp"
 #include "synthesis/verified_matrix.hpp"
@@ -47,7 +48,9 @@ class LmiProblem {
     std::vector<double> y;  // y[0] unused
     std::string status;
     int iterations = 0;
+    double infeasibility = 0.0;  // DSDP's r: C - A^T y + r I >= 0 is what y satisfies
     bool usable = false;
+    bool found_none = false;  // DSDP ended without a feasible point (not a proof that none exists)
   };
 
   Solution solve(const RobustLyapunovOptions& options) const {
@@ -96,8 +99,11 @@ class LmiProblem {
     if (solve_rc != 0) sol.status += ", DSDPSolve returned " + std::to_string(solve_rc);
     sol.y.assign(m_ + 1, 0.0);
     DSDPGetY(dsdp, sol.y.data() + 1, m_);
-    sol.usable = std::all_of(sol.y.begin(), sol.y.end(), [](double v) { return std::isfinite(v); }) &&
-                 type != DSDP_INFEASIBLE;
+    DSDPGetR(dsdp, &sol.infeasibility);
+    if (sol.infeasibility > 0.0) sol.status += ", infeasibility r = " + format_double(sol.infeasibility);
+    // Whatever the solver claims, a finite y is worth the interval proof.
+    sol.usable = std::all_of(sol.y.begin(), sol.y.end(), [](double v) { return std::isfinite(v); });
+    sol.found_none = type == DSDP_INFEASIBLE || sol.infeasibility > 0.0;
     return sol;
   }
 
@@ -414,7 +420,9 @@ RobustLyapunovResult robust_lyapunov(const RobustLyapunovProblem& problem, const
   r.p_min_eigenvalue = -std::numeric_limits<double>::infinity();
   if (!cand.failure.empty() || cand.p.size() == 0 || !cand.p.allFinite() || !cand.gain.allFinite()) {
     r.status = "no_common_p";
-    r.reason = !cand.failure.empty() ? cand.failure : "the SDP solver found no common P (" + cand.solution.status + ")";
+    r.reason = cand.solution.found_none || cand.failure.empty()
+                   ? "the SDP solver found no common P (" + cand.solution.status + ")"
+                   : cand.failure;
     return r;
   }
   r.p = symmetrized(cand.p);
@@ -446,8 +454,9 @@ RobustLyapunovResult robust_lyapunov(const RobustLyapunovProblem& problem, const
   if (r.proved) {
     r.status = "proved";
   } else {
-    r.status = "proof_failed";
-    r.reason = !(r.p_min_eigenvalue > 0.0)
+    r.status = cand.solution.found_none ? "no_common_p" : "proof_failed";
+    r.reason = cand.solution.found_none ? "the SDP solver found no common P (" + cand.solution.status + ")"
+               : !(r.p_min_eigenvalue > 0.0)
                    ? "P could not be proved positive definite"
                    : "vertex " + std::to_string(r.worst_vertex) + ": F^T P + P F + Q could not be proved negative definite";
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <iostream>
 #include <map>
 #include <set>
@@ -103,6 +104,13 @@ ExprMatrix read_matrix(const Json& value, const std::string& name, const Paramet
   return m;
 }
 
+// A solver setting (not part of any claim): the nearest double of the written number.
+double nonnegative_number(const Json& value, const std::string& what) {
+  const double v = midpoint(json_enclosure(value, what));
+  if (!std::isfinite(v) || v < 0.0) throw std::invalid_argument(what + ": must be a finite number >= 0");
+  return v;
+}
+
 std::string matrix_text(const Eigen::MatrixXd& m) {
   std::string s;
   for (Eigen::Index i = 0; i < m.rows(); ++i) {
@@ -116,7 +124,8 @@ std::string matrix_text(const Eigen::MatrixXd& m) {
 }  // namespace
 
 int run_synth_robust_lyap(const Json& spec, bool json) {
-  require_known_keys(spec, {"A", "B", "C", "Q", "params", "constants", "name", "description"});
+  require_known_keys(spec, {"A", "B", "C", "Q", "params", "constants", "gain_weight", "q_inflation", "name",
+                            "description"});
   if (!spec.contains("A")) throw std::invalid_argument("missing field \"A\"");
   if (spec.contains("B") && spec.contains("C"))
     throw std::invalid_argument("B and C: give B (state feedback) or C (observer), not both");
@@ -147,7 +156,11 @@ int run_synth_robust_lyap(const Json& spec, bool json) {
       for (std::size_t i = 0; i < n; ++i) problem.q(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)) = s;
     }
   }
-  const RobustLyapunovResult r = robust_lyapunov(problem);
+  RobustLyapunovOptions options;
+  if (spec.contains("gain_weight")) options.gain_weight = nonnegative_number(spec.at("gain_weight"), "gain_weight");
+  if (spec.contains("q_inflation")) options.q_inflation = nonnegative_number(spec.at("q_inflation"), "q_inflation");
+  if (!(options.q_inflation > 0.0)) throw std::invalid_argument("q_inflation: must be > 0");
+  const RobustLyapunovResult r = robust_lyapunov(problem, options);
 
   const char* gain_name = r.variant == RobustLyapunovVariant::state_feedback ? "k"
                           : r.variant == RobustLyapunovVariant::observer     ? "H_p"

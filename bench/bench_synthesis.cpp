@@ -4,6 +4,9 @@
 //                       same data, same run (DICO='C', JOB='X', FACT='N', TRANA='N': A^T X + X A = scale C),
 //   * LyapunovVerified: the full solve_lyapunov (float solve + verified enclosure + P > 0 proof);
 //                       its ratio to LyapunovFloat is the enclosure's cost as a multiple of the float solve.
+//   * RobustLyapunov:   synth robust-lyap's library call (SDP by DSDP + interval proof at every vertex)
+//                       for n = 10 with 4 affine parameters (16 vertices): arg 0 plain common P,
+//                       1 state feedback (m = 2), 2 observer gain H_p (p = 2). Each run must prove.
 // Run: build/bench/bench_synthesis --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -13,6 +16,7 @@
 #include <vector>
 
 #include "synthesis/lyapunov.hpp"
+#include "synthesis/robust_lyapunov.hpp"
 
 extern "C" void sb03md_(const char* dico, const char* job, const char* fact, const char* trana, const int* n,
                         double* a, const int* lda, double* u, const int* ldu, double* c, const int* ldc,
@@ -93,8 +97,46 @@ void LyapunovVerified(benchmark::State& state) {
 
 }  // namespace
 
+// A0 = -3 I + skew, A_k = 0.1 * random (k = 1..4), vertices A0 +- A_1 +- ... +- A_4.
+sliver::RobustLyapunovProblem robust_problem(int variant) {
+  const int n = 10;
+  std::mt19937 gen(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto random = [&](int r, int c) {
+    Eigen::MatrixXd m(r, c);
+    for (int i = 0; i < r; ++i)
+      for (int j = 0; j < c; ++j) m(i, j) = u(gen);
+    return m;
+  };
+  const Eigen::MatrixXd r0 = random(n, n);
+  const Eigen::MatrixXd a0 = -3.0 * Eigen::MatrixXd::Identity(n, n) + (r0 - r0.transpose());
+  std::vector<Eigen::MatrixXd> ak;
+  for (int k = 0; k < 4; ++k) ak.push_back(0.1 * random(n, n));
+  std::vector<Eigen::MatrixXd> vertices;
+  for (int v = 0; v < 16; ++v) {
+    Eigen::MatrixXd a = a0;
+    for (int k = 0; k < 4; ++k) a += ((v >> k) & 1 ? 1.0 : -1.0) * ak[k];
+    vertices.push_back(a);
+  }
+  sliver::RobustLyapunovProblem p;
+  p.a = sliver::point_vertices(vertices);
+  if (variant == 1) p.b = sliver::point_vertices(std::vector<Eigen::MatrixXd>(16, random(n, 2)));
+  if (variant == 2) p.c = sliver::point_vertices(std::vector<Eigen::MatrixXd>(16, random(2, n)));
+  return p;
+}
+
+void RobustLyapunov(benchmark::State& state) {
+  const sliver::RobustLyapunovProblem p = robust_problem(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    const sliver::RobustLyapunovResult r = sliver::robust_lyapunov(p);
+    if (!r.proved) throw std::runtime_error("robust_lyapunov did not prove the benchmark family: " + r.reason);
+    benchmark::DoNotOptimize(r.margin);
+  }
+}
+
 BENCHMARK(LyapunovFloat)->Arg(10)->Arg(50)->Arg(100)->Unit(benchmark::kMicrosecond);
 BENCHMARK(SB03MD)->Arg(10)->Arg(50)->Arg(100)->Unit(benchmark::kMicrosecond);
 BENCHMARK(LyapunovVerified)->Arg(10)->Arg(50)->Arg(100)->Unit(benchmark::kMicrosecond);
+BENCHMARK(RobustLyapunov)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -8,9 +8,10 @@
 //   M_v = F_v^T P + P F_v + Q  has  lambda_max(M_v) <= -margin < 0,   F_v = A_v, A_v - B_v k or A_v - H_p C_v.
 // Since M is affine in (A, B, C) for fixed P and gain, the same holds on the convex hull of the
 // vertices: for a family A(p), B(p), C(p) affine in parameters p over a box it holds for every p.
-// robust_lyapunov_vertices() builds those vertex matrices from expressions and proves their
-// affinity. `margin` is a rigorous lower bound of min_v lambda_min(-M_v) (Gershgorin on an approximate
-// eigenbasis, synthesis/verified_matrix.hpp). No unit assumptions; Q must be symmetric.
+// affine_vertices() builds those vertex matrices from expressions whose affinity require_affine()
+// proved. `margin` is a rigorous lower bound of min_v lambda_min(-M_v) (Gershgorin on an approximate
+// eigenbasis, synthesis/verified_matrix.hpp). No unit assumptions; Q must be symmetric (it is
+// meant to be positive semidefinite, which only the state-feedback variant requires).
 // Not proved is never a claim that no common P exists (the solver may miss one).
 #pragma once
 

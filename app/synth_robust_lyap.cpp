@@ -94,7 +94,8 @@ ExprMatrix read_matrix(const Json& value, const std::string& name, const Paramet
   }
   for (std::size_t i = 0; i < value.size(); ++i) {
     const Json& row = value[i];
-    if (!row.is_array() || row.empty() || row.size() != value.front().size())
+    if (row.is_array() && row.empty()) throw std::invalid_argument(name + ": row " + std::to_string(i) + " is empty");
+    if (!row.is_array() || row.size() != value.front().size())
       throw std::invalid_argument(name + ": row " + std::to_string(i) + " does not have " +
                                   std::to_string(value.front().size()) + " entries");
     m.emplace_back();

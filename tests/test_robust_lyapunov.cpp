@@ -301,6 +301,7 @@ TEST_CASE("synth robust-lyap: bad input exits 2 with one line naming the field")
       {R"("A": [["-1", 0], [0, -1]], "Q": [[1, 2], [0, 1]])", "Q"},
       {R"("A": [["-1", "x"], [0, -1]])", "A[0][1]"},
       {R"("B": [1])", "\"A\""},
+      {R"("A": [[]])", "A: row 0 is empty"},
   };
   for (const auto& c : cases) {
     const auto r = robust_lyap(c.body);

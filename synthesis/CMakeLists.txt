@@ -4,7 +4,7 @@
 # and verify (a sibling layer that does not depend on synthesis).
 find_package(NLopt REQUIRED CONFIG HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
-# DSDP (Debian libdsdp-dev ships no pkg-config or CMake file): the SDP solver of robust_lyapunov.
+# DSDP (Debian libdsdp-dev ships no pkg-config or CMake file): the SDP solver behind lmi_dsdp.cpp.
 find_path(DSDP_INCLUDE_DIR dsdp5.h PATH_SUFFIXES dsdp REQUIRED)
 find_library(DSDP_LIBRARY dsdp REQUIRED)
 file(GLOB SLIVER_SYNTHESIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)

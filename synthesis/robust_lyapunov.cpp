@@ -1,143 +1,23 @@
 #include "synthesis/robust_lyapunov.hpp"
 
-#include <dsdp5.h>
-
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <map>
-#include <memory>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
-#include "numerics/decimal.hpp"
 #include "numerics/rounding.hpp"
 #include "numerics/tape.hpp"
+#include "synthesis/lmi_dsdp.hpp"
 #include "synthesis/verified_matrix.hpp"
 
 namespace sliver {
 namespace {
 
 using Eigen::MatrixXd;
-
-// Linear matrix inequalities F_0 + sum_i y_i F_i >= 0 (blocks), solved by DSDP, which maximizes
-// b^T y subject to C - sum_i y_i A_i >= 0: C = F_0 and A_i = -F_i. Variables are 1-based as in DSDP.
-class LmiProblem {
- public:
-  explicit LmiProblem(int num_variables) : m_(num_variables), b_(num_variables + 1, 0.0) {}
-
-  int add_block(int size) {
-    blocks_.push_back(Block{size, std::vector<std::map<int, double>>(m_ + 1)});
-    return static_cast<int>(blocks_.size()) - 1;
-  }
-  // Adds `value` to entries (i, j) and (j, i) of F_var in `block`.
-  void add(int block, int var, int i, int j, double value) {
-    if (value == 0.0) return;
-    if (i < j) std::swap(i, j);
-    blocks_[block].entries[var][i * (i + 1) / 2 + j] += value;
-  }
-  // Adds the symmetric matrix g (lower triangle read) at rows/cols offset.. of F_var.
-  void add_symmetric(int block, int var, int offset, const MatrixXd& g) {
-    for (Eigen::Index i = 0; i < g.rows(); ++i)
-      for (Eigen::Index j = 0; j <= i; ++j) add(block, var, offset + i, offset + j, g(i, j));
-  }
-  void set_objective(int var, double value) { b_[var] = value; }
-
-  struct Solution {
-    std::vector<double> y;  // y[0] unused
-    std::string status;
-    int iterations = 0;
-    double infeasibility = 0.0;  // DSDP's r: C - A^T y + r I >= 0 is what y satisfies
-    bool usable = false;
-    bool found_none = false;  // DSDP ended without a feasible point (not a proof that none exists)
-  };
-
-  Solution solve(const RobustLyapunovOptions& options) const {
-    NearestRounding nearest;  // DSDP and LAPACK assume round-to-nearest
-    Solution sol;
-    DSDP dsdp = nullptr;
-    if (DSDPCreate(m_, &dsdp) != 0) {
-      sol.status = "DSDPCreate failed";
-      return sol;
-    }
-    std::unique_ptr<DSDP_C, int (*)(DSDP)> guard(dsdp, DSDPDestroy);
-    for (int i = 1; i <= m_; ++i) DSDPSetDualObjective(dsdp, i, b_[i]);
-    SDPCone cone = nullptr;
-    DSDPCreateSDPCone(dsdp, static_cast<int>(blocks_.size()), &cone);
-    // DSDP keeps pointers to the data: it lives in `storage` until DSDPDestroy.
-    std::vector<std::pair<std::vector<int>, std::vector<double>>> storage;
-    storage.reserve(blocks_.size() * (m_ + 1));
-    for (std::size_t k = 0; k < blocks_.size(); ++k) {
-      const int blk = static_cast<int>(k);
-      SDPConeSetBlockSize(cone, blk, blocks_[k].size);
-      for (int var = 0; var <= m_; ++var) {
-        const auto& e = blocks_[k].entries[var];
-        if (e.empty()) continue;
-        auto& [idx, val] = storage.emplace_back();
-        for (const auto& [index, value] : e) {
-          idx.push_back(index);
-          val.push_back(var == 0 ? value : -value);
-        }
-        SDPConeSetASparseVecMat(cone, blk, var, blocks_[k].size, 1.0, 0, idx.data(), val.data(),
-                                static_cast<int>(idx.size()));
-      }
-    }
-    DSDPSetMaxIts(dsdp, options.max_iterations);
-    DSDPSetGapTolerance(dsdp, options.gap_tolerance);
-    if (DSDPSetup(dsdp) != 0) {
-      sol.status = "DSDPSetup failed";
-      return sol;
-    }
-    const int solve_rc = DSDPSolve(dsdp);
-    DSDPTerminationReason reason = CONTINUE_ITERATING;
-    DSDPSolutionType type = DSDP_PDUNKNOWN;
-    DSDPStopReason(dsdp, &reason);
-    DSDPGetSolutionType(dsdp, &type);
-    DSDPGetIts(dsdp, &sol.iterations);
-    sol.status = std::string(reason_text(reason)) + ", " + type_text(type);
-    if (solve_rc != 0) sol.status += ", DSDPSolve returned " + std::to_string(solve_rc);
-    sol.y.assign(m_ + 1, 0.0);
-    DSDPGetY(dsdp, sol.y.data() + 1, m_);
-    DSDPGetR(dsdp, &sol.infeasibility);
-    if (sol.infeasibility > 0.0) sol.status += ", infeasibility r = " + format_double(sol.infeasibility);
-    // Whatever the solver claims, a finite y is worth the interval proof.
-    sol.usable = std::all_of(sol.y.begin(), sol.y.end(), [](double v) { return std::isfinite(v); });
-    sol.found_none = type == DSDP_INFEASIBLE || sol.infeasibility > 0.0;
-    return sol;
-  }
-
- private:
-  static const char* reason_text(DSDPTerminationReason r) {
-    switch (r) {
-      case DSDP_CONVERGED: return "converged";
-      case DSDP_INFEASIBLE_START: return "infeasible start";
-      case DSDP_SMALL_STEPS: return "small steps";
-      case DSDP_INDEFINITE_SCHUR_MATRIX: return "indefinite Schur matrix";
-      case DSDP_MAX_IT: return "iteration limit";
-      case DSDP_NUMERICAL_ERROR: return "numerical error";
-      case DSDP_UPPERBOUND: return "objective bound reached";
-      case DSDP_USER_TERMINATION: return "user termination";
-      default: return "not finished";
-    }
-  }
-  static const char* type_text(DSDPSolutionType t) {
-    switch (t) {
-      case DSDP_PDFEASIBLE: return "primal and dual feasible";
-      case DSDP_UNBOUNDED: return "dual unbounded";
-      case DSDP_INFEASIBLE: return "dual infeasible";
-      default: return "feasibility unknown";
-    }
-  }
-
-  struct Block {
-    int size;
-    std::vector<std::map<int, double>> entries;  // per variable: packed lower index -> value
-  };
-  int m_;
-  std::vector<double> b_;
-  std::vector<Block> blocks_;
-};
 
 // Numbering of a symmetric n x n matrix variable (entries i >= j) and of a dense r x c one.
 struct SymmetricVariable {
@@ -217,7 +97,7 @@ Candidate solve_plain(const std::vector<MatrixXd>& a, const MatrixXd& qd, const 
         lmi.add_symmetric(vblocks[v], var, 0, -(a[v].transpose() * e + e * a[v]));
     }
   Candidate c;
-  c.solution = lmi.solve(o);
+  c.solution = lmi.solve(LmiSolverOptions{o.max_iterations, o.gap_tolerance});
   if (c.solution.usable) c.p = P.value(c.solution.y);
   return c;
 }
@@ -262,7 +142,7 @@ Candidate solve_observer(const std::vector<MatrixXd>& a, const std::vector<Matri
       }
     }
   Candidate c;
-  c.solution = lmi.solve(o);
+  c.solution = lmi.solve(LmiSolverOptions{o.max_iterations, o.gap_tolerance});
   if (!c.solution.usable) return c;
   c.p = P.value(c.solution.y);
   const Eigen::LDLT<MatrixXd> f(c.p);
@@ -328,7 +208,7 @@ Candidate solve_feedback(const std::vector<MatrixXd>& a, const std::vector<Matri
         lmi.add_symmetric(vblocks[v], var, 0, g);
       }
     }
-  c.solution = lmi.solve(o);
+  c.solution = lmi.solve(LmiSolverOptions{o.max_iterations, o.gap_tolerance});
   if (!c.solution.usable) return c;
   const MatrixXd x = X.value(c.solution.y);
   const Eigen::LDLT<MatrixXd> f(x);

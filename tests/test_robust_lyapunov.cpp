@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cli_run.hpp"
+#include "numerics/rounding.hpp"
 #include "synthesis/robust_lyapunov.hpp"
 
 using namespace sliver;
@@ -311,4 +312,21 @@ TEST_CASE("synth robust-lyap: bad input exits 2 with one line naming the field")
     CHECK_THAT(r.err, Catch::Contains(c.field));
     CHECK(r.out.empty());
   }
+}
+
+TEST_CASE("robust_lyapunov: the same answer when called in upward rounding mode") {
+  RobustLyapunovProblem problem;
+  problem.a = affine_vertices(parsed({{"0", "1"}, {"0", "alpha"}}), motor_box(), "A");
+  problem.b = affine_vertices(parsed({{"0"}, {"beta"}}), motor_box(), "B");
+  const RobustLyapunovResult nearest = robust_lyapunov(problem);
+  RobustLyapunovResult upward;
+  {
+    UpwardRounding up;
+    upward = robust_lyapunov(problem);
+  }
+  REQUIRE(nearest.proved);
+  REQUIRE(upward.proved);
+  CHECK(upward.p == nearest.p);
+  CHECK(upward.gain == nearest.gain);
+  CHECK(upward.margin == nearest.margin);
 }

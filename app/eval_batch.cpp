@@ -1,5 +1,7 @@
 #include "app/eval_batch.hpp"
 
+#include <algorithm>
+
 #include "numerics/json_decimal.hpp"
 
 #include "numerics/affine.hpp"
@@ -16,6 +18,29 @@ Arithmetic parse_arithmetic(const std::string& s) {
 }
 
 namespace {
+
+// Deepest nesting of arrays and objects in a JSON text (brackets inside strings do not count); a scan
+// of the raw bytes, so that a hostile line is refused before any recursive copy or dump of it.
+std::size_t json_nesting_depth(const std::string& text) {
+  std::size_t depth = 0, deepest = 0;
+  bool in_string = false, escaped = false;
+  for (const char c : text) {
+    if (in_string) {
+      if (escaped) escaped = false;
+      else if (c == '\\') escaped = true;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      deepest = std::max(deepest, ++depth);
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return deepest;
+}
+
+constexpr std::size_t kMaxNesting = 64;
 
 }  // namespace
 
@@ -69,12 +94,15 @@ Json enclosures_json(const Enclosures& e) {
   return out;
 }
 
-Json evaluate_batch_line(const std::string& line, TapeCache& cache) {
+Json evaluate_batch_line(const std::string& line, TapeCache& cache, std::size_t line_number) {
   Json id = nullptr;
   try {
+    if (json_nesting_depth(line) > kMaxNesting)
+      throw std::invalid_argument("JSON nested deeper than " + std::to_string(kMaxNesting) + " levels");
     const Json in = parse_json_keeping_decimals(line);
     if (!in.is_object()) throw std::invalid_argument("each line must be a JSON object");
     if (in.contains("id")) id = restore_numbers(in.at("id"));
+    require_known_keys(in, {"id", "expr", "vars", "arith"});
     if (!in.contains("expr") || !in.at("expr").is_string() || is_decimal_number(in.at("expr")))
       throw std::invalid_argument("'expr' must be a string");
     Arithmetic arith = Arithmetic::both;
@@ -103,8 +131,24 @@ Json evaluate_batch_line(const std::string& line, TapeCache& cache) {
     for (const auto& [k, v] : result.items()) out[k] = v;
     return out;
   } catch (const std::exception& e) {
-    return Json{{"id", id}, {"error", e.what()}};
+    return error_json(id, line_number, e.what());
+  } catch (...) {
+    return error_json(id, line_number, "unexpected error");
   }
+}
+
+Json error_json(const Json& id, std::size_t line_number, const std::string& message) {
+  Json out = Json::object();
+  out["id"] = id;
+  if (line_number > 0) out["line"] = line_number;
+  out["error"] = message;
+  return out;
+}
+
+std::string batch_output_line(const Json& out) {
+  // Messages may quote raw input bytes (a parse error shows what it read): invalid UTF-8 becomes
+  // U+FFFD instead of making dump() throw.
+  return out.dump(-1, ' ', false, Json::error_handler_t::replace);
 }
 
 }  // namespace sliver::app

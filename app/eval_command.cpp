@@ -48,17 +48,20 @@ int run_batch(const std::string& file) {
   std::ios::sync_with_stdio(false);
   TapeCache cache;
   std::string line;
-  std::string out;
+  std::size_t line_number = 0;
+  // Each answer is flushed as soon as it is made: whatever happens later, the lines already answered
+  // are out.
   while (std::getline(*in, line)) {
+    ++line_number;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    out += evaluate_batch_line(line, cache).dump();
+    std::string out = batch_output_line(evaluate_batch_line(line, cache, line_number));
     out += '\n';
-    if (out.size() > (1u << 16)) {
-      std::cout << out;
-      out.clear();
-    }
+    std::cout << out << std::flush;
   }
-  std::cout << out << std::flush;
+  if (in->bad()) {
+    std::cerr << "sliver eval: read error after line " << line_number << "\n";
+    return kExitBadInput;
+  }
   return kExitOk;
 }
 

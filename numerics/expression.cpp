@@ -192,6 +192,27 @@ std::shared_ptr<const Node> find_locked(Shard& s, const Key& k) {
 
 bool spow_exponent_positive(const Expr& a);
 
+// Is the operation of n defined for every value its (total) operands can take? Only constant
+// arguments are judged; anything else that may leave the domain counts as partial.
+bool operation_total(const Node& n) {
+  auto constant_where = [&](int i, auto&& ok) {
+    const Expr& a = n.args[i];
+    return a.is_constant() && ok(a.constant_info().enclosure);
+  };
+  auto nonzero = [](const Interval& c) { return !zero_in(c); };
+  switch (n.op) {
+    case Op::div: return constant_where(1, nonzero);
+    case Op::sqrt: return constant_where(0, [](const Interval& c) { return c.lower() >= 0; });
+    case Op::log: return constant_where(0, [](const Interval& c) { return c.lower() > 0; });
+    // A decimal constant is rational, never an odd multiple of pi/2; pi is no pole either.
+    case Op::tan: return n.args[0].is_constant();
+    case Op::pow_int: return n.immediate >= 0 || constant_where(0, nonzero);
+    case Op::pow: return constant_where(0, [](const Interval& c) { return c.lower() > 0; });
+    case Op::abs_pow: return spow_exponent_positive(n.args[1]) || constant_where(0, nonzero);
+    default: return true;
+  }
+}
+
 // Finds the node for k, or makes it: fill(node) sets the payload (constant info / name).
 template <class Fill>
 Expr intern(const Key& k, const Expr* args, Fill&& fill) {
@@ -211,6 +232,7 @@ Expr intern(const Key& k, const Expr* args, Fill&& fill) {
     node->args[i] = args[i];
     node->nonsmooth = node->nonsmooth || a.nonsmooth;
     node->discontinuous = node->discontinuous || a.discontinuous;
+    node->total = node->total && a.total;
     node->variable_mask |= a.variable_mask;
     node->max_variable = std::max(node->max_variable, a.max_variable);
   }
@@ -235,6 +257,7 @@ Expr intern(const Key& k, const Expr* args, Fill&& fill) {
       break;
     default: break;
   }
+  if (node->total) node->total = operation_total(*node);
   fill(*node);
   std::lock_guard lock(s.mutex);
   if (auto p = find_locked(s, k)) return Expr(std::move(p));  // another thread was faster
@@ -435,7 +458,7 @@ Expr operator+(const Expr& a, const Expr& b) {
 Expr operator-(const Expr& a, const Expr& b) {
   if (b.is_zero()) return a;
   if (a.is_zero()) return -b;
-  if (a == b) return zero();
+  if (a == b && a.is_total()) return zero();
   std::int64_t u, v;
   if (is_int(a, u) && is_int(b, v))
     if (auto r = exact(u - v)) return *r;
@@ -445,7 +468,7 @@ Expr operator-(const Expr& a, const Expr& b) {
 }
 
 Expr operator*(const Expr& a, const Expr& b) {
-  if (a.is_zero() || b.is_zero()) return zero();
+  if ((a.is_zero() && b.is_total()) || (b.is_zero() && a.is_total())) return zero();
   if (a.is_one()) return b;
   if (b.is_one()) return a;
   if (is_int_value(a, -1)) return -b;
@@ -465,7 +488,8 @@ Expr operator*(const Expr& a, const Expr& b) {
 Expr operator/(const Expr& a, const Expr& b) {
   if (b.is_one()) return a;
   if (is_int_value(b, -1)) return -a;
-  if (a.is_zero()) return zero();
+  // 0/b = 0 only where b != 0: kept unless b is a nonzero constant (0/0 and 0/x stay quotients).
+  if (a.is_zero() && b.is_constant() && !zero_in(b.constant_info().enclosure)) return zero();
   std::int64_t u, v;
   if (is_int(a, u) && is_int(b, v) && v != 0 && u % v == 0) return integer_constant(u / v);
   if (a.op() == Op::neg) return -(a.arg(0) / b);
@@ -526,7 +550,7 @@ Expr max(const Expr& a, const Expr& b) {
 }
 
 Expr pow_int(const Expr& x, int n) {
-  if (n == 0) return one();  // x^0 = 1 on any interval (docs/expressions.md)
+  if (n == 0 && x.is_total()) return one();  // x^0 = 1 wherever x is defined (docs/expressions.md)
   if (n == 1) return x;
   if (n == 2) return sqr(x);
   if (x.is_one()) return x;
@@ -553,7 +577,7 @@ Expr spow(const Expr& x, const Expr& a) {
 }
 
 Expr select(const Expr& c, const Expr& p, const Expr& n) {
-  if (p == n) return p;
+  if (p == n && c.is_total()) return p;
   if (c.is_constant()) {
     const Interval& e = c.constant_info().enclosure;
     if (e.lower() > 0) return p;
@@ -571,7 +595,8 @@ Expr jump(const Expr& u) {
 Expr abs_pow(const Expr& x, const Expr& a) {
   std::int64_t k;
   if (is_int(a, k) && k >= 0 && k <= std::numeric_limits<int>::max()) {
-    if (k == 0) return one();
+    if (k == 0 && x.is_total()) return one();
+    if (k == 0) return make(Op::abs_pow, x, a);
     if (k == 1) return abs(x);
     return pow_int(k % 2 == 0 ? x : abs(x), static_cast<int>(k));
   }
@@ -717,7 +742,13 @@ Expr derivative_rule(const Expr& e, D&& d) {
     case Op::neg: return -d(0);
     case Op::add: return d(0) + d(1);
     case Op::sub: return d(0) - d(1);
-    case Op::mul: return d(0) * e.arg(1) + u * d(1);
+    // A derivative is meaningful only where e is defined, so a product with the zero derivative of
+    // an operand that does not depend on the variable is dropped even when the other factor is
+    // partial (the domain of e is guarded by its callers, not by its derivative).
+    case Op::mul:
+      if (d(0).is_zero()) return u * d(1);
+      if (d(1).is_zero()) return d(0) * e.arg(1);
+      return d(0) * e.arg(1) + u * d(1);
     case Op::div: {
       const Expr& v = e.arg(1);
       if (d(1).is_zero()) return d(0) / v;

@@ -7,7 +7,10 @@
 // Constants keep their exact decimal text ("0.1" is 1/10, not a double): ConstantInfo carries the text,
 // the tightest enclosing double interval and the nearest double; integers up to 2^53 are exact.
 // Builders simplify only where the result is exactly equal where both sides are defined (0 + x = x,
-// 1 * x = x, 0 * x = 0, x - x = 0, x * x = sqr(x), integer constant folding); no floating-point folding.
+// 1 * x = x, x * x = sqr(x), integer constant folding); no floating-point folding. A rewrite that drops
+// an operand (0 * f = 0, f - f = 0, 0 / c = 0, f^0 = 1, ...) is made only when the dropped operand is
+// total (defined at every point), so the result has the same domain as what was written: 0 * log(x)
+// stays a product, empty where log(x) is undefined.
 // Derivative rules of nonsmooth functions are sound for mean-value forms: for x, c in a box X,
 // f(x) - f(c) lies in f'(X) (x - c) when f' is evaluated in interval arithmetic over X, because
 // kinks use `select` (hull of both one-sided derivatives) and jumps use `jump` (the entire line).
@@ -123,6 +126,10 @@ class Expr {
   bool depends_on(int variable_index) const;
   // No variable anywhere below (a constant expression such as 7/9).
   bool is_constant_expression() const;
+  // Defined at every point of every box: no division, log, sqrt, tan, real power, negative integer
+  // power or abs_pow with exponent <= 0 whose argument is not a constant inside its domain.
+  // Conservative: false means "may be undefined somewhere" (1/(x^2 + 1) is not total).
+  bool is_total() const;
   // Largest variable index used, -1 if none.
   int max_variable_index() const;
   // Nodes in the DAG below and including this one (each shared node once), computed on demand.
@@ -149,6 +156,7 @@ struct Node : std::enable_shared_from_this<Node> {
   std::uint8_t num_args = 0;
   bool nonsmooth = false;      // sign/abs/min/max/select/jump/spow/abs_pow somewhere below
   bool discontinuous = false;  // sign/jump/select, or spow with an exponent not proved > 0, below
+  bool total = true;           // defined everywhere (Expr::is_total)
   std::int32_t immediate = 0;  // pow_int exponent; variable index
   int max_variable = -1;
   std::uint64_t variable_mask = 0;  // bit i: depends on variable i (i < 63); bit 63: on some i >= 63
@@ -175,6 +183,7 @@ inline const std::string& Expr::variable_name() const { return node_->name; }
 inline int Expr::exponent() const { return node_->immediate; }
 inline std::size_t Expr::hash() const { return node_->hash; }
 inline bool Expr::is_constant_expression() const { return node_->variable_mask == 0; }
+inline bool Expr::is_total() const { return node_->total; }
 inline int Expr::max_variable_index() const { return node_->max_variable; }
 inline bool Expr::depends_on(int i) const {
   return i >= 0 && ((node_->variable_mask >> (i < 63 ? i : 63)) & 1u) != 0;

@@ -6,6 +6,8 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <unordered_map>
+#include <utility>
 
 #include "numerics/decimal.hpp"
 #include "numerics/expression.hpp"
@@ -391,11 +393,34 @@ class Parser {
     }
   }
 
+  // The first position of `name` among the variables (or npos) and whether it is listed again.
+  std::pair<std::size_t, bool> find_variable(std::string_view name) {
+    // A scan is fastest for a few variables; a hash index (built on the first lookup) keeps a long
+    // list linear in the number of names used, not quadratic.
+    if (variables_.size() <= 16) {
+      for (std::size_t i = 0; i < variables_.size(); ++i) {
+        if (variables_[i] != name) continue;
+        for (std::size_t j = i + 1; j < variables_.size(); ++j)
+          if (variables_[j] == name) return {i, true};
+        return {i, false};
+      }
+      return {std::string_view::npos, false};
+    }
+    if (variable_index_.empty()) {
+      variable_index_.reserve(variables_.size());
+      for (std::size_t i = 0; i < variables_.size(); ++i) {
+        auto [it, inserted] = variable_index_.try_emplace(variables_[i], i, false);
+        if (!inserted) it->second.second = true;
+      }
+    }
+    const auto it = variable_index_.find(name);
+    if (it == variable_index_.end()) return {std::string_view::npos, false};
+    return it->second;
+  }
+
   Expr name_value(std::string_view name, std::size_t at) {
-    for (std::size_t i = 0; i < variables_.size(); ++i) {
-      if (variables_[i] != name) continue;
-      for (std::size_t j = i + 1; j < variables_.size(); ++j)
-        if (variables_[j] == name) fail(at, "variable '" + std::string(name) + "' is listed twice");
+    if (const auto [i, twice] = find_variable(name); i != std::string_view::npos) {
+      if (twice) fail(at, "variable '" + std::string(name) + "' is listed twice");
       if (!constants_.empty() && constants_.count(std::string(name)))
         fail(at, "'" + std::string(name) + "' is both a variable and a constant");
       if (!variable_nodes_[i].node()) variable_nodes_[i] = variable(static_cast<int>(i), std::string(name));
@@ -462,6 +487,7 @@ class Parser {
   const std::vector<std::string>& variables_;
   const std::map<std::string, std::string>& constants_;
   std::vector<Expr> variable_nodes_;
+  std::unordered_map<std::string_view, std::pair<std::size_t, bool>> variable_index_;
 };
 
 }  // namespace

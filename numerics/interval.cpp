@@ -7,6 +7,39 @@
 #include "numerics/mpfr_kernels.hpp"
 #include "numerics/point_kernels.hpp"
 
+namespace boost::numeric {
+
+template <>
+sliver::Interval operator/(const sliver::Interval& x, const sliver::Interval& y) {
+  using sliver::Interval;
+  using sliver::kInf;
+  if (sliver::is_empty(x) || sliver::is_empty(y)) return Interval::empty();
+  // Zero bounds come out as +0 (the quotients above may give -0, which prints as "-0").
+  auto plus_zero = [](double v) { return v == 0 ? 0.0 : v; };
+  const double yl = y.lower(), yu = y.upper();
+  if (yl > 0 || yu < 0) {
+    const Interval q = interval_lib::detail::div_non_zero(x, y);
+    return Interval(plus_zero(q.lower()), plus_zero(q.upper()), true);
+  }
+  if (yl == 0 && yu == 0) return Interval::empty();
+  const double xl = x.lower(), xu = x.upper();
+  if (xl == 0 && xu == 0) return Interval(0.0);
+  // The divisor touches 0: 1/y is unbounded on the side(s) where y meets 0. The quotient is one ray
+  // when the divisor keeps one sign and the numerator keeps one sign, 0 included ([-1,0]/[0,1] is
+  // [-inf,0]); every other case reaches both infinities.
+  sliver::detail::IntervalRounding rnd;
+  if (yl == 0) {  // y = [0, yu], yu > 0
+    if (xu <= 0) return Interval(-kInf, plus_zero(rnd.div_up(xu, yu)), true);
+    if (xl >= 0) return Interval(plus_zero(rnd.div_down(xl, yu)), kInf, true);
+  } else if (yu == 0) {  // y = [yl, 0], yl < 0
+    if (xu <= 0) return Interval(plus_zero(rnd.div_down(xu, yl)), kInf, true);
+    if (xl >= 0) return Interval(-kInf, plus_zero(rnd.div_up(xl, yl)), true);
+  }
+  return sliver::entire_interval();
+}
+
+}  // namespace boost::numeric
+
 namespace sliver {
 namespace {
 

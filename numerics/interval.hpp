@@ -11,7 +11,7 @@
 //    remainder); libm is never trusted. Boost's rounded_transc_* policies are never used.
 //  * Empty set: both bounds NaN (Boost checking_base). Empty propagates through every operation.
 //  * Domains follow IEEE 1788 set semantics: sqrt([-1,4]) = [0,2]; log([-2,-1]) = empty;
-//    [1,2]/[0,4] = [0.25, +inf]; 0/[0,7] = [0,0].
+//    [1,2]/[0,4] = [0.25, +inf]; 0/[0,7] = [0,0]; [-1,0]/[0,1] = [-inf,0]; [0,0]/[0,0] = empty.
 #pragma once
 
 #include <boost/numeric/interval/arith.hpp>
@@ -36,6 +36,18 @@ using IntervalPolicies =
 }  // namespace detail
 
 using Interval = boost::numeric::interval<double, detail::IntervalPolicies>;
+
+}  // namespace sliver
+
+namespace boost::numeric {
+// Interval / Interval, tightest as IEEE 1788 says. Boost's own division returns the entire line when a
+// bound of the numerator is 0 and the divisor touches 0 from one side ([-1,0]/[0,1]); the result is
+// [-inf, 0] there. Declared here, before any use, so that every translation unit uses it.
+template <>
+sliver::Interval operator/(const sliver::Interval& x, const sliver::Interval& y);
+}  // namespace boost::numeric
+
+namespace sliver {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 

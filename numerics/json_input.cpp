@@ -3,6 +3,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <unordered_set>
 
 #include "numerics/decimal.hpp"
 #include "numerics/rounding.hpp"
@@ -24,12 +25,22 @@ class DecimalKeepingBuilder : public nlohmann::json_sax<Json> {
   }
   bool string(string_t& v) override { return add(Json(v)); }
   bool binary(binary_t&) override { return add(Json(nullptr)); }
-  bool start_object(std::size_t) override { return open(Json::object()); }
+  bool start_object(std::size_t) override {
+    open(Json::object());
+    keys_.emplace_back();
+    return true;
+  }
   bool key(string_t& k) override {
+    // A repeated key is an error, not a silent overwrite; the set also keeps insertion linear
+    // (ordered_json's own operator[] searches the keys one by one).
+    if (!keys_.back().insert(k).second) throw std::invalid_argument("duplicate key '" + k + "'");
     key_ = k;
     return true;
   }
-  bool end_object() override { return close(); }
+  bool end_object() override {
+    keys_.pop_back();
+    return close();
+  }
   bool start_array(std::size_t) override { return open(Json::array()); }
   bool end_array() override { return close(); }
   bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& e) override {
@@ -47,8 +58,9 @@ class DecimalKeepingBuilder : public nlohmann::json_sax<Json> {
       parent.push_back(std::move(v));
       return &parent.back();
     }
-    parent[key_] = std::move(v);
-    return &parent[key_];
+    auto& members = static_cast<Json::object_t::Container&>(parent.get_ref<Json::object_t&>());
+    members.emplace_back(key_, std::move(v));
+    return &members.back().second;
   }
   bool add(Json&& v) {
     place(std::move(v));
@@ -65,6 +77,7 @@ class DecimalKeepingBuilder : public nlohmann::json_sax<Json> {
 
   Json& root_;
   std::vector<Json*> stack_;
+  std::vector<std::unordered_set<std::string>> keys_;  // keys so far of each open object
   std::string key_;
 };
 

@@ -3,12 +3,16 @@
 // Seed derivation (documented in docs/runtime.md): a scenario seed s and a stream index i give the
 // 64-bit engine seed splitmix64(s + (i + 1) · 0x9E3779B97F4A7C15). Stream 0 drives the plant's
 // Brownian increments, stream 1 the measurement noise, stream 2 + j Monte-Carlo path j. Normal
-// variates come from std::normal_distribution over std::mt19937_64 (libstdc++'s polar method), so the
-// same seed gives bit-identical runs with the same standard library.
+// variates come from boost::random::normal_distribution (a ziggurat fixed by the Boost version) over
+// std::mt19937_64 (whose output the C++ standard specifies). std::normal_distribution is not used: its
+// algorithm differs between standard libraries, so the same seed would give different runs with
+// libstdc++ and libc++.
 #pragma once
 
 #include <cstdint>
 #include <random>
+
+#include <boost/random/normal_distribution.hpp>
 
 namespace sliver::runtime {
 
@@ -33,7 +37,7 @@ class NormalStream {
 
  private:
   std::mt19937_64 engine_;
-  std::normal_distribution<double> normal_{0.0, 1.0};
+  boost::random::normal_distribution<double> normal_{0.0, 1.0};
 };
 
 }  // namespace sliver::runtime

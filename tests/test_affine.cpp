@@ -612,6 +612,15 @@ TEST_CASE("domains, empty and unbounded forms") {
   REQUIRE(q.to_interval().upper() == kInf);
   REQUIRE((x / Affine(0.0)).is_empty());
   REQUIRE((x / 0.0).is_empty());
+  REQUIRE((Affine(0.0) / Affine(0.0)).is_empty());
+  // A numerator with a zero bound over a divisor touching 0 from one side: a ray (IEEE 1788).
+  const Affine a = Affine::from_interval(Interval(-1.0, 0.0), 0);
+  const Interval ray = (a / Affine::from_interval(Interval(0.0, 1.0))).to_interval();
+  REQUIRE(ray.lower() == -kInf);
+  REQUIRE(ray.upper() == 0.0);
+  const Interval ray2 = (a / Affine::from_interval(Interval(-1.0, 0.0))).to_interval();
+  REQUIRE(ray2.lower() == 0.0);
+  REQUIRE(ray2.upper() == kInf);
   // Overflow becomes the interval fallback, never a wrong finite form.
   const Affine huge = Affine::from_interval(Interval(1e300, 1.5e300));
   const Interval hh = (huge * huge).to_interval();

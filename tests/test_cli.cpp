@@ -9,7 +9,11 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <vector>
+
+#include "cli_run.hpp"
 
 namespace {
 
@@ -95,6 +99,81 @@ TEST_CASE("eval --batch answers every line in order, errors included") {
   REQUIRE(out[4]["interval"][0].get<double>() == 0.25);
   REQUIRE(out[4]["interval"][1] == "inf");
   REQUIRE(run("eval --batch /nonexistent/file").code == 2);
+}
+
+TEST_CASE("eval --batch survives hostile bytes: one answer per line, errors carry the line number") {
+  std::string input;
+  input += "{\"id\": 1, \"expr\": \"x\", \"vars\": {\"x\": [0, 1]}}\n";
+  const std::string nul(1, '\0');
+  input += "{\"id\": 2, \"expr\": \"x" + nul + "\", \"vars\": {\"x\": [0, 1]}}\n";  // a raw NUL in a string
+  input += "\xff\xfe" + nul + "\x01 not json\n";
+  input += "{\"id\": 4, \"expr\": \"x\", \"vars\": {\"x\": [0, 1]}, \"extra\": 1}\n";
+  input += "{\"id\": 5, \"expr\": \"x\", \"vars\": {\"x\": [2, 1]}}\n";
+  input += "\n";  // blank: no answer, but it counts as line 6
+  input += "{\"id\": 7, \"expr\": \"\xff\xc0\", \"vars\": {}}\n";
+  input += "{\"id\": 8, \"expr\": \"x\", \"vars\": {\"x\": [0, 1]}, \"id\": 9}\n";
+  input += "{\"id\": " + std::string(5000, '[') + std::string(5000, ']') + ", \"expr\": \"x\"}\n";
+  input += "{\"id\": 10, \"expr\": \"\\u0000x\", \"vars\": {\"x\": [0, 1]}}\n";
+  input += "{\"id\": 11, \"expr\": \"0/0\"}\n";
+  input += "{\"id\": 12, \"expr\": \"x - 1\", \"vars\": {\"x\": [0, 1]}}";  // no final newline
+  REQUIRE(input.find('\0') != std::string::npos);
+  const auto path = sliver_test::write_scratch_file(input, ".jsonl");
+  const auto r = sliver_test::run_sliver("eval --batch '" + path + "'");
+  REQUIRE(r.code == 0);
+  std::istringstream lines(r.out);
+  std::vector<nlohmann::json> out;
+  for (std::string line; std::getline(lines, line);) {
+    INFO(line);
+    out.push_back(nlohmann::json::parse(line));  // also checks that the output is valid UTF-8
+  }
+  REQUIRE(out.size() == 11);
+  // Input line of each answer, and which answers are errors.
+  const std::vector<int> line_of = {1, 2, 3, 4, 5, 7, 8, 9, 10, 11, 12};
+  const std::vector<bool> is_error = {false, true, true, true, true, true, true, true, true, false, false};
+  REQUIRE(out[0]["interval"] == nlohmann::json::array({0, 1}));
+  for (std::size_t k = 1; k < line_of.size(); ++k) {
+    INFO(out[k].dump());
+    REQUIRE(out[k].contains("error") == is_error[k]);
+    if (is_error[k]) REQUIRE(out[k]["line"] == line_of[k]);
+  }
+  REQUIRE(out[3]["error"].get<std::string>().find("extra") != std::string::npos);
+  REQUIRE(out[3]["id"] == 4);
+  REQUIRE(out[4]["error"].get<std::string>().find("'x'") != std::string::npos);
+  REQUIRE(out[6]["error"].get<std::string>().find("duplicate key 'id'") != std::string::npos);
+  REQUIRE(out[9]["interval"] == "empty");  // 0/0 is defined nowhere
+  REQUIRE(out[10]["interval"] == nlohmann::json::array({-1, 0}));
+}
+
+TEST_CASE("eval --batch: a line with 40 000 variables is answered exactly") {
+  std::string expr, vars;
+  for (int i = 0; i < 40000; ++i) {
+    expr += (i ? "+x" : "x") + std::to_string(i);
+    vars += (i ? ", \"x" : "\"x") + std::to_string(i) + "\": [0, 1]";
+  }
+  const std::string line = "{\"id\": \"wide\", \"expr\": \"" + expr + "\", \"vars\": {" + vars + "}}\n";
+  const auto r = sliver_test::run_sliver("eval --batch '" + sliver_test::write_scratch_file(line + line, ".jsonl") + "'");
+  REQUIRE(r.code == 0);
+  std::istringstream lines(r.out);
+  int answered = 0;
+  for (std::string l; std::getline(lines, l); ++answered) {
+    const auto j = nlohmann::json::parse(l);
+    INFO(l.substr(0, 200));
+    REQUIRE(j["interval"] == nlohmann::json::array({0, 40000}));
+    REQUIRE(j["affine"] == nlohmann::json::array({0, 40000}));
+  }
+  REQUIRE(answered == 2);
+}
+
+TEST_CASE("eval 0/0 is the empty set, 0*log(x) keeps the domain of log") {
+  const Run r = run("eval \"0/0\" --json");
+  REQUIRE(r.code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  REQUIRE(j["interval"] == "empty");
+  REQUIRE(j["affine"] == "empty");
+  const auto k = nlohmann::json::parse(run("eval \"0*log(x - 20)\" --var x=[-1,1] --json").out);
+  REQUIRE(k["interval"] == "empty");
+  const auto d = nlohmann::json::parse(run("eval \"x/y\" --var x=[-1,0] --var y=[0,1] --json").out);
+  REQUIRE(d["interval"] == nlohmann::json::array({"-inf", 0}));
 }
 
 TEST_CASE("verify exit codes: 0 proved, 10 refuted, 2 bad input") {

@@ -3,7 +3,9 @@
 // interval; the overestimation in ulps is recorded per operation and bounded.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <bit>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -58,7 +60,10 @@ TEST_CASE("ITF1788 conformance: containment and ulps of overestimation") {
   for (std::string line; std::getline(in, line);) {
     if (line.empty()) continue;
     const Json input = parse_json_keeping_decimals(line);
-    const Json out = app::evaluate_batch_line(line, cache);
+    // The batch reader refuses unknown keys: the case goes in without its "expect" (the last key).
+    const auto expect_at = line.rfind(", \"expect\"");
+    REQUIRE(expect_at != std::string::npos);
+    const Json out = app::evaluate_batch_line(line.substr(0, expect_at) + "}", cache);
     INFO(line << "\n -> " << out.dump());
     REQUIRE_FALSE(out.contains("error"));
     const double expect_lo = decimal_lower(json_decimal_string(input["expect"][0]));
@@ -101,4 +106,110 @@ TEST_CASE("ITF1788 conformance: containment and ulps of overestimation") {
     INFO(op);
     REQUIRE(worst[op] <= 4);
   }
+}
+
+namespace {
+
+// An ITL interval literal: "[empty]", "[entire]", "[lo, hi]" with decimal, hex or "infinity" bounds;
+// decimal bounds mean the tightest double interval around them.
+Interval itl_interval(std::string text) {
+  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  text.erase(std::remove(text.begin(), text.end(), ' '), text.end());
+  REQUIRE(text.size() >= 2);
+  const std::string inside = text.substr(1, text.size() - 2);
+  if (inside == "empty") return empty_interval();
+  if (inside == "entire") return entire_interval();
+  const auto comma = inside.find(',');
+  REQUIRE(comma != std::string::npos);
+  auto bound = [](const std::string& b, bool lower) {
+    if (b == "infinity" || b == "+infinity") return kInf;
+    if (b == "-infinity") return -kInf;
+    return lower ? decimal_lower(b) : decimal_upper(b);
+  };
+  return Interval(bound(inside.substr(0, comma), true), bound(inside.substr(comma + 1), false), true);
+}
+
+// The lines "op A [B] = R;" of one testcase block of the ITL file.
+std::vector<std::vector<std::string>> itl_cases(const std::string& testcase, const std::string& op) {
+  const std::filesystem::path path = std::filesystem::path(SLIVER_SOURCE_DIR) / ".." / "shared" / "conformance" /
+                                     "itf1788" / "libieeep1788_elem.itl";
+  std::vector<std::vector<std::string>> cases;
+  std::ifstream in(path);
+  bool inside = false;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("testcase " + testcase + " ", 0) == 0) inside = true;
+    else if (inside && line.rfind("}", 0) == 0) break;
+    else if (inside) {
+      const auto start = line.find_first_not_of(' ');
+      if (start == std::string::npos || line.compare(start, op.size() + 1, op + " ") != 0) continue;
+      std::vector<std::string> intervals;
+      for (std::size_t open = line.find('['); open != std::string::npos; open = line.find('[', open + 1))
+        intervals.push_back(line.substr(open, line.find(']', open) - open + 1));
+      cases.push_back(intervals);
+    }
+  }
+  return cases;
+}
+
+bool same_interval(const Interval& a, const Interval& b) {
+  if (is_empty(a) || is_empty(b)) return is_empty(a) && is_empty(b);
+  return a.lower() == b.lower() && a.upper() == b.upper();
+}
+
+}  // namespace
+
+// The batch cases above keep bounded results only; division by intervals touching 0 (rays, the entire
+// line, the empty set) is checked here against every case of the ITL division and reciprocal tests,
+// and must be the tightest result.
+TEST_CASE("ITF1788 division and reciprocal, unbounded and empty results included: tightest") {
+  const std::filesystem::path path = std::filesystem::path(SLIVER_SOURCE_DIR) / ".." / "shared" / "conformance" /
+                                     "itf1788" / "libieeep1788_elem.itl";
+  if (!std::filesystem::exists(path)) {
+    if (std::getenv("CI")) FAIL("missing " << path.string());
+    WARN("skipped: " << path.string() << " not found");
+    return;
+  }
+  UpwardRounding up;
+  const auto div = itl_cases("minimal_div_test", "div");
+  REQUIRE(div.size() > 300);
+  for (const auto& c : div) {
+    REQUIRE(c.size() == 3);
+    INFO(c[0] << " / " << c[1] << " = " << c[2]);
+    const Interval got = itl_interval(c[0]) / itl_interval(c[1]);
+    INFO("got " << format_interval(got));
+    REQUIRE(same_interval(got, itl_interval(c[2])));
+  }
+  const auto recip = itl_cases("minimal_recip_test", "recip");
+  REQUIRE(recip.size() > 15);
+  for (const auto& c : recip) {
+    REQUIRE(c.size() == 2);
+    INFO("1 / " << c[0] << " = " << c[1]);
+    const Interval got = Interval(1.0) / itl_interval(c[0]);
+    INFO("got " << format_interval(got));
+    REQUIRE(same_interval(got, itl_interval(c[1])));
+  }
+}
+
+TEST_CASE("division with a zero bound of the numerator is a ray, not the entire line") {
+  UpwardRounding up;
+  const Interval a = Interval(-1.0, 0.0) / Interval(0.0, 1.0);
+  REQUIRE(a.lower() == -kInf);
+  REQUIRE(a.upper() == 0.0);
+  const Interval b = Interval(-1.0, 0.0) / Interval(-1.0, 0.0);
+  REQUIRE(b.lower() == 0.0);
+  REQUIRE(b.upper() == kInf);
+  const Interval c = Interval(0.0, 1.0) / Interval(-1.0, 0.0);
+  REQUIRE(c.lower() == -kInf);
+  REQUIRE(c.upper() == 0.0);
+  const Interval d = Interval(0.0, 1.0) / Interval(0.0, 1.0);
+  REQUIRE(d.lower() == 0.0);
+  REQUIRE(d.upper() == kInf);
+  const Interval e = Interval(-1.0, 0.0) / Interval(-1.0, 1.0);
+  REQUIRE(e.lower() == -kInf);
+  REQUIRE(e.upper() == kInf);
+  REQUIRE(is_empty(Interval(0.0) / Interval(0.0)));
+  REQUIRE(is_empty(Interval(-1.0, 1.0) / Interval(0.0)));
+  const Interval z = Interval(0.0) / Interval(-1.0, 1.0);
+  REQUIRE(z.lower() == 0.0);
+  REQUIRE(z.upper() == 0.0);
 }

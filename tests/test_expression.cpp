@@ -115,11 +115,17 @@ TEST_CASE("integer literal exponents are pow_int, anything else the real power")
   CHECK(same_interval(ieval(parse("x^0.5"), Interval(-4.0, 4.0)), Interval(0.0, 2.0)));
 }
 
-TEST_CASE("x^0 is 1 on any interval") {
+TEST_CASE("x^0 is 1 on any interval, f^0 only where f is defined") {
   const Expr e = parse("x^0");
   CHECK(e.is_one());
   CHECK(same_interval(ieval(e, Interval(-1.0, 1.0)), Interval(1.0)));
   CHECK(same_interval(ieval(parse("(x - y)^0"), Interval(0.0), Interval(0.0)), Interval(1.0)));
+  CHECK(parse("(x*y + sin(x))^0").is_one());
+  const Expr l = parse("log(x)^0");
+  CHECK_FALSE(l.is_constant());
+  UpwardRounding up;
+  CHECK(is_empty(ieval(l, Interval(-2.0, -1.0))));
+  CHECK(same_interval(ieval(l, Interval(-2.0, 1.0)), Interval(1.0)));
 }
 
 TEST_CASE("number literals keep their exact value") {
@@ -317,8 +323,50 @@ TEST_CASE("builders simplify only exactly") {
   CHECK((constant("0.1") * constant(3)).op() == Op::mul);  // no floating-point folding
   CHECK(pow_int(constant(-2), 3).integer_value() == -8);
   CHECK(x * y == parse("x*y"));
+  CHECK((sin(x) * exp(y) - sin(x) * exp(y)).is_zero());  // total: defined everywhere
+  CHECK((0 * (x * y + abs(x))).is_zero());
+  CHECK((constant(0) / constant(7)).is_zero());
   static_assert(!adds_double<Expr>, "doubles must not silently become constants");
   static_assert(adds_int<Expr>);
+}
+
+TEST_CASE("simplification keeps the domain of what it would drop") {
+  const Expr x = variable(0, "x"), y = variable(1, "y");
+  CHECK(x.is_total());
+  CHECK((x * y + sin(x) / 2).is_total());
+  CHECK(constant(1).is_total());
+  CHECK(sqrt(constant(2)).is_total());
+  CHECK_FALSE(sqrt(constant(-2)).is_total());
+  CHECK_FALSE((constant(1) / constant(0)).is_total());
+  for (const char* partial : {"log(x)", "sqrt(x)", "1/x", "x/(y^2 + 1)", "tan(x)", "pow(x, y)", "x^-2",
+                              "abs_pow(x, -0.5)", "exp(log(x))", "0/0"}) {
+    INFO(partial);
+    const Expr f = parse(partial);
+    CHECK_FALSE(f.is_total());
+    CHECK_FALSE((0 * f).is_zero());
+    CHECK_FALSE((f * 0).is_zero());
+    CHECK_FALSE((f - f).is_zero());
+    CHECK_FALSE((f + (-f)).is_zero());
+    CHECK_FALSE(pow_int(f, 0).is_one());
+    CHECK_FALSE((constant(0) / f).is_zero());
+    CHECK_FALSE(abs_pow(f, constant(0)).is_one());
+    CHECK_FALSE(select(f, x, x) == x);
+    // The printed form parses back to the same (unsimplified) node.
+    CHECK(parse(to_string(0 * f)) == 0 * f);
+  }
+  // 0/x is undefined at x = 0: it stays a quotient even though x is total.
+  CHECK_FALSE((constant(0) / x).is_zero());
+  CHECK_FALSE(parse("0/0").is_constant());
+  UpwardRounding up;
+  CHECK(is_empty(ieval(parse("0/0"), Interval(0.0))));
+  CHECK(is_empty(ieval(parse("0*log(x - 20)"), Interval(-1.0, 1.0))));
+  CHECK(is_empty(ieval(parse("log(x - 20) - log(x - 20)"), Interval(-1.0, 1.0))));
+  CHECK(same_interval(ieval(parse("0*log(x)"), Interval(-1.0, 1.0)), Interval(0.0)));
+  CHECK(same_interval(ieval(parse("0/x"), Interval(-1.0, 1.0)), Interval(0.0)));
+  CHECK(is_empty(ieval(parse("0/x"), Interval(0.0))));
+  // Derivatives stay small: a product with the zero derivative of a constant factor is dropped.
+  CHECK(differentiate(parse("x*log(y)"), 0) == parse("log(y)"));
+  CHECK(differentiate(parse("log(y)*x"), 0) == parse("log(y)"));
 }
 
 TEST_CASE("hash consing shares equal subexpressions") {
@@ -591,6 +639,89 @@ TEST_CASE("interval and affine evaluation enclose 256-bit point values") {
     }
   }
   CHECK(checked > 5000);
+}
+
+namespace {
+
+// Expressions with subterms undefined on part of the plane, and where they are defined nowhere on a
+// box [x] x [y] (a sufficient condition, exact for these cases).
+struct PartialCase {
+  const char* text;
+  bool (*nowhere)(const Interval& x, const Interval& y);
+};
+const PartialCase kPartialCases[] = {
+    {"0*log(x)", [](const Interval& x, const Interval&) { return x.upper() <= 0; }},
+    {"log(x)*0 + y", [](const Interval& x, const Interval&) { return x.upper() <= 0; }},
+    {"log(x) - log(x)", [](const Interval& x, const Interval&) { return x.upper() <= 0; }},
+    {"sqrt(x) + (-sqrt(x)) + x*y", [](const Interval& x, const Interval&) { return x.upper() < 0; }},
+    {"sqrt(x)/sqrt(x)", [](const Interval& x, const Interval&) { return x.upper() <= 0; }},
+    {"0/x + y", [](const Interval& x, const Interval&) { return x.lower() == 0 && x.upper() == 0; }},
+    {"0/(x - y)", [](const Interval& x, const Interval& y) {
+       return x.lower() == x.upper() && y.lower() == y.upper() && x.lower() == y.lower();
+     }},
+    {"(x - x)*sqrt(y - 1)", [](const Interval&, const Interval& y) { return y.upper() < 1; }},
+    {"0*pow(x, y) + 1", [](const Interval& x, const Interval& y) { return x.upper() < 0 || (x.upper() == 0 && y.upper() <= 0); }},
+    {"0*x^-2 - y", [](const Interval& x, const Interval&) { return x.lower() == 0 && x.upper() == 0; }},
+    {"0*sqrt(-1 - x^2) + x", [](const Interval&, const Interval&) { return true; }},
+    {"0/0 + x", [](const Interval&, const Interval&) { return true; }},
+    {"x*log(y - 20) - x*log(y - 20)", [](const Interval&, const Interval& y) { return y.upper() <= 20; }},
+};
+
+}  // namespace
+
+TEST_CASE("undefined subterms: enclosures contain every defined value and are empty where none is") {
+  std::mt19937_64 rng(4242);
+  std::size_t defined_points = 0, undefined_points = 0, empty_boxes = 0;
+  for (const PartialCase& c : kPartialCases) {
+    const Expr f = parse(c.text);
+    CHECK_FALSE(f.is_total());
+    const Tape tape = Tape::compile({f}, 2);
+    for (int b = 0; b < 300; ++b) {
+      std::vector<Interval> box;
+      for (int i = 0; i < 2; ++i) {
+        const double center = random_in(rng, -2.0, 2.0);
+        // Some boxes are points, some have a zero bound: the domain boundaries of these cases.
+        const int shape = static_cast<int>(rng() % 4);
+        const double radius = shape == 0 ? 0.0 : std::ldexp(random_in(rng, 0.0, 1.0), -static_cast<int>(rng() % 8));
+        if (shape == 1) box.emplace_back(0.0, radius);
+        else if (shape == 2) box.emplace_back(-radius, 0.0);
+        else box.emplace_back(center - radius, center + radius);
+      }
+      Interval iv, av;
+      {
+        UpwardRounding up;
+        iv = tape.evaluate<Interval>(box)[0];
+        AffineNoiseScope scope(2);
+        av = tape.evaluate<Affine>({Affine::from_interval(box[0], 0), Affine::from_interval(box[1], 1)})[0].to_interval();
+      }
+      INFO(c.text << " over [" << box[0].lower() << ", " << box[0].upper() << "] x [" << box[1].lower() << ", "
+                  << box[1].upper() << "] -> " << format_interval(iv) << " / " << format_interval(av));
+      const bool nowhere = c.nowhere(box[0], box[1]);
+      if (nowhere) {
+        REQUIRE(is_empty(iv));
+        REQUIRE(is_empty(av));
+        ++empty_boxes;
+      }
+      for (int k = 0; k < 6; ++k) {
+        std::vector<double> point;
+        for (const Interval& r : box)
+          point.push_back(k == 0 ? r.lower() : k == 1 ? r.upper() : random_in(rng, r.lower(), r.upper()));
+        const MpfrFloat exact = evaluate_mpfr(tape, point)[0];
+        INFO("at (" << point[0] << ", " << point[1] << ")");
+        if (!isfinite(exact)) {
+          ++undefined_points;
+          continue;
+        }
+        REQUIRE_FALSE(nowhere);  // the predicate is right: a defined point is not on such a box
+        REQUIRE(encloses(iv, exact));
+        REQUIRE(encloses(av, exact));
+        ++defined_points;
+      }
+    }
+  }
+  CHECK(defined_points > 5000);
+  CHECK(undefined_points > 2000);
+  CHECK(empty_boxes > 400);
 }
 
 TEST_CASE("double and MPFR evaluation agree away from kinks") {

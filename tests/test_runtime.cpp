@@ -5,6 +5,9 @@
 #include <cfenv>
 #include <cmath>
 
+#include <oneapi/tbb/global_control.h>
+#include <oneapi/tbb/task_arena.h>
+
 #include "runtime/monte_carlo.hpp"
 #include "runtime/observer_ismo.hpp"
 #include "runtime/observer_least_squares.hpp"
@@ -88,9 +91,22 @@ TEST_CASE("Monte Carlo does not depend on the number of threads (fixed blocks)",
     std::string name() const override { return "none"; }
     double control(const StepInput&) override { return 0.0; }
   };
-  const auto a = monte_carlo_mean_square(plant, [] { return std::make_unique<Zero>(); }, o, 1000);
-  const auto b = monte_carlo_mean_square(plant, [] { return std::make_unique<Zero>(); }, o, 1000);
+  // One worker thread, then four (an explicit arena, so even a one-core machine runs four threads).
+  auto run_with = [&](int threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    tbb::task_arena arena(threads);
+    MeanSquareResult r;
+    arena.execute([&] {
+      CHECK(tbb::this_task_arena::max_concurrency() == threads);
+      r = monte_carlo_mean_square(plant, [] { return std::make_unique<Zero>(); }, o, 1000);
+    });
+    return r;
+  };
+  const MeanSquareResult a = run_with(1);
+  const MeanSquareResult b = run_with(4);
+  REQUIRE(a.paths == 1000);
   CHECK(a.mean_square == b.mean_square);
+  CHECK(a.std_error == b.std_error);
 }
 
 TEST_CASE("input saturation bounds the applied torque", "[runtime]") {

@@ -232,3 +232,25 @@ TEST_CASE("single-use conditions are recognised (the evaluator then skips the ce
   CHECK(certify_ito_condition(ito.problem, ito.condition, quiet_options(1e-3)).status == CertificateStatus::proved);
   CHECK(certify_ito_condition(wide.problem, wide.condition, quiet_options(1e-3)).status == CertificateStatus::refuted);
 }
+
+TEST_CASE("a drift with a subterm undefined on the whole region is never proved") {
+  // 0*log(x - 20) is undefined for every x in [-1, 1]: the spec states nothing there, so neither the
+  // zero factor nor a cancellation may turn it into a provable condition.
+  for (const char* drift : {"-x + 0*log(x - 20)", "-x + log(x - 20) - log(x - 20)", "-x*log(x - 20)^0",
+                            "-x + 0/(x - x)"}) {
+    INFO(drift);
+    const std::string text = std::string(R"json({"states": {"x": [-1, 1]}, "exclude": {"x": [-0.1, 0.1]},
+      "drift": [")json") + drift + R"json("], "V": "0.5*x^2"})json";
+    Loaded l = load(text);
+    CHECK_FALSE(l.condition.domain.empty());
+    CertifyOptions o = quiet_options(0.05);
+    o.threads = 1;
+    const CertifyResult r = certify_ito_condition(l.problem, l.condition, o);
+    CHECK(r.status != CertificateStatus::proved);
+  }
+  // The same drift without the undefined subterm is proved, so the test above can fail.
+  Loaded ok = load(R"json({"states": {"x": [-1, 1]}, "exclude": {"x": [-0.1, 0.1]}, "drift": ["-x + 0*log(x + 20)"], "V": "0.5*x^2"})json");
+  CertifyOptions o = quiet_options(0.05);
+  o.threads = 1;
+  CHECK(certify_ito_condition(ok.problem, ok.condition, o).status == CertificateStatus::proved);
+}

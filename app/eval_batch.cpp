@@ -46,6 +46,9 @@ constexpr std::size_t kMaxNesting = 64;
 
 Interval checked_range(const std::string& name, const Interval& lo, const Interval& hi) {
   if (lo.lower() > hi.upper()) throw std::invalid_argument("variable '" + name + "': empty or inverted interval");
+  // An interval is a set of reals: [inf, inf] and [-inf, -inf] contain no number.
+  if (lo.lower() == kInf || hi.upper() == -kInf)
+    throw std::invalid_argument("variable '" + name + "': [inf, inf] and [-inf, -inf] contain no real number");
   return Interval(lo.lower(), hi.upper(), true);
 }
 

@@ -29,7 +29,8 @@ Variable parse_var_option(const std::string& text) {
     const Interval hi = enclose_decimal(inside.substr(comma + 1));
     v.range = checked_range(v.name, lo, hi);
   } else {
-    v.range = enclose_decimal(value);
+    const Interval point = enclose_decimal(value);
+    v.range = checked_range(v.name, point, point);
   }
   return v;
 }

@@ -64,7 +64,8 @@ TEST_CASE("eval encloses decimal literals and bounds outward") {
 TEST_CASE("eval reports bad input on one line with exit code 2") {
   for (const std::string args : {"eval \"sine(x)\" --var x=[0,1]", "eval \"x+\" --var x=[0,1]", "eval \"x+z\" --var x=[0,1]",
                                  "eval x --var x=[2,1]", "eval x --var x=[nan,1]", "eval \"min(x)\" --var x=[0,1]",
-                                 "eval x --var x=[0,1] --arith fancy"}) {
+                                 "eval x --var x=[0,1] --arith fancy", "eval x --var x=[inf,inf]",
+                                 "eval x --var x=-inf"}) {
     const Run r = run(args);
     INFO(args << " -> " << r.out);
     REQUIRE(r.code == 2);

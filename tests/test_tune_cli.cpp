@@ -66,7 +66,7 @@ TEST_CASE("tune: a sliding-mode law's switching amplitude meets its closed-form 
 TEST_CASE("tune: same seed, same answer; --out writes the JSON atomically", "[tune-cli]") {
   const std::string spec = write_spec(ito_spec(R"(, "search": {"global": "GN_CRS2_LM", "evaluations": 300})"));
   const fs::path out = scratch_dir() / "tuned.json";
-  const CliRun a = sliver("tune '" + spec + "' --json --quiet --seed 3 --out '" + out.string() + "'");
+  const CliRun a = sliver("tune '" + spec + "' --json --quiet --seed 3 --threads 2 --out '" + out.string() + "'");
   const CliRun b = sliver("tune '" + spec + "' --json --quiet --seed 3 --threads 1");
   REQUIRE(a.code == 0);
   REQUIRE(b.code == 0);

@@ -58,14 +58,17 @@ MpfrFloat pow(const MpfrFloat& x, const MpfrFloat& y) {
   return nan_value();
 }
 
+// mpfr_pow_si(NaN or inf, 0) is 1; here NaN stays undefined, and so does an infinity (at 256 bits it
+// comes from a pole such as log(0), not from overflow).
 MpfrFloat pow_int(const MpfrFloat& x, int n) {
-  if (n < 0 && x == 0) return nan_value();
+  if ((n < 0 && x == 0) || isnan(x) || (n == 0 && isinf(x))) return nan_value();
   MpfrFloat r;
   mpfr_pow_si(r.backend().data(), x.backend().data(), n, MPFR_RNDN);
   return r;
 }
 
 MpfrFloat abs_pow(const MpfrFloat& x, const MpfrFloat& a) {
+  if (isnan(x) || isnan(a) || (a == 0 && isinf(x))) return nan_value();
   MpfrFloat r;
   MpfrFloat m = abs(x);
   mpfr_pow(r.backend().data(), m.backend().data(), a.backend().data(), MPFR_RNDN);  // 0^(a<0) = +inf

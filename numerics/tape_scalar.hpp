@@ -28,12 +28,16 @@ inline double pow(double x, double y) {
   if (x == 0 && y > 0) return 0.0;
   return std::numeric_limits<double>::quiet_NaN();
 }
+// std::pow(NaN, 0) is 1: an undefined argument must stay undefined (NaN) through x^0.
 inline double pow_int(double x, int n) {
-  if (n < 0 && x == 0) return std::numeric_limits<double>::quiet_NaN();
+  if ((n < 0 && x == 0) || x != x) return std::numeric_limits<double>::quiet_NaN();
   return std::pow(x, n);
 }
-inline double abs_pow(double x, double a) { return std::pow(std::fabs(x), a); }  // pow(0, a<0) = +inf
+inline double abs_pow(double x, double a) {  // pow(0, a<0) = +inf
+  return x != x ? x : std::pow(std::fabs(x), a);
+}
 inline double spow(double x, double a) {
+  if (x != x) return x;
   if (x == 0) return 0.0;
   const double m = std::pow(std::fabs(x), a);
   return x > 0 ? m : -m;

@@ -659,6 +659,8 @@ const PartialCase kPartialCases[] = {
     {"0/(x - y)", [](const Interval& x, const Interval& y) {
        return x.lower() == x.upper() && y.lower() == y.upper() && x.lower() == y.lower();
      }},
+    {"log(y)^0", [](const Interval&, const Interval& y) { return y.upper() <= 0; }},
+    {"abs_pow(sqrt(x), 0) - y", [](const Interval& x, const Interval&) { return x.upper() < 0; }},
     {"(x - x)*sqrt(y - 1)", [](const Interval&, const Interval& y) { return y.upper() < 1; }},
     {"0*pow(x, y) + 1", [](const Interval& x, const Interval& y) { return x.upper() < 0 || (x.upper() == 0 && y.upper() <= 0); }},
     {"0*x^-2 - y", [](const Interval& x, const Interval&) { return x.lower() == 0 && x.upper() == 0; }},
@@ -776,6 +778,11 @@ TEST_CASE("empty sets propagate") {
   const Tape t = Tape::compile({parse_expression("sqrt(x) + 1", {"x"})}, 1);
   CHECK(t.evaluate<Affine>({Affine::from_interval(Interval(-2.0, -1.0), 0)})[0].is_empty());
   CHECK(std::isnan(t.evaluate<double>({-1.0})[0]));
+  // x^0 of an undefined value is undefined at a point too (std::pow(NaN, 0) would say 1).
+  const Tape p = Tape::compile({parse_expression("log(x)^0 + spow(log(x), 0.5) + abs_pow(log(x), 0)", {"x"})}, 1);
+  CHECK(std::isnan(p.evaluate<double>({-1.0})[0]));
+  CHECK(p.evaluate<double>({2.0})[0] == Approx(2.0 + std::sqrt(std::log(2.0))));
+  CHECK(!isfinite(evaluate_mpfr(p, {-1.0})[0]));
 }
 
 TEST_CASE("MPFR evaluation follows the working precision") {

@@ -60,7 +60,7 @@ int run_batch(const std::string& file) {
     std::cout << out << std::flush;
   }
   if (in->bad()) {
-    std::cerr << "sliver eval: read error after line " << line_number << "\n";
+    std::cerr << "sliver eval: cannot read " << file << " (read error after line " << line_number << ")\n";
     return kExitBadInput;
   }
   return kExitOk;

@@ -100,6 +100,9 @@ TEST_CASE("eval --batch answers every line in order, errors included") {
   REQUIRE(out[4]["interval"][0].get<double>() == 0.25);
   REQUIRE(out[4]["interval"][1] == "inf");
   REQUIRE(run("eval --batch /nonexistent/file").code == 2);
+  const Run directory = run("eval --batch " + std::filesystem::temp_directory_path().string());
+  REQUIRE(directory.code == 2);
+  REQUIRE(count_lines(directory.out) == 1);
 }
 
 TEST_CASE("eval --batch survives hostile bytes: one answer per line, errors carry the line number") {

@@ -3,8 +3,10 @@
 #include <CLI/CLI.hpp>
 
 #include <iostream>
+#include <new>
 
 #include "app/subcommands.hpp"
+#include "numerics/interrupt.hpp"
 
 namespace sliver::app {
 
@@ -20,7 +22,18 @@ int run_command_line(int argc, char** argv) {
     const int code = cli.exit(e);
     return code == 0 ? 0 : kExitBadInput;
   }
-  return action ? action() : kExitBadInput;
+  if (!action) return kExitBadInput;
+  install_interrupt_handlers();
+  try {
+    const int code = action();
+    // A command that finished while a signal was pending still reports the interruption.
+    return interrupted() ? 128 + interrupt_signal() : code;
+  } catch (const Interrupted& e) {
+    return 128 + e.signal_number();
+  } catch (const std::bad_alloc&) {
+    std::cerr << "sliver: out of memory (lower --max-boxes or --max-memory)\n";
+    return 1;
+  }
 }
 
 }  // namespace sliver::app

@@ -4,12 +4,15 @@
 
 #include "app/builtin_specs.hpp"
 #include "numerics/json_decimal.hpp"
-#include "app/output_files.hpp"
 #include "app/pave_plot.hpp"
 #include "app/subcommands.hpp"
 #include "verify/spec_json.hpp"
 #include "numerics/decimal.hpp"
+#include "verify/memory_budget.hpp"
 #include "verify/paver.hpp"
+#include "runtime/output_set.hpp"
+#include "verify/positive_definite.hpp"
+#include "verify/result_json.hpp"
 
 namespace sliver::app {
 
@@ -25,6 +28,7 @@ struct PaveCliOptions {
   int threads = 0;
   bool json = false;
   bool quiet = false;
+  std::string max_memory;
 };
 
 std::vector<std::string> split_names(const std::string& text) {
@@ -39,9 +43,8 @@ std::vector<std::string> split_names(const std::string& text) {
 }
 
 Json pave_json(const verify::ItoProblem& problem, const std::vector<std::string>& over,
-               const verify::PaveResult& r) {
+               const verify::PaveResult& r, const verify::PositiveDefiniteResult& lyapunov) {
   Json boxes = Json::array();
-  const auto names = problem.variable_names();
   for (const auto& b : r.boxes) {
     Json item = Json::object();
     Json box = Json::object();
@@ -51,9 +54,7 @@ Json pave_json(const verify::ItoProblem& problem, const std::vector<std::string>
     if (b.cls == verify::PaveClass::certified)
       item["margin"] = b.margin > -kInf ? json_from_double(b.margin) : Json(nullptr);
     if (b.witness) {
-      Json w = Json::object();
-      for (std::size_t i = 0; i < names.size(); ++i) w[names[i]] = json_from_double(b.witness->point[i]);
-      w["value"] = json_from_double(b.witness->value_lower);
+      Json w = verify::witness_json(problem, *b.witness);
       w["for_whole_box"] = b.witness_for_whole_box;
       item["witness"] = w;
     }
@@ -61,11 +62,18 @@ Json pave_json(const verify::ItoProblem& problem, const std::vector<std::string>
   }
   Json out = Json::object();
   out["over"] = over;
-  out["counts"] = Json{{"certified", r.certified}, {"refuted", r.refuted}, {"undecided", r.undecided}};
-  out["volume_fraction"] = Json{{"certified", r.volume_certified}, {"refuted", r.volume_refuted},
-                                {"undecided", r.volume_undecided}};
+  // Certified boxes are Lyapunov certificates only when V is positive definite over the whole box.
+  out["lyapunov"] = lyapunov.proved;
+  if (!lyapunov.proved) out["lyapunov_note"] = lyapunov.reason;
+  out["counts"] = Json{{"certified", r.certified}, {"refuted", r.refuted}, {"undecided", r.undecided},
+                       {"vacuous", r.vacuous}};
+  out["volume_fraction"] = Json{{"certified", json_from_double(r.volume_certified)},
+                                {"refuted", json_from_double(r.volume_refuted)},
+                                {"undecided", json_from_double(r.volume_undecided)},
+                                {"vacuous", json_from_double(r.volume_vacuous)}};
+  if (r.memory_exhausted) out["budget_exhausted"] = "memory";
   out["boxes"] = boxes;
-  out["seconds"] = r.seconds;
+  out["seconds"] = json_from_double(r.seconds);
   return out;
 }
 
@@ -120,30 +128,42 @@ int run_pave(const PaveCliOptions& o) {
     options.min_width = o.state_min_width > 0 ? o.state_min_width : problem.min_width;
     options.threads = o.threads;
     options.quiet = o.quiet;
-    if (!o.out.empty()) ensure_directory(o.out);
+    options.max_memory = o.max_memory.empty() ? verify::default_memory_budget() : verify::parse_memory_size(o.max_memory);
+    if (!o.out.empty()) runtime::ensure_directory(o.out);
   } catch (const std::exception& e) {
     std::cerr << "sliver pave: " << e.what() << "\n";
     return kExitBadInput;
   }
   const verify::PaveResult r = verify::pave_parameters(problem, condition, options);
-  const Json j = pave_json(problem, over, r);
+  verify::PositiveDefiniteOptions pd;
+  pd.min_width = options.min_width;
+  pd.threads = options.threads;
+  const verify::PositiveDefiniteResult lyapunov = verify::prove_positive_definite(problem, pd);
+  const Json j = pave_json(problem, over, r, lyapunov);
   if (!o.out.empty()) {
     try {
-      write_file_atomically(std::filesystem::path(o.out) / "pave.json", j.dump(1) + "\n");
-      plot_paving(r, over, axes, o.out);
+      // The whole set (pave.json, data, script, pictures) appears at once, or not at all.
+      runtime::OutputSet set(o.out);
+      set.write("pave.json", dump_json(j, 1) + "\n");
+      plot_paving(r, over, axes, set.staging());
+      set.commit();
     } catch (const std::exception& e) {
       std::cerr << "sliver pave: " << e.what() << "\n";
       return 1;
     }
   }
   if (o.json) {
-    std::cout << j.dump() << "\n";
+    std::cout << dump_json(j, -1) << "\n";
   } else {
     std::cout << "paved " << o.over << ": " << r.certified << " certified, " << r.refuted << " refuted, "
-              << r.undecided << " undecided boxes\n"
+              << r.undecided << " undecided, " << r.vacuous << " vacuous boxes\n"
               << "volume certified: " << format_double(r.volume_certified)
               << ", refuted: " << format_double(r.volume_refuted)
-              << ", undecided: " << format_double(r.volume_undecided) << "\n";
+              << ", undecided: " << format_double(r.volume_undecided) << "\n"
+              << (lyapunov.proved ? "certified boxes are Lyapunov certificates (V proved positive definite)\n"
+                                  : "certified boxes prove the decrease condition only (V not proved positive definite: " +
+                                        lyapunov.reason + ")\n");
+    if (r.memory_exhausted) std::cout << "budget exhausted: memory (undecided boxes remain)\n";
     if (over.size() == 1)
       for (const Interval& run : certified_runs(r)) std::cout << "certified " << over[0] << " in " << format_interval(run) << "\n";
     if (!o.out.empty()) std::cout << "wrote " << (std::filesystem::path(o.out) / "pave.png").string() << "\n";
@@ -166,6 +186,9 @@ void add_pave_command(CLI::App& cli, Action& action) {
   cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)");
   cmd->add_flag("--json", o->json, "Print the paving as JSON");
   cmd->add_flag("--quiet", o->quiet, "No progress on stderr");
+  cmd->add_option("--max-memory", o->max_memory,
+                  "Memory for paver boxes, bytes or with K/M/G suffix (default: half the physical memory); "
+                  "when reached the rest stays undecided");
   cmd->callback([&action, o] { action = [o] { return run_pave(*o); }; });
 }
 

@@ -1,10 +1,10 @@
 #include "app/pave_plot.hpp"
 
-#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
-#include "app/output_files.hpp"
+#include "runtime/child_process.hpp"
+#include "runtime/output_set.hpp"
 #include "numerics/decimal.hpp"
 
 namespace sliver::app {
@@ -19,6 +19,7 @@ struct ClassStyle {
 
 constexpr ClassStyle kStyles[] = {
     {verify::PaveClass::undecided, "pave_undecided.dat", "#bbbbbb", "undecided"},
+    {verify::PaveClass::vacuous, "pave_vacuous.dat", "#ffffff", "vacuous (empty region)"},
     {verify::PaveClass::refuted, "pave_refuted.dat", "#d62728", "refuted"},
     {verify::PaveClass::certified, "pave_certified.dat", "#2ca02c", "certified"},
 };
@@ -46,7 +47,7 @@ void plot_paving(const verify::PaveResult& result, const std::vector<std::string
            << ' ' << format_double(y.upper()) << '\n';
       ++rows;
     }
-    write_file_atomically(directory / style.file, data.str());
+    runtime::write_file_atomic(directory / style.file, data.str());
     if (rows > 0) present.push_back(&style);
   }
   std::ostringstream script;
@@ -64,13 +65,12 @@ void plot_paving(const verify::PaveResult& result, const std::vector<std::string
   }
   plot << "\n";
   if (present.empty()) throw std::runtime_error("nothing to plot");
-  script << "set terminal pngcairo size 900,700\nset output '.pave.png.tmp'\n" << plot.str()
-         << "set terminal svg size 900,700\nset output '.pave.svg.tmp'\n" << plot.str() << "set output\n";
-  write_file_atomically(directory / "pave.gp", script.str());
-  const std::string command = "cd " + quote(directory.string()) + " && gnuplot pave.gp > /dev/null 2>&1";
-  if (std::system(command.c_str()) != 0) throw std::runtime_error("gnuplot failed on " + (directory / "pave.gp").string());
-  std::filesystem::rename(directory / ".pave.png.tmp", directory / "pave.png");
-  std::filesystem::rename(directory / ".pave.svg.tmp", directory / "pave.svg");
+  script << "set terminal pngcairo size 900,700\nset output 'pave.png'\n" << plot.str()
+         << "set terminal svg size 900,700\nset output 'pave.svg'\n" << plot.str() << "set output\n";
+  runtime::write_file_atomic(directory / "pave.gp", script.str());
+  // No shell: the directory's name needs no quoting; gnuplot runs in it and reads relative names.
+  if (runtime::run_program({"gnuplot", "pave.gp"}, directory) != 0)
+    throw std::runtime_error("gnuplot failed on pave.gp");
 }
 
 }  // namespace sliver::app

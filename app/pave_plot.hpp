@@ -10,9 +10,10 @@
 
 namespace sliver::app {
 
-// Writes pave.png and pave.svg (and the gnuplot script and data next to them) into `directory`.
+// Writes pave.png and pave.svg (and the gnuplot script and data next to them) into `directory` (the
+// staging directory of the command's output set: pictures appear only with the rest of the set).
 // axes: indices into the paved-variable list (one or two); names: the paved variables' names.
-// Throws std::runtime_error if gnuplot fails.
+// Throws std::runtime_error if gnuplot fails, Interrupted after SIGINT/SIGTERM.
 void plot_paving(const verify::PaveResult& result, const std::vector<std::string>& names,
                  const std::vector<std::size_t>& axes, const std::filesystem::path& directory);
 

@@ -8,6 +8,7 @@
 
 #include "app/subcommands.hpp"
 #include "runtime/output.hpp"
+#include "runtime/output_set.hpp"
 #include "runtime/reproduce.hpp"
 #include "runtime/scenario.hpp"
 
@@ -31,6 +32,8 @@ void add_certification(runtime::ReproduceReport& report, const std::string& dir)
       const nlohmann::json cert = certify_spec_file((std::filesystem::path(dir) / file).string(), kReproduceCertifyBoxes);
       report.extra["certification_" + std::string(loop)] = cert;
       status = cert["status"].get<std::string>();
+      if (status == "proved" && cert.value("lyapunov", false) != true)
+        status += " (decrease only: V not proved positive definite)";
       if (cert.contains("witness")) {
         std::string w;
         for (const auto& [k, v] : cert["witness"].items())
@@ -71,9 +74,12 @@ int run_reproduce(const ReproduceCliOptions& o) {
   nlohmann::json all = nlohmann::json::array();
   try {
     for (const auto& name : names) {
-      const std::string dir = names.size() > 1 ? o.out + "/" + name : o.out;
+      // Staged: an interrupted run never leaves new files beside old ones.
+      runtime::OutputSet set(names.size() > 1 ? o.out + "/" + name : o.out);
+      const std::string dir = set.staging().string();
       auto report = runtime::reproduce(name, dir, options);
       add_certification(report, dir);
+      set.commit();
       if (!o.quiet)
         for (const auto& w : report.warnings) std::cerr << "sliver reproduce: warning: " << w << "\n";
       if (o.json)

@@ -9,7 +9,7 @@
 #include <optional>
 
 #include "numerics/json_decimal.hpp"
-#include "app/output_files.hpp"
+#include "runtime/output_set.hpp"
 #include "app/subcommands.hpp"
 #include "app/tune_spec.hpp"
 #include "numerics/decimal.hpp"
@@ -149,7 +149,7 @@ int run_tune(const TuneOptions& o) {
   const Json out = result_json(t, r);
   if (!o.out.empty()) {
     try {
-      write_file_atomically(o.out, out.dump(2) + "\n");
+      runtime::write_file_atomic(o.out, out.dump(2) + "\n");
     } catch (const std::exception& e) {
       std::cerr << "sliver tune: " << e.what() << "\n";
       return kExitFailed;

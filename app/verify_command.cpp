@@ -1,5 +1,5 @@
 // sliver verify: certify the Itô/Lyapunov condition of a spec (exit 0 proved, 10 refuted, 20 unknown,
-// 2 bad input). See docs/verify.md.
+// 30 vacuous, 2 bad input). See docs/verify.md.
 #include <iostream>
 
 #include "app/builtin_specs.hpp"
@@ -8,35 +8,10 @@
 #include "verify/spec_json.hpp"
 #include "numerics/decimal.hpp"
 #include "verify/branch_and_bound.hpp"
+#include "verify/memory_budget.hpp"
+#include "verify/result_json.hpp"
 
 namespace sliver::app {
-
-Json certify_result_json(const verify::ItoProblem& problem, const verify::CertifyResult& r) {
-  Json out = Json::object();
-  out["status"] = verify::to_string(r.status);
-  out["boxes"] = Json{{"proved", r.boxes.proved}, {"refuted", r.boxes.refuted},
-                      {"undecided", r.boxes.undecided}, {"discarded", r.boxes.discarded}};
-  out["volume_fraction"] = Json{{"proved", r.volume_proved}, {"undecided", r.volume_undecided}};
-  out["margin"] = r.boxes.proved > 0 ? json_from_double(r.margin) : Json(nullptr);
-  if (r.witness) {
-    Json w = Json::object();
-    const auto names = problem.variable_names();
-    for (std::size_t i = 0; i < names.size(); ++i) w[names[i]] = json_from_double(r.witness->point[i]);
-    w["value"] = json_from_double(r.witness->value_lower);
-    out["witness"] = w;
-  }
-  out["seconds"] = r.seconds;
-  return out;
-}
-
-int exit_code(verify::CertificateStatus s) {
-  switch (s) {
-    case verify::CertificateStatus::proved: return 0;
-    case verify::CertificateStatus::refuted: return 10;
-    case verify::CertificateStatus::unknown: return 20;
-  }
-  return 20;
-}
 
 namespace {
 
@@ -48,19 +23,21 @@ struct VerifyOptions {
   double min_width = 0;
   bool quiet = false;
   bool natural_only = false;
+  std::string max_memory;
 };
 
 int run_verify(const VerifyOptions& o) {
   verify::ItoProblem problem;
   verify::CompiledCondition condition;
+  verify::CertifyOptions options;
   try {
     problem = verify::problem_from_json(load_spec(o.spec));
     condition = verify::compile_condition(problem);
+    options.max_memory = o.max_memory.empty() ? verify::default_memory_budget() : verify::parse_memory_size(o.max_memory);
   } catch (const std::exception& e) {
     std::cerr << "sliver verify: " << e.what() << "\n";
     return kExitBadInput;
   }
-  verify::CertifyOptions options;
   options.min_width = o.min_width > 0 ? o.min_width : problem.min_width;
   options.max_boxes = o.max_boxes;
   options.threads = o.threads;
@@ -68,9 +45,17 @@ int run_verify(const VerifyOptions& o) {
   if (o.natural_only) options.enclosure = {false, false};
   const verify::CertifyResult r = verify::certify_ito_condition(problem, condition, options);
   if (o.json) {
-    std::cout << certify_result_json(problem, r).dump() << "\n";
+    std::cout << dump_json(verify::certify_result_json(problem, r), -1) << "\n";
   } else {
-    std::cout << "status: " << verify::to_string(r.status) << "\n"
+    std::cout << "status: " << verify::to_string(r.status) << "\n";
+    if (r.status == verify::CertificateStatus::proved)
+      std::cout << (r.lyapunov ? "Lyapunov certificate: decrease proved and V proved positive definite\n"
+                               : "decrease condition only (V not proved positive definite: " + r.lyapunov_note + ")\n");
+    if (r.status == verify::CertificateStatus::vacuous)
+      std::cout << "vacuous: every box lies outside the region (it is empty), nothing was proved\n";
+    if (!r.budget_exhausted.empty())
+      std::cout << "budget exhausted: " << r.budget_exhausted << " (undecided boxes remain)\n";
+    std::cout
               << "boxes: " << r.boxes.proved << " proved, " << r.boxes.refuted << " refuted, "
               << r.boxes.undecided << " undecided, " << r.boxes.discarded << " discarded\n"
               << "volume proved: " << format_double(r.volume_proved)
@@ -85,20 +70,23 @@ int run_verify(const VerifyOptions& o) {
     }
     std::cout << "seconds: " << format_double(r.seconds) << "\n";
   }
-  return exit_code(r.status);
+  return verify::certificate_exit_code(r.status);
 }
 
 }  // namespace
 
 void add_verify_command(CLI::App& cli, Action& action) {
   auto o = std::make_shared<VerifyOptions>();
-  CLI::App* cmd = cli.add_subcommand("verify", "Prove L V < -q^T|x| over a state x parameter box (exit 0 proved, 10 refuted, 20 unknown)");
+  CLI::App* cmd = cli.add_subcommand("verify", "Prove L V < -q^T|x| over a state x parameter box (exit 0 proved, 10 refuted, 20 unknown, 30 vacuous)");
   cmd->add_option("spec", o->spec, "Spec JSON file, or builtin:NAME (" + builtin_spec_names() + ")")->required();
   cmd->add_flag("--json", o->json, "Print the result as JSON");
   cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)");
   cmd->add_option("--max-boxes", o->max_boxes, "Budget of boxes to process")->default_val(2'000'000);
   cmd->add_option("--min-width", o->min_width, "Do not split sides narrower than this (default: the spec's min_width, else 1e-3)");
   cmd->add_flag("--quiet", o->quiet, "No progress on stderr");
+  cmd->add_option("--max-memory", o->max_memory,
+                  "Memory for queued boxes, bytes or with K/M/G suffix (default: half the physical memory); "
+                  "when reached the rest stays undecided (unknown)");
   cmd->add_flag("--natural-only", o->natural_only, "Use only the natural interval extension (no affine, no centered form)");
   cmd->callback([&action, o] { action = [o] { return run_verify(*o); }; });
 }

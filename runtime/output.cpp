@@ -11,29 +11,11 @@
 #include <stdexcept>
 
 #include "numerics/decimal.hpp"
+#include "runtime/child_process.hpp"
 
 namespace sliver::runtime {
 
 namespace fs = std::filesystem;
-
-void write_file_atomic(const std::string& path, const std::string& content) {
-  const fs::path target(path);
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  const fs::path tmp = dir / ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-    out << content;
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error("cannot rename into " + target.string());
-  }
-}
 
 std::string csv_text(const SimResult& r) {
   std::string out;
@@ -83,7 +65,7 @@ nlohmann::json metrics_json(const Metrics& m) {
   return j;
 }
 
-bool gnuplot_available() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
+bool gnuplot_available() { return program_on_path("gnuplot"); }
 
 namespace {
 
@@ -91,15 +73,6 @@ std::string quote(const std::string& s) {
   std::string out = "'";
   for (char c : s) {
     if (c == '\'') out += "''";
-    else out += c;
-  }
-  return out + "'";
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'') out += "'\\''";
     else out += c;
   }
   return out + "'";
@@ -155,9 +128,7 @@ std::vector<std::string> render_figures(const std::string& directory, const std:
     const std::string run_name = "." + f.png + ".gp.tmp." + std::to_string(::getpid());
     const fs::path run_script = fs::path(directory) / run_name;
     write_file_atomic(run_script.string(), script_for(directory, f, tmp.filename().string()));
-    const std::string command =
-        "cd " + shell_quote(directory) + " && gnuplot " + shell_quote(run_name) + " >/dev/null 2>&1";
-    const int status = std::system(command.c_str());
+    const int status = run_program({"gnuplot", run_name}, directory);
     {
       std::error_code ec;
       fs::remove(run_script, ec);

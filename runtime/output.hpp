@@ -1,7 +1,7 @@
-// Output files of `sliver simulate` and `sliver reproduce`: every file is written atomically (a
-// temporary file in the same directory, then rename), CSV with a header row and shortest round-trip
-// numbers, summary JSON, and PNG plots through gnuplot (pngcairo terminal; when gnuplot is missing
-// the plots are skipped with a warning, the run itself still succeeds).
+// Output files of `sliver simulate` and `sliver reproduce`: every file is written atomically
+// (runtime/output_set.hpp), CSV with a header row and shortest round-trip numbers, summary JSON, and
+// PNG plots through gnuplot run without a shell (pngcairo terminal; when gnuplot is missing the plots
+// are skipped with a warning, the run itself still succeeds).
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -9,12 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "runtime/output_set.hpp"
 #include "runtime/simulator.hpp"
 
 namespace sliver::runtime {
-
-// Writes `content` to `path` atomically; throws std::runtime_error naming the path on failure.
-void write_file_atomic(const std::string& path, const std::string& content);
 
 std::string csv_text(const SimResult& result);
 void write_csv(const std::string& path, const SimResult& result);

@@ -1,5 +1,7 @@
 #include "runtime/simulator.hpp"
 
+#include "numerics/interrupt.hpp"
+
 #include <array>
 #include <boost/numeric/odeint.hpp>
 #include <chrono>
@@ -165,6 +167,7 @@ SimResult simulate(const Plant& plant, Controller& controller, std::vector<Monit
     }
     if (result.diverged) break;
 
+    throw_if_interrupted();  // SIGINT/SIGTERM: stop within a sample period
     if (options.on_sample) options.on_sample(t, x.data(), applied);
     const double model_u = plant.model_input(t, applied);
     controller.hold(input, model_u);

@@ -1,5 +1,7 @@
 #include "synthesis/certified_tuning.hpp"
 
+#include "numerics/interrupt.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -459,6 +461,7 @@ class Tuner {
   }
 
   double search_objective(const Eigen::VectorXd& k) {
+    throw_if_interrupted();  // every objective evaluation is a point where SIGINT/SIGTERM stop the tuner
     switch (objective_.kind) {
       case TuningObjectiveKind::amplitude: return sampled_amplitude(k);
       case TuningObjectiveKind::black_box: {
@@ -611,8 +614,8 @@ class Tuner {
     c.status = r.status;
     c.witness = r.witness;
     c.boxes = r.boxes;
-    // Proved with no proved box: every box was outside the region, which these gains made empty.
-    c.vacuous = r.status == verify::CertificateStatus::proved && r.boxes.proved == 0;
+    // Every box was outside the region, which these gains made empty.
+    c.vacuous = r.status == verify::CertificateStatus::vacuous;
     switch (objective_.kind) {
       case TuningObjectiveKind::amplitude: {
         const verify::Box box = verify::initial_box(fixed);

@@ -2,6 +2,10 @@
 
 #include "verify/wave.hpp"
 
+#include "numerics/interrupt.hpp"
+#include "verify/memory_budget.hpp"
+#include "verify/positive_definite.hpp"
+
 #include <chrono>
 #include <optional>
 #include <cmath>
@@ -14,6 +18,7 @@ std::string to_string(CertificateStatus status) {
     case CertificateStatus::proved: return "proved";
     case CertificateStatus::refuted: return "refuted";
     case CertificateStatus::unknown: return "unknown";
+    case CertificateStatus::vacuous: return "vacuous";
   }
   return "unknown";
 }
@@ -227,10 +232,13 @@ CertifyResult certify_ito_condition(const ItoProblem& problem, const CompiledCon
   std::vector<BoxOutcome> outcomes;
   std::size_t processed = 0;
   double proved_volume = 0, undecided_volume = 0;
+  const std::size_t box_bytes = bytes_per_box(root.size());
   while (!wave.empty()) {
     const std::size_t budget = options.max_boxes > processed ? options.max_boxes - processed : 0;
+    if (wave.size() > budget && result.budget_exhausted.empty()) result.budget_exhausted = "boxes";
     const std::vector<Box> over_budget = split_off_over_budget(wave, budget);
     executor.run(wave, outcomes, processors, [](BoxProcessor& p, const Box& b) { return p.process(b); });
+    throw_if_interrupted();
     processed += wave.size();
     std::vector<Box> next;
     for (std::size_t i = 0; i < wave.size(); ++i) {
@@ -248,6 +256,13 @@ CertifyResult certify_ito_condition(const ItoProblem& problem, const CompiledCon
         case BoxVerdict::discarded: ++result.boxes.discarded; break;
         case BoxVerdict::split:
         case BoxVerdict::split_frozen:
+          // Two waves (this one and the next) are alive at once: both count against the memory budget.
+          if (options.max_memory > 0 && (wave.size() + next.size() + o.children.size()) > options.max_memory / box_bytes) {
+            if (result.budget_exhausted.empty() || result.budget_exhausted == "boxes") result.budget_exhausted = "memory";
+            ++result.boxes.undecided;
+            undecided_volume += box_volume(wave[i]);
+            break;
+          }
           for (auto& c : o.children) next.push_back(std::move(c));
           break;
         case BoxVerdict::undecided:
@@ -276,9 +291,22 @@ CertifyResult certify_ito_condition(const ItoProblem& problem, const CompiledCon
       last_report = now;
     }
   }
-  result.status = result.witness ? CertificateStatus::refuted
-                  : result.boxes.undecided > 0 ? CertificateStatus::unknown
-                                               : CertificateStatus::proved;
+  result.status = result.witness              ? CertificateStatus::refuted
+                  : result.boxes.undecided > 0  ? CertificateStatus::unknown
+                  : result.boxes.proved == 0    ? CertificateStatus::vacuous
+                                                : CertificateStatus::proved;
+  if (result.status != CertificateStatus::unknown) result.budget_exhausted.clear();
+  if (result.status == CertificateStatus::proved && options.prove_positive_definite) {
+    PositiveDefiniteOptions pd;
+    pd.max_boxes = options.positive_definite_boxes;
+    pd.min_width = options.min_width;
+    pd.threads = options.threads;
+    const PositiveDefiniteResult p = prove_positive_definite(problem, pd);
+    result.lyapunov = p.proved;
+    result.lyapunov_note = p.reason;
+  }
+  if (result.status == CertificateStatus::proved && !options.prove_positive_definite)
+    result.lyapunov_note = "positive definiteness not checked";
   if (total_volume > 0 && std::isfinite(total_volume)) {
     result.volume_proved = proved_volume / total_volume;
     result.volume_undecided = undecided_volume / total_volume;

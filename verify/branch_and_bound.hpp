@@ -3,10 +3,13 @@
 // Every box of the state x parameter box is either proved (sup F < 0 on it), discarded (provably
 // outside the region: inside the exclude box, or violating a constraint), refuted (a point of the
 // region where F >= 0 holds rigorously: the witness), or undecided (no side wider than min_width is
-// left to split, or the box budget ran out). The answer:
-//   proved   every box proved or discarded: F < 0 on the whole region;
+// left to split, or the box or memory budget ran out). The answer:
+//   proved   every box proved or discarded, at least one proved: F < 0 on the whole region;
+//   vacuous  every box discarded: the region is empty, there is nothing to prove;
 //   refuted  a witness exists (the first one found, in a deterministic order);
 //   unknown  undecided boxes remain and no witness was found.
+// When the decrease is proved, V's positive definiteness is checked too (verify/positive_definite):
+// `lyapunov` is true only when both hold. A SIGINT/SIGTERM (numerics/interrupt) throws Interrupted.
 // Boxes are processed in breadth-first waves, each wave in parallel (oneTBB) with results gathered in
 // box order, so the status, the counts and the witness do not depend on the number of threads.
 #pragma once
@@ -19,10 +22,11 @@
 #include "verify/box.hpp"
 #include "verify/box_enclosure.hpp"
 #include "verify/ito_problem.hpp"
+#include "verify/memory_budget.hpp"
 
 namespace sliver::verify {
 
-enum class CertificateStatus { proved, refuted, unknown };
+enum class CertificateStatus { proved, refuted, unknown, vacuous };
 std::string to_string(CertificateStatus status);
 
 struct CertifyOptions {
@@ -31,6 +35,10 @@ struct CertifyOptions {
   EnclosureOptions enclosure;          // which enclosures intersect the natural extension
   int threads = 0;                     // 0: all cores
   bool quiet = false;                  // no progress lines on stderr
+  // Bytes the queued boxes may take (estimate: bytes_per_box); the rest stay undecided. 0: no limit.
+  std::size_t max_memory = default_memory_budget();
+  bool prove_positive_definite = true;          // check V > 0 (sets CertifyResult::lyapunov)
+  std::size_t positive_definite_boxes = 200'000;  // box budget of that check
 };
 
 struct Witness {
@@ -49,6 +57,12 @@ struct CertifyResult {
   double volume_undecided = 0;  // fraction of the total box volume
   double margin = -kInf;        // max of sup F over the proved boxes (< 0); -inf if none
   std::optional<Witness> witness;
+  // Proved and V positive definite (proved in interval arithmetic): a Lyapunov certificate. False
+  // otherwise; lyapunov_note then says why (empty when the decrease itself was not proved).
+  bool lyapunov = false;
+  std::string lyapunov_note;
+  // Why boxes were left undecided without reaching min_width: "", "boxes" or "memory".
+  std::string budget_exhausted;
   double seconds = 0;
 };
 

@@ -23,7 +23,21 @@ expr::Expr parse_in(const ItoProblem& problem, const std::string& text, const st
   }
 }
 
-expr::Expr lyapunov_function(const ItoProblem& problem) {
+// Counts the occurrences of each variable in the tree that the DAG stands for (a shared
+// subexpression counts once per use); false as soon as one occurs twice or the walk exceeds its budget.
+bool each_variable_once(const expr::Expr& e, std::vector<int>& count, std::size_t& budget) {
+  if (e.is_constant_expression()) return true;
+  if (budget == 0) return false;
+  --budget;
+  if (e.is_variable()) return ++count[static_cast<std::size_t>(e.variable_index())] <= 1;
+  for (int i = 0; i < e.num_args(); ++i)
+    if (!each_variable_once(e.arg(i), count, budget)) return false;
+  return true;
+}
+
+}  // namespace
+
+expr::Expr lyapunov_expression(const ItoProblem& problem) {
   const std::size_t n = problem.states.size();
   if (!problem.lyapunov.empty()) return parse_in(problem, problem.lyapunov, "V");
   const auto& p = problem.lyapunov_matrix;
@@ -39,20 +53,6 @@ expr::Expr lyapunov_function(const ItoProblem& problem) {
   return expr::constant("0.5") * v;
 }
 
-// Counts the occurrences of each variable in the tree that the DAG stands for (a shared
-// subexpression counts once per use); false as soon as one occurs twice or the walk exceeds its budget.
-bool each_variable_once(const expr::Expr& e, std::vector<int>& count, std::size_t& budget) {
-  if (e.is_constant_expression()) return true;
-  if (budget == 0) return false;
-  --budget;
-  if (e.is_variable()) return ++count[static_cast<std::size_t>(e.variable_index())] <= 1;
-  for (int i = 0; i < e.num_args(); ++i)
-    if (!each_variable_once(e.arg(i), count, budget)) return false;
-  return true;
-}
-
-}  // namespace
-
 CompiledCondition compile_condition(const ItoProblem& problem) {
   const std::size_t n = problem.states.size();
   const int num_vars = static_cast<int>(problem.num_variables());
@@ -67,7 +67,7 @@ CompiledCondition compile_condition(const ItoProblem& problem) {
     throw std::invalid_argument("q has " + std::to_string(problem.rates.size()) + " entries, expected " +
                                 std::to_string(n));
 
-  const expr::Expr v = lyapunov_function(problem);
+  const expr::Expr v = lyapunov_expression(problem);
   std::vector<expr::Expr> dv(n);
   for (std::size_t i = 0; i < n; ++i) dv[i] = expr::differentiate(v, static_cast<int>(i));
 

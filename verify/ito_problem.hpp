@@ -69,6 +69,10 @@ struct CompiledCondition {
   std::size_t num_variables = 0;
 };
 
+// V as an expression over the states then the parameters (V itself, or 1/2 x^T P x).
+// Throws std::invalid_argument (one line) on malformed expressions.
+expr::Expr lyapunov_expression(const ItoProblem& problem);
+
 // Builds F symbolically and compiles it. Throws std::invalid_argument (one line) on unknown symbols,
 // wrong sizes or malformed expressions.
 CompiledCondition compile_condition(const ItoProblem& problem);

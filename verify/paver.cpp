@@ -2,6 +2,9 @@
 
 #include "verify/wave.hpp"
 
+#include "numerics/interrupt.hpp"
+#include "verify/memory_budget.hpp"
+
 #include <chrono>
 #include <optional>
 #include <iostream>
@@ -14,6 +17,7 @@ std::string to_string(PaveClass c) {
     case PaveClass::certified: return "certified";
     case PaveClass::refuted: return "refuted";
     case PaveClass::undecided: return "undecided";
+    case PaveClass::vacuous: return "vacuous";
   }
   return "undecided";
 }
@@ -58,9 +62,9 @@ class InnerSolver {
     InnerOutcome out;
     std::vector<Box> stack{std::move(root)};
     std::size_t count = 0;
-    bool undecided = false;
+    bool undecided = false, any_proved = false;
     std::optional<Witness> point_witness;
-    while (!stack.empty()) {
+    while (!stack.empty() && !interrupted()) {
       Box box = std::move(stack.back());
       stack.pop_back();
       if (++count > options_.max_inner_boxes) {
@@ -69,7 +73,10 @@ class InnerSolver {
       }
       BoxOutcome o = processor_.process(box, roles);
       switch (o.verdict) {
-        case BoxVerdict::proved: out.margin = std::max(out.margin, o.sup); break;
+        case BoxVerdict::proved:
+          out.margin = std::max(out.margin, o.sup);
+          any_proved = true;
+          break;
         case BoxVerdict::discarded: break;
         case BoxVerdict::refuted: {
           if (auto whole = processor_.refute_for_all(box, roles)) {
@@ -94,7 +101,8 @@ class InnerSolver {
       if (point_witness) break;
     }
     if (!point_witness && !undecided) {
-      out.cls = PaveClass::certified;
+      // Every box discarded: these parameters leave the region empty, nothing was proved.
+      out.cls = any_proved ? PaveClass::certified : PaveClass::vacuous;
       return out;
     }
     if (widest) {  // mixed or undecided: a narrower parameter box may decide
@@ -138,14 +146,25 @@ PaveResult pave_parameters(const ItoProblem& problem, const CompiledCondition& c
   std::vector<Box> wave{paved_root};
   std::vector<InnerOutcome> outcomes;
   std::size_t processed = 0;
+  // A paver box in a wave and in the results, plus its inner search's stack (one per thread).
+  const std::size_t box_bytes = bytes_per_box(paved_root.size()) + sizeof(PavedBox);
   while (!wave.empty()) {
     const std::size_t budget = options.max_paver_boxes > processed ? options.max_paver_boxes - processed : 0;
     std::vector<Box> over = split_off_over_budget(wave, budget);
     executor.run(wave, outcomes, solvers, [](InnerSolver& s, const Box& b) { return s.run(b); });
+    throw_if_interrupted();
     processed += wave.size();
     std::vector<Box> next;
     for (std::size_t i = 0; i < wave.size(); ++i) {
       InnerOutcome& o = outcomes[i];
+      const bool memory_left = options.max_memory == 0 ||
+                               wave.size() + next.size() + result.boxes.size() + 2 <= options.max_memory / box_bytes;
+      if (!memory_left && o.split) {
+        result.memory_exhausted = true;
+        o.split = false;
+        o.cls = PaveClass::undecided;
+        o.witness.reset();
+      }
       if (o.split) {
         auto [lo, hi] = bisect_box(wave[i], o.split_side);
         next.push_back(std::move(lo));
@@ -178,6 +197,7 @@ PaveResult pave_parameters(const ItoProblem& problem, const CompiledCondition& c
       case PaveClass::certified: ++result.certified; result.volume_certified += v; break;
       case PaveClass::refuted: ++result.refuted; result.volume_refuted += v; break;
       case PaveClass::undecided: ++result.undecided; result.volume_undecided += v; break;
+      case PaveClass::vacuous: ++result.vacuous; result.volume_vacuous += v; break;
     }
   }
   result.seconds = std::chrono::duration<double>(Clock::now() - start).count();

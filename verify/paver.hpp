@@ -3,7 +3,9 @@
 //              other parameters, for every parameter value in the box;
 //   refuted    boxes: a witness shows the condition fails there (for every value of the box at once
 //              when `witness_for_whole_box`, otherwise at one point of it);
-//   undecided  boxes: neither, down to the tolerance.
+//   undecided  boxes: neither, down to the tolerance (or the box or memory budget ran out);
+//   vacuous    boxes: every state box was discarded (the constraints leave the region empty for
+//              these parameters): nothing is proved there, they are not certified.
 // The union of certified boxes is a guaranteed-stable inner approximation (for this V).
 // For each paver box a depth-first B&B runs over states x other parameters; when the best side to
 // split is a paved parameter, the paver splits the parameter box instead. Paver boxes are processed in
@@ -26,9 +28,10 @@ struct PaveOptions {
   EnclosureOptions enclosure;
   int threads = 0;                         // 0: all cores
   bool quiet = false;
+  std::size_t max_memory = default_memory_budget();  // bytes for queued and finished paver boxes; 0: no limit
 };
 
-enum class PaveClass { certified, refuted, undecided };
+enum class PaveClass { certified, refuted, undecided, vacuous };
 std::string to_string(PaveClass c);
 
 struct PavedBox {
@@ -41,8 +44,9 @@ struct PavedBox {
 
 struct PaveResult {
   std::vector<PavedBox> boxes;
-  std::size_t certified = 0, refuted = 0, undecided = 0;
-  double volume_certified = 0, volume_refuted = 0, volume_undecided = 0;  // fractions of the paved box
+  std::size_t certified = 0, refuted = 0, undecided = 0, vacuous = 0;
+  double volume_certified = 0, volume_refuted = 0, volume_undecided = 0, volume_vacuous = 0;  // fractions of the paved box
+  bool memory_exhausted = false;  // some boxes were left undecided because max_memory was reached
   double seconds = 0;
 };
 

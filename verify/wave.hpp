@@ -3,7 +3,8 @@
 // WaveExecutor::run sets outcomes[i] = decide(worker, wave[i]) for every box of a wave: serially for
 // small waves, otherwise on oneTBB worker threads, each with its own Worker (per-thread evaluators)
 // and its own UpwardRounding scope. Outcomes are stored by index, so whatever the caller does with
-// them in order does not depend on the number of threads.
+// them in order does not depend on the number of threads. After a SIGINT/SIGTERM the remaining boxes
+// are skipped (default outcomes): the caller must call throw_if_interrupted() before using them.
 #pragma once
 
 #include <tbb/enumerable_thread_specific.h>
@@ -14,6 +15,7 @@
 #include <optional>
 #include <vector>
 
+#include "numerics/interrupt.hpp"
 #include "verify/box.hpp"
 
 namespace sliver::verify {
@@ -34,7 +36,10 @@ class WaveExecutor {
     auto work = [&](std::size_t begin, std::size_t end) {
       UpwardRounding up;
       Worker& worker = workers.local();
-      for (std::size_t i = begin; i < end; ++i) outcomes[i] = decide(worker, wave[i]);
+      for (std::size_t i = begin; i < end; ++i) {
+        if (interrupted()) return;  // the caller throws Interrupted after the wave
+        outcomes[i] = decide(worker, wave[i]);
+      }
     };
     if (wave.size() < parallel_from_ || threads_ == 1) {
       work(0, wave.size());

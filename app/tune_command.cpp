@@ -44,6 +44,7 @@ Json candidate_json(const TuneSpec& t, const synthesis::TunedCandidate& c) {
   Json v = Json::object();
   v["status"] = verify::to_string(c.status);
   if (c.vacuous) v["vacuous"] = true;  // proved over an empty region: not certified
+  v["lyapunov"] = c.lyapunov;          // decrease proved and V positive definite: certified
   v["boxes"] = Json{{"proved", c.boxes.proved},
                     {"refuted", c.boxes.refuted},
                     {"undecided", c.boxes.undecided},

@@ -616,6 +616,7 @@ class Tuner {
     c.boxes = r.boxes;
     // Every box was outside the region, which these gains made empty.
     c.vacuous = r.status == verify::CertificateStatus::vacuous;
+    c.lyapunov = r.lyapunov;
     switch (objective_.kind) {
       case TuningObjectiveKind::amplitude: {
         const verify::Box box = verify::initial_box(fixed);
@@ -637,7 +638,8 @@ class Tuner {
     }
     if (c.objective == 0) c.objective = 0.0;  // -0 (a bound of |a| that is exactly 0) reads badly
     note(origin + ": gains " + gains_text(k) + ", objective " + format_double(c.objective) + ", verifier " +
-         verify::to_string(c.status) + (c.vacuous ? " (vacuous: the region is empty)" : "") + " (" +
+         verify::to_string(c.status) + (c.vacuous ? " (vacuous: the region is empty)" : "") +
+         (c.status == verify::CertificateStatus::proved && !c.lyapunov ? " (decrease only: V not proved positive definite)" : "") + " (" +
          std::to_string(r.boxes.proved + r.boxes.refuted + r.boxes.undecided) + " boxes)");
     result_.candidates.push_back(std::move(c));
     return result_.candidates.back().certified();

@@ -76,8 +76,9 @@ struct TunedCandidate {
   std::optional<verify::Witness> witness;
   verify::BoxCounts boxes;
   bool vacuous = false;  // proved, but every box lay outside the region: these gains empty it
-  // The label: proved, over a region that is not empty.
-  bool certified() const { return status == verify::CertificateStatus::proved && !vacuous; }
+  bool lyapunov = false;  // V proved positive definite as well (verify/positive_definite.hpp)
+  // The label: proved, over a region that is not empty, with V positive definite.
+  bool certified() const { return status == verify::CertificateStatus::proved && !vacuous && lyapunov; }
 };
 
 struct TuningResult {

@@ -5,7 +5,13 @@
 
 #include "app/builtin_specs.hpp"
 #include "numerics/interrupt.hpp"
+#include <cmath>
+#include <random>
+#include <sstream>
+
 #include "numerics/json_input.hpp"
+#include "numerics/mpfr_scalar.hpp"
+#include "numerics/tape.hpp"
 #include "numerics/rounding.hpp"
 #include "verify/branch_and_bound.hpp"
 #include "verify/memory_budget.hpp"
@@ -139,4 +145,47 @@ TEST_CASE("an interrupt stops the branch and bound with Interrupted") {
   set_interrupt_signal(0);
   CHECK(certify(R"J({"states": {"x": [-1, 1]}, "exclude": {"x": [-0.1, 0.1]}, "drift": ["-x"], "V": "x^2"})J").status ==
         CertificateStatus::proved);
+}
+
+TEST_CASE("soundness campaign: every V proved positive definite is positive at dense sample points") {
+  std::mt19937 rng(20261216);
+  std::uniform_real_distribution<double> coefficient(-1.0, 1.0);
+  int proved = 0, not_proved = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    // Quadratic part near the boundary of definiteness, plus cubic and quartic terms.
+    const double a = 0.05 + std::abs(coefficient(rng)), c = 0.05 + std::abs(coefficient(rng));
+    const double b = 2.2 * std::sqrt(a * c) * coefficient(rng);
+    const double d = coefficient(rng), e = coefficient(rng), f = coefficient(rng);
+    const double reach = 0.5 + 2 * std::abs(coefficient(rng));
+    std::ostringstream v;
+    v.precision(17);
+    v << a << "*x^2 + " << b << "*x*y + " << c << "*y^2 + " << d << "*x^3 + " << e << "*x^4 + " << f << "*y^4";
+    std::ostringstream spec;
+    spec.precision(17);
+    spec << R"({"states": {"x": [)" << -reach << ", " << reach << R"(], "y": [)" << -reach << ", " << reach
+         << R"(]}, "drift": ["-x", "-y"], "V": ")" << v.str() << R"("})";
+    const ItoProblem p = problem(spec.str());
+    PositiveDefiniteOptions o;
+    o.max_boxes = 20'000;
+    const PositiveDefiniteResult r = prove_positive_definite(p, o);
+    if (!r.proved) {
+      ++not_proved;
+      continue;
+    }
+    ++proved;
+    const expr::Tape tape = expr::Tape::compile({lyapunov_expression(p)}, 2);
+    MpfrPrecision precision(256);
+    for (int i = 0; i <= 60; ++i) {
+      for (int j = 0; j <= 60; ++j) {
+        if (i == 30 && j == 30) continue;  // the origin
+        const double x = -reach + 2 * reach * i / 60.0, y = -reach + 2 * reach * j / 60.0;
+        const std::vector<MpfrFloat> in{MpfrFloat(x), MpfrFloat(y)};
+        INFO(v.str() << " at (" << x << ", " << y << ")");
+        REQUIRE(tape.evaluate(in)[0] > 0);
+      }
+    }
+  }
+  CHECK(proved > 5);
+  CHECK(not_proved > 5);
+  WARN("positive-definiteness campaign: " << proved << " proved, " << not_proved << " not proved");
 }

@@ -20,7 +20,17 @@ extern "C" void record_signal(int signal_number) {
   ::alarm(1);
 }
 
-extern "C" void give_up(int) { ::_exit(128 + g_signal.load(std::memory_order_relaxed)); }
+// Set while a SignalBlock lives: the alarm may land on another thread (TBB workers do not block it),
+// so the handler itself postpones the exit until the critical section is over.
+std::atomic<int> g_critical{0};
+
+extern "C" void give_up(int) {
+  if (g_critical.load() > 0) {
+    ::alarm(1);
+    return;
+  }
+  ::_exit(128 + g_signal.load(std::memory_order_relaxed));
+}
 
 }  // namespace
 
@@ -50,9 +60,13 @@ SignalBlock::SignalBlock() {
   sigaddset(&block, SIGTERM);
   sigaddset(&block, SIGALRM);
   pthread_sigmask(SIG_BLOCK, &block, &saved_);
+  g_critical.fetch_add(1);
 }
 
-SignalBlock::~SignalBlock() { pthread_sigmask(SIG_SETMASK, &saved_, nullptr); }
+SignalBlock::~SignalBlock() {
+  g_critical.fetch_sub(1);
+  pthread_sigmask(SIG_SETMASK, &saved_, nullptr);
+}
 
 void set_interrupt_signal(int signal_number) { g_signal.store(signal_number, std::memory_order_relaxed); }
 

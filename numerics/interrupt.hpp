@@ -32,8 +32,9 @@ void throw_if_interrupted();
 // For tests and for code that raises an interruption itself (0 clears it).
 void set_interrupt_signal(int signal_number);
 
-// Blocks SIGINT, SIGTERM and SIGALRM on the calling thread for its lifetime; a signal that arrives
-// meanwhile is delivered when it ends.
+// A section that must not be cut short: blocks SIGINT, SIGTERM and SIGALRM on the calling thread
+// (delivered when it ends) and, since a signal may land on another thread, makes the one-second
+// fallback wait until the section is over.
 class SignalBlock {
  public:
   SignalBlock();

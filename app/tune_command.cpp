@@ -10,6 +10,7 @@
 
 #include "numerics/json_decimal.hpp"
 #include "runtime/output_set.hpp"
+#include "verify/memory_budget.hpp"
 #include "app/subcommands.hpp"
 #include "app/tune_spec.hpp"
 #include "numerics/decimal.hpp"
@@ -25,6 +26,7 @@ struct TuneOptions {
   bool json = false, quiet = false;
   std::optional<std::int64_t> seed;
   int threads = 0;
+  std::string max_memory;
 };
 
 Json gains_json(const TuneSpec& t, const Eigen::VectorXd& k) {
@@ -129,6 +131,7 @@ int run_tune(const TuneOptions& o) {
     }
     if (o.threads < 0 || o.threads > 1024) throw std::invalid_argument("--threads must be from 0 to 1024");
     t.options.threads = o.threads;
+    if (!o.max_memory.empty()) t.options.verify_memory = verify::parse_memory_size(o.max_memory);
   } catch (const std::exception& e) {
     std::cerr << "sliver tune: " << e.what() << "\n";
     return kExitBadInput;
@@ -176,6 +179,8 @@ void add_tune_command(CLI::App& cli, Action& action) {
   cmd->add_option("--seed", o->seed, "Seed of the global search (default: the spec's, else 1)");
   cmd->add_option("--threads", o->threads, "Verifier threads (default: all cores; the answer does not depend on it)");
   cmd->add_option("--out", o->out, "Also write the JSON result to this file (atomically)");
+  cmd->add_option("--max-memory", o->max_memory,
+                  "Memory for each verification's queued boxes, bytes or with K/M/G suffix (default: half the physical memory)");
   cmd->callback([&action, o] { action = [o] { return run_tune(*o); }; });
 }
 

@@ -608,6 +608,7 @@ class Tuner {
     verify::CertifyOptions o;
     o.min_width = min_width();
     o.max_boxes = options_.verify_boxes;
+    o.max_memory = options_.verify_memory;
     o.quiet = true;
     o.threads = options_.threads;
     const verify::CertifyResult r = verify::certify_ito_condition(fixed, condition_, o);

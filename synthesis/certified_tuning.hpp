@@ -60,6 +60,7 @@ struct TuningOptions {
   int rounds = 8;                        // counterexample rounds after the global search
   double margin = 0;                     // initial margin of the sample constraints
   std::size_t verify_boxes = 200'000;    // box budget of each verification
+  std::size_t verify_memory = verify::default_memory_budget();  // memory budget of each verification (bytes)
   double min_width = 0;                  // verifier's minimum width; 0: the problem's
   int threads = 0;                       // verifier and paver threads (0: all cores); answers do not depend on it
   int tighten_steps = 6;                 // bisection steps between the best proved and a better unproved candidate

@@ -170,3 +170,20 @@ TEST_CASE("gnuplot runs without a shell: an output directory named it's works") 
   CHECK(fs::exists(out / "pave.svg"));
   CHECK(fs::exists(out / "pave.json"));
 }
+
+TEST_CASE("an interrupted simulate writes no files; a finished one writes the whole set") {
+  const fs::path out = cli_scratch_dir() / "simulate_interrupted";
+  fs::remove_all(out);
+  const std::string scenario = write_scratch_file(
+      R"J({"plant": "motor-rig", "law": {"name": "state-feedback", "k": [1, 1]}, "Ts": 0.001, "horizon": 20})J");
+  const Killed k = run_and_signal({"simulate", scenario, "--out", out.string(), "--quiet"}, SIGINT,
+                                  std::chrono::milliseconds(150));
+  if (k.code == 130) {
+    CHECK((!fs::exists(out) || fs::is_empty(out)));
+  } else {
+    WARN("simulate finished before SIGINT arrived (exit " << k.code << ")");
+    CHECK(k.code == 0);
+    CHECK(fs::exists(out / "summary.json"));
+    CHECK(fs::exists(out / "trajectory.csv"));
+  }
+}

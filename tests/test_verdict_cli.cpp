@@ -187,3 +187,32 @@ TEST_CASE("an interrupted simulate writes no files; a finished one writes the wh
     CHECK(fs::exists(out / "trajectory.csv"));
   }
 }
+
+TEST_CASE("a search that would exhaust memory: the budget gives unknown, without it one line and exit 1") {
+  // F = -(x - 0.3 y)^2 vanishes on a line that no double point lies on exactly: the boxes along it
+  // are never proved nor refuted, and each wave doubles them down to min_width 1e-12.
+  const std::string spec = write_scratch_file(
+      R"J({"states": {"x": [-1, 2], "y": [-1, 2]}, "drift": ["-x + 0.3*y", "0"],
+           "V": "x^2/2 - 0.3*x*y + 0.045*y^2", "min_width": 1e-12})J");
+  const CliRun budget = run_sliver("verify '" + spec + "' --quiet --json --threads 1 --max-boxes 1000000000 --max-memory 2M");
+  CHECK(budget.code == 20);
+  CHECK(json_of(budget.out)["budget_exhausted"] == "memory");
+  // With the budget out of reach and 150 MB of address space, std::bad_alloc: one line, exit 1.
+  // (Not under AddressSanitizer, which reserves terabytes of address space at start-up.)
+#if defined(__SANITIZE_ADDRESS__)
+  return;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+  return;
+#endif
+#endif
+  const std::string limited = "sh -c \"ulimit -v 150000; exec '" + std::string(SLIVER_BINARY) + "' verify '" + spec +
+                              "' --quiet --threads 1 --max-boxes 1000000000 --max-memory 1T\"";
+  const fs::path err = cli_scratch_dir() / "oom_err";
+  const int status = std::system((limited + " > /dev/null 2> '" + err.string() + "'").c_str());
+  CHECK(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 1);
+  const std::string message = read_text(err);
+  CHECK(is_one_line(message));
+  CHECK(message.find("out of memory") != std::string::npos);
+}

@@ -1,5 +1,7 @@
 #include "synthesis/certified_tuning.hpp"
 
+#include "numerics/interrupt.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -459,6 +461,7 @@ class Tuner {
   }
 
   double search_objective(const Eigen::VectorXd& k) {
+    throw_if_interrupted();  // every objective evaluation is a point where SIGINT/SIGTERM stop the tuner
     switch (objective_.kind) {
       case TuningObjectiveKind::amplitude: return sampled_amplitude(k);
       case TuningObjectiveKind::black_box: {
@@ -605,14 +608,16 @@ class Tuner {
     verify::CertifyOptions o;
     o.min_width = min_width();
     o.max_boxes = options_.verify_boxes;
+    o.max_memory = options_.verify_memory;
     o.quiet = true;
     o.threads = options_.threads;
     const verify::CertifyResult r = verify::certify_ito_condition(fixed, condition_, o);
     c.status = r.status;
     c.witness = r.witness;
     c.boxes = r.boxes;
-    // Proved with no proved box: every box was outside the region, which these gains made empty.
-    c.vacuous = r.status == verify::CertificateStatus::proved && r.boxes.proved == 0;
+    // Every box was outside the region, which these gains made empty.
+    c.vacuous = r.status == verify::CertificateStatus::vacuous;
+    c.lyapunov = r.lyapunov;
     switch (objective_.kind) {
       case TuningObjectiveKind::amplitude: {
         const verify::Box box = verify::initial_box(fixed);
@@ -634,7 +639,8 @@ class Tuner {
     }
     if (c.objective == 0) c.objective = 0.0;  // -0 (a bound of |a| that is exactly 0) reads badly
     note(origin + ": gains " + gains_text(k) + ", objective " + format_double(c.objective) + ", verifier " +
-         verify::to_string(c.status) + (c.vacuous ? " (vacuous: the region is empty)" : "") + " (" +
+         verify::to_string(c.status) + (c.vacuous ? " (vacuous: the region is empty)" : "") +
+         (c.status == verify::CertificateStatus::proved && !c.lyapunov ? " (decrease only: V not proved positive definite)" : "") + " (" +
          std::to_string(r.boxes.proved + r.boxes.refuted + r.boxes.undecided) + " boxes)");
     result_.candidates.push_back(std::move(c));
     return result_.candidates.back().certified();

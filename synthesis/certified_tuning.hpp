@@ -60,6 +60,7 @@ struct TuningOptions {
   int rounds = 8;                        // counterexample rounds after the global search
   double margin = 0;                     // initial margin of the sample constraints
   std::size_t verify_boxes = 200'000;    // box budget of each verification
+  std::size_t verify_memory = verify::default_memory_budget();  // memory budget of each verification (bytes)
   double min_width = 0;                  // verifier's minimum width; 0: the problem's
   int threads = 0;                       // verifier and paver threads (0: all cores); answers do not depend on it
   int tighten_steps = 6;                 // bisection steps between the best proved and a better unproved candidate
@@ -76,8 +77,9 @@ struct TunedCandidate {
   std::optional<verify::Witness> witness;
   verify::BoxCounts boxes;
   bool vacuous = false;  // proved, but every box lay outside the region: these gains empty it
-  // The label: proved, over a region that is not empty.
-  bool certified() const { return status == verify::CertificateStatus::proved && !vacuous; }
+  bool lyapunov = false;  // V proved positive definite as well (verify/positive_definite.hpp)
+  // The label: proved, over a region that is not empty, with V positive definite.
+  bool certified() const { return status == verify::CertificateStatus::proved && !vacuous && lyapunov; }
 };
 
 struct TuningResult {

@@ -1,5 +1,6 @@
-// Built-in verify specs (the problems of the verify issue), usable as `builtin:NAME` wherever a spec
-// file is expected. Their JSON text is in builtin_specs.cpp and in docs/verify.md.
+// Built-in verify specs, usable as `builtin:NAME` wherever a spec file is expected, looked up in a
+// {name -> factory} registry. The paper-000 ones (ito-scalar*, motor-rig*) are generated from the
+// models (runtime/builtin_problems.hpp); docs/verify.md describes each.
 #pragma once
 
 #include <string>

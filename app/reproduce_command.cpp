@@ -2,52 +2,16 @@
 // (ismc-motor, ismo-motor, ito-scalar, adaptive-tutorial, adaptive-pneumatic), prints the table
 // "quantity | paper | sliver | note" (or JSON with --json), and writes CSV, plots and summary.json
 // into DIR (DIR/NAME/ for `all`). Exit codes: 0 ok, 2 unknown NAME, 1 output could not be written.
-#include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include "app/subcommands.hpp"
-#include "runtime/output.hpp"
 #include "runtime/reproduce.hpp"
 #include "runtime/scenario.hpp"
 
 namespace sliver::app {
 
-nlohmann::json certify_spec_file(const std::string& path, std::size_t max_boxes);  // simulate_command.cpp
-
 namespace {
-
-constexpr std::size_t kReproduceCertifyBoxes = 20000;
-
-// ismc-motor writes the verify specs of its two closed loops: run the verifier on them (a bounded
-// budget) and add the verdicts to the table and to summary.json.
-void add_certification(runtime::ReproduceReport& report, const std::string& dir) {
-  if (report.experiment != "ismc-motor") return;
-  std::string verdicts;
-  for (const char* loop : {"state_feedback", "ismc"}) {
-    const std::string file = std::string("certify_spec_") + loop + ".json";
-    std::string status;
-    try {
-      const nlohmann::json cert = certify_spec_file((std::filesystem::path(dir) / file).string(), kReproduceCertifyBoxes);
-      report.extra["certification_" + std::string(loop)] = cert;
-      status = cert["status"].get<std::string>();
-      if (cert.contains("witness")) {
-        std::string w;
-        for (const auto& [k, v] : cert["witness"].items())
-          if (k != "value") w += (w.empty() ? "" : ", ") + k + " = " + runtime::number_or_null(v.get<double>()).dump();
-        status += " (witness " + w + ")";
-      }
-    } catch (const std::exception& e) {
-      status = std::string("verifier error: ") + e.what();
-    }
-    verdicts += (verdicts.empty() ? "" : " / ") + status;
-  }
-  report.rows.push_back({"sliver verify on the specs (≤ 20000 boxes): state feedback / ISMC",
-                         "— (the slides prove the design condition by construction)", verdicts,
-                         "refuted: a point where L V ≥ −qᵀ|x| (this P does not prove the loop there); unknown: budget spent"});
-  runtime::write_file_atomic((std::filesystem::path(dir) / "summary.json").string(),
-                             runtime::report_json(report).dump(2) + "\n");
-}
 
 struct ReproduceCliOptions {
   std::string name, out;
@@ -73,7 +37,6 @@ int run_reproduce(const ReproduceCliOptions& o) {
     for (const auto& name : names) {
       const std::string dir = names.size() > 1 ? o.out + "/" + name : o.out;
       auto report = runtime::reproduce(name, dir, options);
-      add_certification(report, dir);
       if (!o.quiet)
         for (const auto& w : report.warnings) std::cerr << "sliver reproduce: warning: " << w << "\n";
       if (o.json)

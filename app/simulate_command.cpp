@@ -1,8 +1,8 @@
 // `sliver simulate SCENARIO.json --out DIR [--quiet] [--certify-boxes N]`: runs one closed-loop
 // scenario (format in docs/runtime.md) and writes trajectory.csv, summary.json, certify_spec.json
-// (ISMC and state feedback) and PNG plots into DIR. When a spec is written, the verifier (issue 3)
-// runs on it with a budget of N boxes (default 20000, 0: skip) and summary.json gets "certified"
-// (true only if proved) and "certification" (status, box counts, witness). Exit codes: 0 ok, 2 bad
+// (ISMC and state feedback) and PNG plots into DIR. For those loops the verifier runs in process with
+// a budget of N boxes (default 20000, 0: skip) and summary.json gets "certified" (true only if
+// proved) and "certification" (status, box counts, witness). Exit codes: 0 ok, 2 bad
 // scenario (one-line error), 3 the run diverged (stopped; what it produced so far is written),
 // 1 output could not be written.
 #include <filesystem>
@@ -10,39 +10,9 @@
 #include <memory>
 
 #include "app/subcommands.hpp"
-#include "verify/spec_json.hpp"
-#include "runtime/output.hpp"
 #include "runtime/simulate_run.hpp"
-#include "verify/branch_and_bound.hpp"
 
 namespace sliver::app {
-
-// Runs the verifier on a spec file with a box budget; the result as JSON (status, boxes, volume
-// fractions, witness). Deterministic (the verifier's answer does not depend on the thread count).
-// Also used by `sliver reproduce`. Throws std::exception on a spec the verifier rejects.
-nlohmann::json certify_spec_file(const std::string& path, std::size_t max_boxes) {
-  const verify::ItoProblem problem = verify::problem_from_json(read_json_file(path));
-  const verify::CompiledCondition condition = verify::compile_condition(problem);
-  verify::CertifyOptions options;
-  options.min_width = problem.min_width;
-  options.max_boxes = max_boxes;
-  options.quiet = true;
-  const verify::CertifyResult r = verify::certify_ito_condition(problem, condition, options);
-  nlohmann::json j;
-  j["status"] = verify::to_string(r.status);
-  j["max_boxes"] = max_boxes;
-  j["boxes"] = {{"proved", r.boxes.proved}, {"refuted", r.boxes.refuted}, {"undecided", r.boxes.undecided},
-                {"discarded", r.boxes.discarded}};
-  j["volume_fraction"] = {{"proved", r.volume_proved}, {"undecided", r.volume_undecided}};
-  if (r.witness) {
-    nlohmann::json w;
-    const auto names = problem.variable_names();
-    for (std::size_t i = 0; i < names.size(); ++i) w[names[i]] = r.witness->point[i];
-    w["value"] = r.witness->value_lower;
-    j["witness"] = w;
-  }
-  return j;
-}
 
 namespace {
 
@@ -59,20 +29,7 @@ int run_simulate(const SimulateOptions& o) {
   nlohmann::json scenario;
   try {
     scenario = runtime::read_scenario_file(o.scenario);
-    auto outcome = runtime::simulate_to_directory(scenario, o.out, !o.quiet);
-    if (outcome.summary.contains("certify_spec") && o.certify_boxes > 0) {
-      const std::string spec = (std::filesystem::path(o.out) / "certify_spec.json").string();
-      try {
-        const nlohmann::json cert = certify_spec_file(spec, o.certify_boxes);
-        outcome.summary["certified"] = cert["status"] == "proved";
-        outcome.summary["certification"] = cert;
-      } catch (const std::exception& e) {
-        outcome.warnings.push_back(std::string("verifier rejected certify_spec.json: ") + e.what());
-        outcome.summary["certification"] = {{"error", e.what()}};
-      }
-      runtime::write_file_atomic((std::filesystem::path(o.out) / "summary.json").string(),
-                                 outcome.summary.dump(2) + "\n");
-    }
+    auto outcome = runtime::simulate_to_directory(scenario, o.out, !o.quiet, o.certify_boxes);
     if (!o.quiet)
       for (const auto& w : outcome.warnings) std::cerr << "sliver simulate: warning: " << w << "\n";
     if (outcome.diverged) {

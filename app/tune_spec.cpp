@@ -1,6 +1,7 @@
 #include "app/tune_spec.hpp"
 
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <map>
 #include <set>
@@ -11,6 +12,7 @@
 #include "numerics/decimal.hpp"
 #include "numerics/expression.hpp"
 #include "numerics/tape.hpp"
+#include "runtime/builtin_problems.hpp"
 #include "runtime/scenario.hpp"
 #include "runtime/simulate_run.hpp"
 
@@ -83,28 +85,30 @@ const char* kMotorRigTracking = R"json({
 // The rig with a much wider uncertainty, alpha in [-1.5, 30] and beta in [5, 90], where no gain in
 // the box certifies every (alpha, beta): the gains whose certified part of that box (a paving per
 // evaluation, tolerance 2) is the largest.
-const char* kMotorRigRobust = R"json({
-  "problem": {
-    "states": {"x1": [-1, 1], "x2": [-2, 2]},
-    "exclude": {"x1": [-0.05, 0.05], "x2": [-0.05, 0.05]},
-    "params": {"alpha": [-1.5, 30], "beta": [5, 90]},
-    "constants": {"k1": 1, "k2": 1},
-    "drift": ["x2", "alpha*x2 - beta*(k1*x1 + k2*x2)"],
-    "P": [[1.01372, 0.0125], [0.0125, 0.013312]],
-    "q": [0.005, 0.005],
-    "min_width": 1e-3
-  },
+Json motor_rig_robust() {
+  Json spec = parse_json_keeping_decimals(R"json({
   "gains": {"k1": [0.2, 3], "k2": [0.2, 3]},
   "objective": {"kind": "certified-box", "over": ["alpha", "beta"], "tolerance": 2},
   "search": {"global": "GN_DIRECT_L", "evaluations": 60}
-})json";
+})json");
+  runtime::MotorRigRegulationSpec s;
+  s.alpha = {"-1.5", "30"};
+  s.beta = {"5", "90"};
+  Json out = Json::object();
+  out["problem"] = verify::problem_to_json(runtime::motor_rig_regulation_problem(s));
+  for (const auto& [key, value] : spec.items()) out[key] = value;
+  return out;
+}
 
-const std::map<std::string, const char*>& tune_specs() {
-  static const std::map<std::string, const char*> m = {{"ito-scalar-gain", kItoScalarGain},
-                                                      {"motor-rig-input", kMotorRigInput},
-                                                      {"motor-rig-tracking", kMotorRigTracking},
-                                                      {"motor-rig-robust", kMotorRigRobust},
-                                                      {"smc-scalar-amplitude", kSmcScalarAmplitude}};
+Json text_spec(const char* text) { return parse_json_keeping_decimals(text); }
+
+const std::map<std::string, std::function<Json()>>& tune_specs() {
+  static const std::map<std::string, std::function<Json()>> m = {
+      {"ito-scalar-gain", [] { return text_spec(kItoScalarGain); }},
+      {"motor-rig-input", [] { return text_spec(kMotorRigInput); }},
+      {"motor-rig-tracking", [] { return text_spec(kMotorRigTracking); }},
+      {"motor-rig-robust", motor_rig_robust},
+      {"smc-scalar-amplitude", [] { return text_spec(kSmcScalarAmplitude); }}};
   return m;
 }
 
@@ -328,7 +332,7 @@ Json load_tune_spec(const std::string& name_or_path, std::string& spec_dir) {
       throw std::invalid_argument("unknown built-in tuning spec '" + name_or_path.substr(prefix.size()) +
                                   "' (known: " + builtin_tune_spec_names() + ")");
     spec_dir.clear();
-    return parse_json_keeping_decimals(it->second);
+    return it->second();
   }
   spec_dir = fs::path(name_or_path).parent_path().string();
   return read_json_file(name_or_path);

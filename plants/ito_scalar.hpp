@@ -5,7 +5,7 @@
 // changes sign at p = √2. Each path x0·exp((−1 − p²/2) t + p w(t)) still decays almost surely.
 #pragma once
 
-#include <string>
+#include "plants/model_scalar.hpp"
 
 namespace sliver::plants {
 
@@ -14,12 +14,17 @@ struct ItoScalarParams {
   double x0 = 1.0;  // initial state
 };
 
-inline double ito_scalar_drift(double x) { return -x; }
-inline double ito_scalar_diffusion(const ItoScalarParams& params, double x) { return params.p * x; }
+// Written once for double (simulator) and expr::Expr (verifier), plants/model_scalar.hpp.
+template <class S>
+S ito_scalar_drift(const S& x) {
+  return -x;
+}
+template <class S>
+S ito_scalar_diffusion(const S& p, const S& x) {
+  return p * x;
+}
+inline double ito_scalar_diffusion(const ItoScalarParams& params, double x) { return ito_scalar_diffusion(params.p, x); }
 // Analytic mean-square growth rate d ln E[x²] / dt.
 inline double ito_scalar_mean_square_rate(double p) { return p * p - 2.0; }
-
-inline std::string ito_scalar_drift_expression() { return "-x"; }
-inline std::string ito_scalar_diffusion_expression() { return "p*x"; }
 
 }  // namespace sliver::plants

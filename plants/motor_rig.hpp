@@ -7,13 +7,17 @@
 // The slides give no numbers for J, d, T_S: the defaults below are a documented choice with the true
 // (α, β) = (−1, 50) inside the paper's estimation box [α] = [−1.5, 4.5], [β] = [30, 90]
 // (docs/runtime.md explains each value).
+// The model is written once (templates on the scalar S, plants/model_scalar.hpp): the simulator runs
+// it with double, the verifier builds its Itô condition from the expr::Expr instance.
 // Reference: the periodic 8 s driving cycle ω_d(t) = Ω·sin²(π t / 8) (accelerate, decelerate,
 // repeat), φ_d its integral; smooth (C^∞) across cycle boundaries.
 #pragma once
 
+#include <array>
 #include <cmath>
-#include <string>
-#include <vector>
+#include <numbers>
+
+#include "plants/model_scalar.hpp"
 
 namespace sliver::plants {
 
@@ -34,29 +38,57 @@ struct MotorRigParams {
   double beta_mid() const { return 0.5 * (beta_lo + beta_hi); }
 };
 
+// The driving cycle at time t: φ_d, ω_d = Ω sin²(w t), dω_d/dt, w = π / period.
+template <class S>
+struct CycleSample {
+  S angle;         // φ_d (rad)
+  S rate;          // ω_d (rad/s)
+  S acceleration;  // dω_d/dt (rad/s²)
+};
+
+template <class S>
+CycleSample<S> driving_cycle(const S& peak_rate, const S& w, const S& t) {
+  const S s = sin(w * t);
+  const S s2 = sin(integer<S>(2) * w * t);
+  // ∫ Ω sin²(w t) dt = Ω (t/2 − sin(2 w t) / (4 w))
+  return {peak_rate * (t / integer<S>(2) - s2 / (integer<S>(4) * w)), peak_rate * s * s, peak_rate * w * s2};
+}
+
 // One driving cycle of `period` seconds: 0 → peak_rate → 0 rad/s, repeated.
 struct DrivingCycle {
   double peak_rate = 20.0;  // Ω (rad/s)
   double period = 8.0;      // s (paper 000: one cycle lasts 8 s)
 
-  struct Sample {
-    double angle;         // φ_d (rad)
-    double rate;          // ω_d (rad/s)
-    double acceleration;  // dω_d/dt (rad/s²)
-  };
-  Sample at(double t) const;
+  double frequency() const { return std::numbers::pi / period; }  // w (rad/s)
+  using Sample = CycleSample<double>;
+  Sample at(double t) const { return driving_cycle(peak_rate, frequency(), t); }
+  // The cycle with its numbers as symbols "W" (peak rate) and "w" (frequency).
+  template <class S>
+  CycleSample<S> at(SymbolTable<S>& symbols, const S& t) const {
+    return driving_cycle(symbols("W", peak_rate), symbols("w", frequency()), t);
+  }
 };
 
-inline double sign_of(double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); }
+inline double sign_of(double v) { return sign(v); }
 
-// dx/dt of the rig for applied motor torque T_M (already saturated), true parameters.
-inline void motor_rig_drift(const MotorRigParams& p, const double* x, double motor_torque, double* dx) {
-  dx[0] = x[1];
-  dx[1] = (motor_torque - p.damping * x[1] - p.static_friction * sign_of(x[1])) / p.inertia;
+// The rig: dφ/dt = ω, dω/dt = α ω + β (T_M − T_S sign ω), α = −d/J, β = 1/J, T_M the applied torque.
+template <class S>
+std::array<S, 2> motor_rig_drift(const S& alpha, const S& beta, const S& friction, const std::array<S, 2>& x,
+                                 const S& torque) {
+  return {x[1], alpha * x[1] + beta * (torque - friction * sign(x[1]))};
 }
 
-// The friction-compensated linear model ẋ = A(α)x + B(β)u as expressions over x1, x2, u, alpha, beta
-// (for verify specs).
-std::vector<std::string> motor_rig_model_expressions();
+// The friction-compensated control-oriented model ẋ = A(α) x + B(β) u of the designs.
+template <class S>
+std::array<S, 2> motor_rig_model(const S& alpha, const S& beta, const std::array<S, 2>& x, const S& u) {
+  return {x[1], alpha * x[1] + beta * u};
+}
+
+// dx/dt of the true rig for applied motor torque T_M (already saturated).
+inline void motor_rig_drift(const MotorRigParams& p, const double* x, double motor_torque, double* dx) {
+  const auto d = motor_rig_drift(p.alpha(), p.beta(), p.static_friction, {x[0], x[1]}, motor_torque);
+  dx[0] = d[0];
+  dx[1] = d[1];
+}
 
 }  // namespace sliver::plants

@@ -3,4 +3,4 @@
 file(GLOB SLIVER_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(sliver_runtime STATIC ${SLIVER_RUNTIME_SOURCES})
 target_link_libraries(sliver_runtime PUBLIC sliver_numerics nlohmann_json::nlohmann_json TBB::tbb)
-target_link_libraries(sliver_runtime PUBLIC sliver_plants sliver_synthesis)
+target_link_libraries(sliver_runtime PUBLIC sliver_plants sliver_synthesis sliver_verify)

@@ -9,8 +9,10 @@ StateFeedbackLaw::StateFeedbackLaw(MotorDesign design, Eigen::Vector2d k, Eigen:
 double StateFeedbackLaw::control(const StepInput& in) {
   const auto ref = design_.reference(in.t);
   u_ff_ = S_.dot(ref.w);
-  u_fb_ = -k_.dot(observer_.estimate().head<2>());
-  return u_ff_ + u_fb_;
+  const Eigen::VectorXd& x = observer_.estimate();
+  const double u = state_feedback_command(u_ff_, {k_(0), k_(1)}, {x(0), x(1)});
+  u_fb_ = u - u_ff_;
+  return u;
 }
 
 void StateFeedbackLaw::hold(const StepInput& in, double applied) {

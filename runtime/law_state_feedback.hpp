@@ -2,6 +2,7 @@
 // the nominal model). The baseline the ISMC is compared with.
 #pragma once
 
+#include <array>
 #include <memory>
 
 #include "runtime/motor_design.hpp"
@@ -9,6 +10,13 @@
 #include "runtime/simulator.hpp"
 
 namespace sliver::runtime {
+
+// The command u = u_FF − kᵀ x̂ (u_FF = S·w), written once for the simulator (double) and the
+// verifier (expr::Expr).
+template <class S>
+S state_feedback_command(const S& u_ff, const std::array<S, 2>& k, const std::array<S, 2>& x_hat) {
+  return u_ff - (k[0] * x_hat[0] + k[1] * x_hat[1]);
+}
 
 class StateFeedbackLaw : public Controller {
  public:

@@ -30,6 +30,14 @@ Eigen::Vector3d place_motor_eso(double alpha, double beta, double pole);
 // until then a Kronecker-product solve (n ≤ 6 here), symmetrised.
 Eigen::MatrixXd lyapunov_AtP_PA(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q);
 
+// A P ≻ 0 common to the closed loops A(α) − B(β)kᵀ at the four vertices of [α] × [β] (the family
+// is affine in (α, β) and the condition convex in the matrix, so the vertices cover the box), scaled
+// so that AᵢᵀP + PAᵢ ⪯ −I at each vertex. Found numerically (the largest guaranteed decay rate
+// min_i λ_min(−(AᵢᵀP + PAᵢ)) / λ_max(P) over a 2-parameter search); the verifier proves whatever it
+// is used for. Throws std::invalid_argument when no common P is found.
+Eigen::Matrix2d motor_robust_lyapunov(const Eigen::Vector2d& k, double alpha_lo, double alpha_hi, double beta_lo,
+                                      double beta_hi);
+
 // Enclosure of ½ tr(Gᵀ P G) (caller holds an UpwardRounding scope).
 Interval ito_trace_term(const Eigen::MatrixXd& G, const Eigen::MatrixXd& P);
 

@@ -9,6 +9,8 @@
 #include "numerics/decimal.hpp"
 #include "plants/adaptive_tutorial.hpp"
 #include "runtime/adaptive_smc.hpp"
+#include "runtime/builtin_problems.hpp"
+#include "runtime/certificate.hpp"
 #include "runtime/law_classical_smc.hpp"
 #include "runtime/linear_tools.hpp"
 #include "runtime/monte_carlo.hpp"
@@ -17,6 +19,7 @@
 #include "runtime/output.hpp"
 #include "runtime/plant_adapters.hpp"
 #include "runtime/scenario.hpp"
+#include "verify/paver.hpp"
 
 namespace sliver::runtime {
 namespace {
@@ -128,25 +131,50 @@ MotorGains motor_gains() {
   return g;
 }
 
+std::string vector_text(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& x : v) out += (out.empty() ? "" : ", ") + format_double(decimal_nearest(x));
+  return "[" + out + "]";
+}
+
+// Writes the loop's certificate file (its verify spec), runs the verifier in process on the same
+// problem and adds the row "certificate: ..." with the verdict.
+void certificate_row(Context& ctx, const std::string& file, const std::string& quantity, const LoopProblem& loop,
+                     const std::string& region) {
+  write_file_atomic(ctx.path(file), certificate_file_text(loop));
+  ctx.file(file);
+  ctx.note("verifying " + file);
+  CertificateOptions o;
+  o.max_boxes = ctx.options.certify_boxes;
+  const Certificate c = certify_loop(loop, o);
+  ctx.report.extra[file] = certificate_json(c);
+  ctx.report.rows.push_back({quantity, "— (the slides argue the design condition by construction)", verdict_text(c),
+                             "region: " + region + "; q = " + vector_text(loop.problem.rates) + "; file " + file});
+}
+
+std::string state_feedback_region(const Scenario& sc) {
+  const auto& plant = static_cast<const MotorRigPlant&>(*sc.plant).params();
+  const MotorCertificateOptions o;
+  return "|x1| ≤ " + format_double(o.state_half_width(0)) + " rad, |x2| ≤ " + format_double(o.state_half_width(1)) +
+         " rad/s minus |x1| < " + format_double(o.exclude_half_width(0)) + ", |x2| < " +
+         format_double(o.exclude_half_width(1)) + ", restricted to |kᵀx| ≤ " + format_double(plant.torque_limit) +
+         " N·m (saturation: only states where the commanded torque is within the limit), all alpha, beta and "
+         "friction T_S in [0, 2 T_S,nom]";
+}
+
 void ismc_motor(Context& ctx) {
   const MotorGains g = motor_gains();
   const MotorDesign design;
   const double lambda = 10.0;
   const double eta_worst = ClassicalSmcLaw::worst_case_gain(design, lambda, 0.0);
   json sf = motor_base(40.0), ismc = motor_base(40.0), smc = motor_base(40.0);
-  sf["law"] = {{"name", "state-feedback"}, {"k", vec_json(g.k)}, {"q", g.q}, {"Q", g.Q}};
+  sf["law"] = {{"name", "state-feedback"}, {"k", vec_json(g.k)}, {"q", g.q}};
   ismc["law"] = {{"name", "ismc"},  {"k", vec_json(g.k)}, {"q", g.q}, {"Q", g.Q},
                  {"epsilon", 0.01}, {"delta_xc", json::array({1e-3, 0.05})}};
   smc["law"] = {{"name", "classical-smc"}, {"lambda", lambda}, {"eta", eta_worst}};
   Run r_sf = run(ctx, "state_feedback", sf);
   Run r_ismc = run(ctx, "ismc", ismc);
   Run r_smc = run(ctx, "classical_smc", smc);
-  for (auto* r : {&r_sf, &r_ismc}) {
-    const std::string file = "certify_spec_" + std::string(r == &r_sf ? "state_feedback" : "ismc") + ".json";
-    write_file_atomic(ctx.path(file), r->scenario.certify_spec->dump(2) + "\n");
-    ctx.file(file);
-    ctx.report.extra[file] = r->scenario.certify_note;
-  }
   const Metrics& a = r_sf.result.metrics;
   const Metrics& b = r_ismc.result.metrics;
   const Metrics& c = r_smc.result.metrics;
@@ -169,9 +197,12 @@ void ismc_motor(Context& ctx) {
   rows.push_back({"max |u| commanded, ISMC / classical SMC (N·m)", "—",
                   fmt(b.max_abs_command) + " / " + fmt(c.max_abs_command),
                   "ISMC's η ∝ 1/[M] grows without bound at the boundary layer edge; the torque is saturated at ±3"});
-  rows.push_back({"verify specs of the two closed loops", "—",
-                  "certify_spec_state_feedback.json, certify_spec_ismc.json",
-                  "issue 3 format; `sliver reproduce` runs the verifier on them (next row)"});
+  certificate_row(ctx, "certificate_state_feedback.json", "certificate: state feedback u = −kᵀx with the robust P",
+                  *r_sf.scenario.certificate, state_feedback_region(r_sf.scenario));
+  certificate_row(ctx, "certificate_ismc.json", "certificate: ISMC, point form of the switching law (Δx_c = 0)",
+                  *r_ismc.scenario.certificate,
+                  "tracking error |e1| ≤ 0.5 rad, |e2| ≤ 5 rad/s, t over one cycle, outside the boundary layer "
+                  "|(P e)_2| < |p21|δ1 + |p22|δ2; no friction mismatch, saturation ignored (not the law as it runs)");
   ctx.report.extra["eta_classical"] = eta_worst;
   ctx.report.extra["k"] = vec_json(g.k);
 
@@ -210,7 +241,7 @@ void ismc_motor(Context& ctx) {
 void ismo_motor(Context& ctx) {
   const MotorGains g = motor_gains();
   json sc = motor_base(40.0);
-  sc["law"] = {{"name", "state-feedback"}, {"k", vec_json(g.k)}};
+  sc["law"] = {{"name", "state-feedback"}, {"k", vec_json(g.k)}, {"q", g.q}};
   sc["monitors"] = json::array({json{{"name", "ismo"}}, json{{"name", "least-squares"}}});
   double active = 0, alpha_sum = 0, beta_sum = 0, last_n = 0;
   IsmoMonitor* ismo = nullptr;
@@ -249,6 +280,8 @@ void ismo_motor(Context& ctx) {
   rows.push_back({"samples with h_s > 0 (sliding injection active)", "—",
                   percent(active / static_cast<double>(r.result.steps)),
                   "h_s = 0 while [e_m] = e_m ± 3σ contains 0 (three-case rule)"});
+  certificate_row(ctx, "certificate_state_feedback.json", "certificate: state feedback u = −kᵀx with the robust P",
+                  *r.scenario.certificate, state_feedback_region(r.scenario));
   const std::string f = "ismo.csv";
   Figure states{"fig_state_estimation.png", {}, 2, 1, 1000, 700};
   states.panels = {
@@ -270,11 +303,40 @@ void ismo_motor(Context& ctx) {
 // ---------------------------------------------------------------------------------------------
 // 000: the Itô scalar example.
 
-class ZeroInput : public Controller {
- public:
-  std::string name() const override { return "none"; }
-  double control(const StepInput&) override { return 0.0; }
+struct PaverThreshold {
+  double lo = 0, hi = 0;
+  std::size_t boxes = 0;
 };
+
+// Paves p over [0, 2] for the model's problem (x in [−10, 10] minus (−0.01, 0.01), V = x²/2): lo is
+// the end of the certified run from p = 0, hi the smallest p >= lo with a witness of failure.
+PaverThreshold ito_threshold_by_paving(Context& ctx) {
+  ctx.note("paving p");
+  const verify::ItoProblem problem = ito_scalar_problem("0", "2");
+  const verify::CompiledCondition condition = verify::compile_condition(problem);
+  verify::PaveOptions o;
+  o.paved = {problem.states.size()};  // p, the only parameter
+  o.tolerance = 1e-3;
+  o.min_width = problem.min_width;
+  o.quiet = true;
+  verify::PaveResult r = verify::pave_parameters(problem, condition, o);
+  std::sort(r.boxes.begin(), r.boxes.end(),
+            [](const verify::PavedBox& a, const verify::PavedBox& b) { return a.box[0].lower() < b.box[0].lower(); });
+  PaverThreshold t;
+  t.boxes = r.boxes.size();
+  t.hi = 2.0;
+  bool run = true;
+  for (const auto& b : r.boxes) {
+    if (run && b.cls == verify::PaveClass::certified && b.box[0].lower() <= t.lo) t.lo = b.box[0].upper();
+    else run = false;
+    // A refuted box holds a witness at one point (or, flagged, at all of its points).
+    if (b.cls == verify::PaveClass::refuted && b.witness) {
+      const double p = b.witness_for_whole_box ? b.box[0].lower() : b.witness->point[o.paved[0]];
+      if (p >= t.lo) t.hi = std::min(t.hi, p);
+    }
+  }
+  return t;
+}
 
 void ito_scalar(Context& ctx) {
   const std::vector<double> ps = {1.0, 1.2, 1.3, 1.4, 1.45, 1.5, 1.6, 1.8};
@@ -289,7 +351,7 @@ void ito_scalar(Context& ctx) {
   for (double p : ps) {
     ctx.note("Monte Carlo p = " + fmt(p));
     ItoScalarPlant plant(plants::ItoScalarParams{p, 1.0});
-    results.push_back(monte_carlo_mean_square(plant, [] { return std::make_unique<ZeroInput>(); }, o, paths));
+    results.push_back(monte_carlo_mean_square(plant, [] { return std::make_unique<ZeroController>(); }, o, paths));
     const auto& r = results.back();
     rates.push_back(mean_square_growth_rate(r, 0.0, o.horizon));
     errors.push_back(r.std_error.back() / r.mean_square.back() / r.t.back());
@@ -324,15 +386,17 @@ void ito_scalar(Context& ctx) {
       threshold = ps[i] + (ps[i + 1] - ps[i]) * (-rates[i]) / (rates[i + 1] - rates[i]);
   auto& rows = ctx.report.rows;
   const std::string mc = std::to_string(paths) + " paths, Euler–Maruyama (RK4 drift), h = 1e-3 s, t ≤ 0.25 s, seed 1";
-  rows.push_back({"mean-square stability threshold |p| from L V = −x²(1 − p²/2)", "√2 = 1.41421", fmt(std::sqrt(2.0), 6),
-                  "analytic"});
   rows.push_back({"threshold |p| from the Monte-Carlo rate (zero crossing)", "√2 = 1.41421", fmt(threshold, 4), mc});
   for (std::size_t i = 0; i < ps.size(); ++i)
     rows.push_back({"d ln E[x²]/dt at p = " + fmt(ps[i]), fmt(ps[i] * ps[i] - 2.0, 4) + (ps[i] * ps[i] < 2 ? " (stable)" : " (unstable)"),
                     fmt(rates[i], 4) + " ± " + fmt(2.0 * errors[i], 2),
                     i == 0 ? "paper column: p² − 2 from L V; ± two standard errors" : ""});
-  rows.push_back({"threshold from paving p over [−2, 2]", "√2", "—",
-                  "comes from `sliver pave` (verifier, issue 3); not run by reproduce"});
+  const PaverThreshold paved = ito_threshold_by_paving(ctx);
+  rows.push_back({"threshold |p| from paving p over [0, 2] (verifier)", "√2 = 1.41421 (L V = −x²(1 − p²/2))",
+                  "in [" + format_double(paved.lo) + ", " + format_double(paved.hi) + "]",
+                  "[lo, hi]: certified for every p in [0, lo], a witness of failure at p = hi; tolerance 1e-3, " +
+                      std::to_string(paved.boxes) + " parameter boxes"});
+  ctx.report.extra["paved_threshold"] = {paved.lo, paved.hi};
   ctx.report.extra["paths"] = paths;
   ctx.report.extra["mc_threshold"] = number_or_null(threshold);
   Figure fig{"fig_mean_square.png", {}, 1, 2, 1100, 450};
@@ -512,9 +576,28 @@ void adaptive_pneumatic(Context& ctx) {
 
 }  // namespace
 
+namespace {
+
+using Experiment = void (*)(Context&);
+
+// In the order `reproduce all` runs them.
+const std::vector<std::pair<std::string, Experiment>>& experiments() {
+  static const std::vector<std::pair<std::string, Experiment>> e = {{"ismc-motor", ismc_motor},
+                                                                    {"ismo-motor", ismo_motor},
+                                                                    {"ito-scalar", ito_scalar},
+                                                                    {"adaptive-tutorial", adaptive_tutorial},
+                                                                    {"adaptive-pneumatic", adaptive_pneumatic}};
+  return e;
+}
+
+}  // namespace
+
 const std::vector<std::string>& reproduce_names() {
-  static const std::vector<std::string> names = {"ismc-motor", "ismo-motor", "ito-scalar", "adaptive-tutorial",
-                                                 "adaptive-pneumatic"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const auto& [name, run] : experiments()) n.push_back(name);
+    return n;
+  }();
   return names;
 }
 
@@ -532,11 +615,8 @@ ReproduceReport reproduce(const std::string& name, const std::string& directory,
   ReproduceReport report;
   report.experiment = name;
   Context ctx{directory, options, report};
-  if (name == "ismc-motor") ismc_motor(ctx);
-  else if (name == "ismo-motor") ismo_motor(ctx);
-  else if (name == "ito-scalar") ito_scalar(ctx);
-  else if (name == "adaptive-tutorial") adaptive_tutorial(ctx);
-  else adaptive_pneumatic(ctx);
+  for (const auto& [n, experiment] : experiments())
+    if (n == name) experiment(ctx);
   report.files.push_back("summary.json");
   write_file_atomic(ctx.path("summary.json"), report_json(report).dump(2) + "\n");
   return report;

@@ -2,6 +2,9 @@
 // scenarios (written next to the results), with a table "quantity | paper | sliver | note", CSV
 // trajectories, PNG plots that mirror the papers' figures, and summary.json
 // ({"experiment", "rows": [{"quantity", "paper", "sliver", "note"}], "runs", "files", ...}).
+// For each loop with a certificate the verifier runs in process: the row's quantity starts with
+// "certificate:" and its sliver value with "proved", "refuted" or "unknown"; the certificate file
+// (a verify spec) is written next to the results.
 // Names: ismc-motor, ismo-motor, ito-scalar, adaptive-tutorial, adaptive-pneumatic.
 #pragma once
 
@@ -28,6 +31,7 @@ struct ReproduceReport {
 struct ReproduceOptions {
   std::function<void(const std::string&)> progress;  // null: silent
   bool plots = true;
+  std::size_t certify_boxes = 200000;  // verifier budget per loop certificate
 };
 
 const std::vector<std::string>& reproduce_names();

@@ -2,11 +2,12 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
+#include <map>
 #include <set>
 #include <sstream>
 
 #include "runtime/adaptive_smc.hpp"
-#include "runtime/certify_spec.hpp"
 #include "runtime/law_classical_smc.hpp"
 #include "runtime/law_ismc.hpp"
 #include "runtime/law_state_feedback.hpp"
@@ -162,12 +163,6 @@ LuenbergerObserver make_observer(Params& lp, const MotorDesign& d, const MotorPa
 
 Eigen::Vector2d vec2(const std::vector<double>& v) { return Eigen::Vector2d(v[0], v[1]); }
 
-class NullController : public Controller {
- public:
-  std::string name() const override { return "none"; }
-  double control(const StepInput&) override { return 0.0; }
-};
-
 }  // namespace
 
 std::vector<Monitor*> Scenario::monitor_pointers() const {
@@ -195,39 +190,55 @@ Eigen::Matrix2d read_matrix2(const json& law, const std::string& key, const Eige
   return m;
 }
 
-void build_motor_law(Scenario& sc, const std::string& law, const json& law_json, const MotorParts& m) {
-  Params lp(object_params(law_json), "law \"" + law + "\"");
-  MotorDesign d = read_design(lp, m);
-  LuenbergerObserver obs = make_observer(lp, d, m);
-  if (law == "state-feedback") {
+// The motor-rig laws share the design (nominal model, box, friction) and the observer.
+struct MotorLawInput {
+  Params& lp;
+  const json& law_json;
+  const MotorParts& m;
+  MotorDesign d;
+  LuenbergerObserver obs;
+};
+
+void build_state_feedback(Scenario& sc, MotorLawInput& in) {
+  auto& [lp, law_json, m, d, obs] = in;
+  {
     const Eigen::Vector2d k = vec2(lp.vector("k", 2, {}, true));
     const auto s = lp.vector("S", 3, {});
     const Eigen::Vector3d S = s.empty() ? d.flat_feedforward(k) : Eigen::Vector3d(s[0], s[1], s[2]);
     const Eigen::Vector2d q = vec2(lp.vector("q", 2, {0.0, 0.0}));
     lp.ignore("P");
-    lp.ignore("Q");
     lp.finish();
-    Eigen::Matrix2d a_cl = motor_A(d.alpha_nominal) - motor_B(d.beta_nominal) * k.transpose();
+    // Default P: common to the whole parameter box (robust), so one certificate covers every (α, β).
+    // Without one (a gain that does not stabilise every vertex) the loop runs uncertified.
     Eigen::Matrix2d P = read_matrix2(law_json, "P", Eigen::Matrix2d::Zero());
     if (P.isZero()) {
       try {
-        P = lyapunov_AtP_PA(a_cl, read_matrix2(law_json, "Q", Eigen::Matrix2d::Identity()));
+        P = motor_robust_lyapunov(k, d.alpha_lo, d.alpha_hi, d.beta_lo, d.beta_hi);
       } catch (const std::invalid_argument& e) {
-        throw ScenarioError(std::string("law \"state-feedback\": ") + e.what());
+        sc.certificate_error = e.what();
       }
     }
     sc.controller = std::make_unique<StateFeedbackLaw>(d, k, S, std::move(obs));
-    sc.certify_spec = state_feedback_spec(d, k, P, q, m.params.process_noise, MotorSpecOptions{});
-    sc.certify_note =
-        "regulation loop dx = (A(alpha) - B(beta) k^T) x dt + G_p dw over the parameter box, V = x^T P x / 2";
-  } else if (law == "classical-smc") {
+    if (sc.certificate_error.empty())
+      sc.certificate = state_feedback_problem(d, m.params, k, P, q, MotorCertificateOptions{});
+  }
+}
+
+void build_classical_smc(Scenario& sc, MotorLawInput& in) {
+  auto& [lp, law_json, m, d, obs] = in;
+  {
     const double lambda = lp.required_positive("lambda");
     const double eta = lp.required("eta");
     if (eta < 0) throw ScenarioError("law \"classical-smc\": \"eta\" must be ≥ 0");
     const double band = lp.positive("reach_band", 0.05);
     lp.finish();
     sc.controller = std::make_unique<ClassicalSmcLaw>(d, lambda, eta, band, std::move(obs));
-  } else {  // ismc
+  }
+}
+
+void build_ismc(Scenario& sc, MotorLawInput& in) {
+  auto& [lp, law_json, m, d, obs] = in;
+  {
     IsmcParams ip;
     ip.k = vec2(lp.vector("k", 2, {}, true));
     ip.q = vec2(lp.vector("q", 2, {}, true));
@@ -255,28 +266,198 @@ void build_motor_law(Scenario& sc, const std::string& law, const json& law_json,
     ip.P = P;
     ip.G_p = Eigen::Matrix2d::Zero();
     ip.G_p(1, 0) = m.params.process_noise;
-    sc.certify_spec =
-        ismc_spec(d, ip.k, ip.S, ip.P, ip.q, ip.epsilon, ip.delta_xc, m.params.process_noise, MotorSpecOptions{});
-    sc.certify_note =
-        "tracking-error loop over one driving cycle with the point form of the switching law, outside the "
-        "boundary layer |(P e)_2| < layer of [delta_xc]";
+    sc.certificate = ismc_problem(d, m.params, ip, MotorCertificateOptions{});
     sc.controller = std::make_unique<IsmcLaw>(d, ip, std::move(obs));
   }
 }
 
-std::unique_ptr<AdaptiveGain> build_gain(const std::string& law, Params& lp) {
-  if (law == "huang") return std::make_unique<HuangGain>(lp.required_positive("K0"), lp.required_positive("Kbar"));
-  if (law == "lee-utkin")
-    return std::make_unique<LeeUtkinGain>(lp.required_positive("Kbar"), lp.required_positive("K1"),
-                                          lp.required_positive("lambda"));
-  if (law == "plestan-1")
-    return std::make_unique<PlestanAlgorithm1Gain>(lp.required_positive("K0"), lp.required_positive("Kbar1"),
-                                                   lp.required_positive("Kbar3"), lp.required_positive("Tf"));
-  return std::make_unique<PlestanAlgorithm2Gain>(lp.required_positive("K0"), lp.required_positive("Kbar"),
-                                                 lp.required_positive("mu"));
+
+
+// ---- registries ------------------------------------------------------------------------------
+
+struct BuildContext {
+  Scenario& sc;
+  std::optional<MotorParts> motor;  // set by the motor-rig plant
+};
+
+using PlantFactory = std::function<void(BuildContext&, Params&)>;
+using LawFactory = std::function<void(BuildContext&, const json&)>;
+using MonitorFactory = std::function<std::unique_ptr<Monitor>(Params&, const MotorDesign&, const MotorParts&)>;
+
+template <class Map>
+std::string joined(const Map& m) {
+  std::string out;
+  for (const auto& [name, factory] : m) out += (out.empty() ? "" : ", ") + name;
+  return out;
+}
+
+const std::map<std::string, PlantFactory>& plant_registry() {
+  static const std::map<std::string, PlantFactory> m = {
+      {"motor-rig",
+       [](BuildContext& c, Params& pp) {
+         c.motor = read_motor(pp);
+         c.sc.plant = std::make_unique<MotorRigPlant>(c.motor->params, c.motor->cycle, c.motor->x0);
+       }},
+      {"ito-scalar",
+       [](BuildContext& c, Params& pp) {
+         plants::ItoScalarParams ip;
+         ip.p = pp.number("p", ip.p);
+         ip.x0 = pp.number("x0", ip.x0);
+         c.sc.plant = std::make_unique<ItoScalarPlant>(ip);
+       }},
+      {"adaptive-tutorial",
+       [](BuildContext& c, Params& pp) {
+         plants::AdaptiveTutorialParams tp;
+         tp.sigma0 = pp.number("sigma0", tp.sigma0);
+         tp.gamma = pp.positive("gamma", tp.gamma);
+         tp.psi_bias = pp.number("psi_bias", tp.psi_bias);
+         tp.psi_slow = pp.number("psi_slow", tp.psi_slow);
+         tp.psi_fast = pp.number("psi_fast", tp.psi_fast);
+         tp.slow_period = pp.positive("slow_period", tp.slow_period);
+         tp.fast_period = pp.positive("fast_period", tp.fast_period);
+         c.sc.plant = std::make_unique<AdaptiveTutorialPlant>(tp);
+       }},
+      {"electropneumatic",
+       [](BuildContext& c, Params& pp) {
+         plants::ElectropneumaticParams ep;
+         ep.mass = pp.positive("mass", ep.mass);
+         ep.nominal_mass = pp.positive("nominal_mass", ep.nominal_mass);
+         ep.flow_scale = pp.positive("flow_scale", ep.flow_scale);
+         ep.supply_pressure = pp.positive("supply_pressure", ep.supply_pressure);
+         ep.viscous_friction = pp.number("viscous_friction", ep.viscous_friction);
+         ep.dry_friction = pp.number("dry_friction", ep.dry_friction);
+         ep.external_force = pp.number("external_force", ep.external_force);
+         ep.max_orifice_area = pp.positive("max_orifice_area", ep.max_orifice_area);
+         const double amplitude = pp.number("reference_amplitude", 0.2);
+         const double period = pp.positive("reference_period", 3.0);
+         if (std::abs(amplitude) >= 0.5 * ep.stroke) throw ScenarioError("plant: reference leaves the stroke");
+         c.sc.plant = std::make_unique<ElectropneumaticPlant>(ep, amplitude, period);
+       }},
+  };
+  return m;
+}
+
+using MotorLawBuilder = void (*)(Scenario&, MotorLawInput&);
+
+LawFactory motor_law(const std::string& law, MotorLawBuilder build) {
+  return [law, build](BuildContext& c, const json& law_json) {
+    if (!c.motor) throw ScenarioError("law \"" + law + "\" needs plant \"motor-rig\"");
+    Params lp(object_params(law_json), "law \"" + law + "\"");
+    MotorDesign d = read_design(lp, *c.motor);
+    MotorLawInput in{lp, law_json, *c.motor, d, make_observer(lp, d, *c.motor)};
+    build(c.sc, in);
+  };
+}
+
+using GainFactory = std::unique_ptr<AdaptiveGain> (*)(Params&);
+
+LawFactory adaptive_law(const std::string& law, GainFactory build_gain) {
+  return [law, build_gain](BuildContext& c, const json& law_json) {
+    Scenario& sc = c.sc;
+    Params lp(object_params(law_json), "law \"" + law + "\"");
+    std::unique_ptr<AdaptiveGain> gain = build_gain(lp);
+    const double factor = lp.positive("epsilon_factor", sc.plant_name == "electropneumatic" ? 4.0 : 2.0);
+    std::unique_ptr<SlidingChannel> channel;
+    if (sc.plant_name == "adaptive-tutorial") {
+      channel = std::make_unique<DirectChannel>(lp.positive("nominal_gamma", 1.0));
+    } else if (const auto* plant = dynamic_cast<const ElectropneumaticPlant*>(sc.plant.get())) {
+      const double lambda = lp.positive("surface_lambda", 33.0);
+      channel = std::make_unique<ElectropneumaticChannel>(plant->params(), lambda, plant->amplitude(), plant->period());
+    } else {
+      throw ScenarioError("law \"" + law + "\" needs plant \"adaptive-tutorial\" or \"electropneumatic\"");
+    }
+    lp.finish();
+    sc.controller = std::make_unique<AdaptiveSmcController>(std::move(gain), std::move(channel), factor);
+  };
+}
+
+const std::map<std::string, LawFactory>& law_registry() {
+  static const std::map<std::string, LawFactory> m = {
+      {"state-feedback", motor_law("state-feedback", build_state_feedback)},
+      {"classical-smc", motor_law("classical-smc", build_classical_smc)},
+      {"ismc", motor_law("ismc", build_ismc)},
+      {"huang", adaptive_law("huang",
+                             [](Params& lp) -> std::unique_ptr<AdaptiveGain> {
+                               return std::make_unique<HuangGain>(lp.required_positive("K0"), lp.required_positive("Kbar"));
+                             })},
+      {"lee-utkin", adaptive_law("lee-utkin",
+                                 [](Params& lp) -> std::unique_ptr<AdaptiveGain> {
+                                   return std::make_unique<LeeUtkinGain>(lp.required_positive("Kbar"),
+                                                                         lp.required_positive("K1"),
+                                                                         lp.required_positive("lambda"));
+                                 })},
+      {"plestan-1", adaptive_law("plestan-1",
+                                 [](Params& lp) -> std::unique_ptr<AdaptiveGain> {
+                                   return std::make_unique<PlestanAlgorithm1Gain>(
+                                       lp.required_positive("K0"), lp.required_positive("Kbar1"),
+                                       lp.required_positive("Kbar3"), lp.required_positive("Tf"));
+                                 })},
+      {"plestan-2", adaptive_law("plestan-2",
+                                 [](Params& lp) -> std::unique_ptr<AdaptiveGain> {
+                                   return std::make_unique<PlestanAlgorithm2Gain>(lp.required_positive("K0"),
+                                                                                  lp.required_positive("Kbar"),
+                                                                                  lp.required_positive("mu"));
+                                 })},
+      {"none",
+       [](BuildContext& c, const json& law_json) {
+         Params lp(object_params(law_json), "law \"none\"");
+         lp.finish();
+         c.sc.controller = std::make_unique<ZeroController>();
+       }},
+  };
+  return m;
+}
+
+const std::map<std::string, MonitorFactory>& monitor_registry() {
+  static const std::map<std::string, MonitorFactory> m = {
+      {"ismo",
+       [](Params& mp, const MotorDesign& d, const MotorParts& motor) -> std::unique_ptr<Monitor> {
+         IsmoParams ip;
+         ip.pole = mp.number("pole", ip.pole);
+         if (!(ip.pole < 0)) throw ScenarioError("monitor \"ismo\": \"pole\" must be negative");
+         ip.q = mp.positive("q", ip.q);
+         ip.epsilon = mp.number("epsilon", ip.epsilon);
+         ip.delta_y = mp.number("delta_y", 3.0 * motor.params.measurement_noise);
+         ip.delta_e2 = mp.number("delta_e2", ip.delta_e2);
+         ip.h_max = mp.positive("h_max", ip.h_max);
+         ip.gamma = mp.number("gamma", ip.gamma);
+         ip.filter_time = mp.positive("filter_time", ip.filter_time);
+         ip.nu0 = mp.positive("nu0", ip.nu0);
+         ip.alpha0 = mp.number("alpha0", d.alpha_nominal);
+         ip.beta0 = mp.positive("beta0", d.beta_nominal);
+         ip.x0 = vec2(mp.vector("x0", 2, motor.x0));
+         ip.process_noise = motor.params.process_noise;
+         ip.measurement_noise = motor.params.measurement_noise;
+         return std::make_unique<IsmoMonitor>(d, ip);
+       }},
+      {"least-squares",
+       [](Params& mp, const MotorDesign& d, const MotorParts& motor) -> std::unique_ptr<Monitor> {
+         LeastSquaresParams lp;
+         lp.pole = mp.number("pole", lp.pole);
+         if (!(lp.pole < 0)) throw ScenarioError("monitor \"least-squares\": \"pole\" must be negative");
+         lp.filter_bandwidth = mp.positive("filter_bandwidth", lp.filter_bandwidth);
+         lp.cycle = mp.positive("cycle", motor.cycle.period);
+         lp.alpha0 = mp.number("alpha0", d.alpha_nominal);
+         lp.beta0 = mp.positive("beta0", d.beta_nominal);
+         lp.x0 = vec2(mp.vector("x0", 2, motor.x0));
+         return std::make_unique<LeastSquaresMonitor>(d, lp);
+       }},
+  };
+  return m;
+}
+
+template <class Map>
+std::vector<std::string> names_of(const Map& m) {
+  std::vector<std::string> out;
+  for (const auto& [name, factory] : m) out.push_back(name);
+  return out;
 }
 
 }  // namespace
+
+std::vector<std::string> scenario_plant_names() { return names_of(plant_registry()); }
+std::vector<std::string> scenario_law_names() { return names_of(law_registry()); }
+std::vector<std::string> scenario_monitor_names() { return names_of(monitor_registry()); }
 
 json read_scenario_file(const std::string& path) {
   std::ifstream in(path);
@@ -349,124 +530,35 @@ static Scenario build_scenario_checked(const json& j) {
   o.divergence_bound = top.positive("divergence_bound", o.divergence_bound);
   top.finish();
 
-  // Plant.
+  // Plant, law, monitors: each looked up in its registry.
+  BuildContext ctx{sc, {}};
+  const auto& plants = plant_registry();
+  const auto plant = plants.find(sc.plant_name);
+  if (plant == plants.end())
+    throw ScenarioError("unknown plant \"" + sc.plant_name + "\" (" + joined(plants) + ")");
   Params pp(object_params(j.at("plant")), "plant \"" + sc.plant_name + "\"");
-  std::optional<MotorParts> motor;
-  if (sc.plant_name == "motor-rig") {
-    motor = read_motor(pp);
-    pp.finish();
-    sc.plant = std::make_unique<MotorRigPlant>(motor->params, motor->cycle, motor->x0);
-  } else if (sc.plant_name == "ito-scalar") {
-    plants::ItoScalarParams ip;
-    ip.p = pp.number("p", ip.p);
-    ip.x0 = pp.number("x0", ip.x0);
-    pp.finish();
-    sc.plant = std::make_unique<ItoScalarPlant>(ip);
-  } else if (sc.plant_name == "adaptive-tutorial") {
-    plants::AdaptiveTutorialParams tp;
-    tp.sigma0 = pp.number("sigma0", tp.sigma0);
-    tp.gamma = pp.positive("gamma", tp.gamma);
-    tp.psi_bias = pp.number("psi_bias", tp.psi_bias);
-    tp.psi_slow = pp.number("psi_slow", tp.psi_slow);
-    tp.psi_fast = pp.number("psi_fast", tp.psi_fast);
-    tp.slow_period = pp.positive("slow_period", tp.slow_period);
-    tp.fast_period = pp.positive("fast_period", tp.fast_period);
-    pp.finish();
-    sc.plant = std::make_unique<AdaptiveTutorialPlant>(tp);
-  } else if (sc.plant_name == "electropneumatic") {
-    plants::ElectropneumaticParams ep;
-    ep.mass = pp.positive("mass", ep.mass);
-    ep.nominal_mass = pp.positive("nominal_mass", ep.nominal_mass);
-    ep.flow_scale = pp.positive("flow_scale", ep.flow_scale);
-    ep.supply_pressure = pp.positive("supply_pressure", ep.supply_pressure);
-    ep.viscous_friction = pp.number("viscous_friction", ep.viscous_friction);
-    ep.dry_friction = pp.number("dry_friction", ep.dry_friction);
-    ep.external_force = pp.number("external_force", ep.external_force);
-    ep.max_orifice_area = pp.positive("max_orifice_area", ep.max_orifice_area);
-    const double amplitude = pp.number("reference_amplitude", 0.2);
-    const double period = pp.positive("reference_period", 3.0);
-    if (std::abs(amplitude) >= 0.5 * ep.stroke) throw ScenarioError("plant: reference leaves the stroke");
-    pp.finish();
-    sc.plant = std::make_unique<ElectropneumaticPlant>(ep, amplitude, period);
-  } else {
-    throw ScenarioError("unknown plant \"" + sc.plant_name +
-                        "\" (motor-rig, ito-scalar, adaptive-tutorial, electropneumatic)");
-  }
+  plant->second(ctx, pp);
+  pp.finish();
 
-  // Law.
-  const std::string& law = sc.law_name;
-  const json& law_json = j.at("law");
-  if (law == "state-feedback" || law == "classical-smc" || law == "ismc") {
-    if (!motor) throw ScenarioError("law \"" + law + "\" needs plant \"motor-rig\"");
-    build_motor_law(sc, law, law_json, *motor);
-  } else if (law == "huang" || law == "lee-utkin" || law == "plestan-1" || law == "plestan-2") {
-    Params lp(object_params(law_json), "law \"" + law + "\"");
-    std::unique_ptr<AdaptiveGain> gain = build_gain(law, lp);
-    const double factor = lp.positive("epsilon_factor", sc.plant_name == "electropneumatic" ? 4.0 : 2.0);
-    std::unique_ptr<SlidingChannel> channel;
-    if (sc.plant_name == "adaptive-tutorial") {
-      channel = std::make_unique<DirectChannel>(lp.positive("nominal_gamma", 1.0));
-    } else if (sc.plant_name == "electropneumatic") {
-      const auto* plant = static_cast<const ElectropneumaticPlant*>(sc.plant.get());
-      const double lambda = lp.positive("surface_lambda", 33.0);
-      channel = std::make_unique<ElectropneumaticChannel>(plant->params(), lambda, plant->amplitude(),
-                                                          plant->period());
-    } else {
-      throw ScenarioError("law \"" + law + "\" needs plant \"adaptive-tutorial\" or \"electropneumatic\"");
-    }
-    lp.finish();
-    sc.controller = std::make_unique<AdaptiveSmcController>(std::move(gain), std::move(channel), factor);
-  } else if (law == "none") {
-    Params lp(object_params(law_json), "law \"none\"");
-    lp.finish();
-    sc.controller = std::make_unique<NullController>();
-  } else {
-    throw ScenarioError("unknown law \"" + law +
-                        "\" (state-feedback, classical-smc, ismc, huang, lee-utkin, plestan-1, plestan-2, none)");
-  }
+  const auto& laws = law_registry();
+  const auto law = laws.find(sc.law_name);
+  if (law == laws.end()) throw ScenarioError("unknown law \"" + sc.law_name + "\" (" + joined(laws) + ")");
+  law->second(ctx, j.at("law"));
 
-  // Monitors.
   if (j.contains("monitors")) {
     const json& ms = j.at("monitors");
     if (!ms.is_array()) throw ScenarioError("scenario: \"monitors\" must be an array");
+    const auto& monitors = monitor_registry();
     for (const auto& mj : ms) {
       const std::string name = object_name(mj, "monitor");
-      if (!motor) throw ScenarioError("monitor \"" + name + "\" needs plant \"motor-rig\"");
+      const auto monitor = monitors.find(name);
+      if (monitor == monitors.end())
+        throw ScenarioError("unknown monitor \"" + name + "\" (" + joined(monitors) + ")");
+      if (!ctx.motor) throw ScenarioError("monitor \"" + name + "\" needs plant \"motor-rig\"");
       Params mp(object_params(mj), "monitor \"" + name + "\"");
-      MotorDesign d = read_design(mp, *motor);
-      if (name == "ismo") {
-        IsmoParams ip;
-        ip.pole = mp.number("pole", ip.pole);
-        if (!(ip.pole < 0)) throw ScenarioError("monitor \"ismo\": \"pole\" must be negative");
-        ip.q = mp.positive("q", ip.q);
-        ip.epsilon = mp.number("epsilon", ip.epsilon);
-        ip.delta_y = mp.number("delta_y", 3.0 * motor->params.measurement_noise);
-        ip.delta_e2 = mp.number("delta_e2", ip.delta_e2);
-        ip.h_max = mp.positive("h_max", ip.h_max);
-        ip.gamma = mp.number("gamma", ip.gamma);
-        ip.filter_time = mp.positive("filter_time", ip.filter_time);
-        ip.nu0 = mp.positive("nu0", ip.nu0);
-        ip.alpha0 = mp.number("alpha0", d.alpha_nominal);
-        ip.beta0 = mp.positive("beta0", d.beta_nominal);
-        ip.x0 = vec2(mp.vector("x0", 2, motor->x0));
-        ip.process_noise = motor->params.process_noise;
-        ip.measurement_noise = motor->params.measurement_noise;
-        mp.finish();
-        sc.monitors.push_back(std::make_unique<IsmoMonitor>(d, ip));
-      } else if (name == "least-squares") {
-        LeastSquaresParams lp;
-        lp.pole = mp.number("pole", lp.pole);
-        if (!(lp.pole < 0)) throw ScenarioError("monitor \"least-squares\": \"pole\" must be negative");
-        lp.filter_bandwidth = mp.positive("filter_bandwidth", lp.filter_bandwidth);
-        lp.cycle = mp.positive("cycle", motor->cycle.period);
-        lp.alpha0 = mp.number("alpha0", d.alpha_nominal);
-        lp.beta0 = mp.positive("beta0", d.beta_nominal);
-        lp.x0 = vec2(mp.vector("x0", 2, motor->x0));
-        mp.finish();
-        sc.monitors.push_back(std::make_unique<LeastSquaresMonitor>(d, lp));
-      } else {
-        throw ScenarioError("unknown monitor \"" + name + "\" (ismo, least-squares)");
-      }
+      MotorDesign d = read_design(mp, *ctx.motor);
+      sc.monitors.push_back(monitor->second(mp, d, *ctx.motor));
+      mp.finish();
     }
   }
   return sc;

@@ -1,6 +1,7 @@
 // Scenario files of `sliver simulate` (format in docs/runtime.md): which plant, which law, which
 // monitors (observers that run beside the controller), sampling, horizon, noise seed, integrator,
-// saturation. build_scenario validates everything (unknown names or keys, missing gains, Ts ≤ 0,
+// saturation. Plants, laws and monitors are looked up by name in registries (scenario_plant_names()
+// etc. list them). build_scenario validates everything (unknown names or keys, missing gains, Ts ≤ 0,
 // non-finite or non-numeric values) and throws ScenarioError with a one-line message.
 #pragma once
 
@@ -11,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "runtime/motor_certificates.hpp"
 #include "runtime/simulator.hpp"
 
 namespace sliver::runtime {
@@ -25,13 +27,19 @@ struct Scenario {
   std::vector<std::unique_ptr<Monitor>> monitors;
   SimOptions options;
   std::string plant_name, law_name;
-  // The closed-loop verify spec (issue 3 §4) of the design, for the laws that have one.
-  std::optional<nlohmann::json> certify_spec;
-  std::string certify_note;  // what the spec covers
+  // The verify problem of the closed loop, built from the same model and law, for the laws that
+  // have one (state-feedback, ismc).
+  std::optional<LoopProblem> certificate;
+  std::string certificate_error;  // why a law that has a certificate has none for these gains
   std::vector<Monitor*> monitor_pointers() const;
 };
 
 Scenario build_scenario(const nlohmann::json& scenario);
+
+// The registered names, sorted.
+std::vector<std::string> scenario_plant_names();
+std::vector<std::string> scenario_law_names();
+std::vector<std::string> scenario_monitor_names();
 
 // Reads and parses a scenario file (ScenarioError on I/O or JSON syntax errors).
 nlohmann::json read_scenario_file(const std::string& path);

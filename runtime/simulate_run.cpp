@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "runtime/certificate.hpp"
 #include "runtime/output.hpp"
 
 namespace sliver::runtime {
@@ -47,7 +48,8 @@ std::vector<Figure> default_figures(const SimResult& r, const std::string& csv, 
   return figures;
 }
 
-SimulateOutcome simulate_to_directory(const nlohmann::json& scenario_json, const std::string& dir, bool progress) {
+SimulateOutcome simulate_to_directory(const nlohmann::json& scenario_json, const std::string& dir, bool progress,
+                                      std::size_t certify_boxes) {
   Scenario sc = build_scenario(scenario_json);
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -75,11 +77,19 @@ SimulateOutcome simulate_to_directory(const nlohmann::json& scenario_json, const
   summary["diverged"] = result.diverged;
   if (result.diverged) summary["message"] = result.divergence_message;
   summary["metrics"] = metrics_json(result.metrics);
-  if (sc.certify_spec) {
-    write_file_atomic(path("certify_spec.json"), sc.certify_spec->dump(2) + "\n");
+  if (sc.certificate) {
+    write_file_atomic(path("certify_spec.json"), certificate_file_text(*sc.certificate));
     out.files.push_back("certify_spec.json");
-    // No "certified" field: the verifier (issue 3) decides, `sliver verify certify_spec.json`.
-    summary["certify_spec"] = {{"file", "certify_spec.json"}, {"covers", sc.certify_note}};
+    summary["certify_spec"] = {{"file", "certify_spec.json"}, {"covers", sc.certificate->covers}};
+    if (certify_boxes > 0) {
+      const Certificate c = certify_loop(*sc.certificate, {certify_boxes, 0});
+      summary["certified"] = c.result.status == verify::CertificateStatus::proved;
+      summary["certification"] = certificate_json(c);
+    }
+  }
+  if (!sc.certificate_error.empty()) {
+    summary["certification"] = {{"error", sc.certificate_error}};
+    out.warnings.push_back("no certificate: " + sc.certificate_error);
   }
   const auto pngs = render_figures(dir, default_figures(result, "trajectory.csv", ""), out.warnings);
   out.files.insert(out.files.end(), pngs.begin(), pngs.end());

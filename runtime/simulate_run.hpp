@@ -1,6 +1,8 @@
 // `sliver simulate` without the command line: build the scenario, run it, and write into a directory
-// trajectory.csv, summary.json (metrics), certify_spec.json (for the laws that have a verify spec),
-// scenario.json (the input, for the record) and PNG plots. Every file is written atomically.
+// trajectory.csv, summary.json (metrics), certify_spec.json (the verify problem of the loop, for the
+// laws that have one), scenario.json (the input, for the record) and PNG plots. Every file is written
+// once, atomically. With a box budget, the verifier runs in process on the loop's problem and
+// summary.json gets "certified" (true only if proved) and "certification" (runtime/certificate.hpp).
 // A diverging run stops, and what it produced up to the divergence is still written.
 #pragma once
 
@@ -22,7 +24,9 @@ struct SimulateOutcome {
 };
 
 // Throws ScenarioError for bad input, std::runtime_error for I/O failures.
-SimulateOutcome simulate_to_directory(const nlohmann::json& scenario, const std::string& directory, bool progress);
+// certify_boxes = 0: the problem is written, the verifier is not run.
+SimulateOutcome simulate_to_directory(const nlohmann::json& scenario, const std::string& directory, bool progress,
+                                      std::size_t certify_boxes = 0);
 
 // Runs the scenario in memory (no rows kept, no files) and returns its metrics (metrics_json) with
 // "diverged" (bool) added. Throws ScenarioError for bad input. Used by gain tuning's simulation cost.

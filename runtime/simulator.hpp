@@ -87,6 +87,13 @@ class Controller {
   virtual std::vector<double> state_estimate() const { return {}; }
 };
 
+// u = 0 at every sample (plants without a law, Monte-Carlo runs of an uncontrolled system).
+class ZeroController : public Controller {
+ public:
+  std::string name() const override { return "none"; }
+  double control(const StepInput&) override { return 0.0; }
+};
+
 // An estimator running beside the controller (fed the same y_k and the applied u_k).
 class Monitor {
  public:

@@ -67,11 +67,7 @@ TEST_CASE("Itô noise: E[x^2] of dx = -x dt + p x dw grows like exp((p^2 - 2) t)
     o.sample_time = 1e-3;
     o.horizon = 0.3;
     o.substeps = 1;
-    struct Zero : Controller {
-      std::string name() const override { return "none"; }
-      double control(const StepInput&) override { return 0.0; }
-    };
-    const auto r = monte_carlo_mean_square(plant, [] { return std::make_unique<Zero>(); }, o, 20000);
+    const auto r = monte_carlo_mean_square(plant, [] { return std::make_unique<ZeroController>(); }, o, 20000);
     const double rate = mean_square_growth_rate(r, 0.0, 0.3);
     CHECK(std::abs(rate - (p * p - 2.0)) < 0.2);
     CHECK((rate < 0) == (p * p < 2.0));
@@ -84,12 +80,8 @@ TEST_CASE("Monte Carlo does not depend on the number of threads (fixed blocks)",
   o.sample_time = 1e-2;
   o.horizon = 0.1;
   o.substeps = 1;
-  struct Zero : Controller {
-    std::string name() const override { return "none"; }
-    double control(const StepInput&) override { return 0.0; }
-  };
-  const auto a = monte_carlo_mean_square(plant, [] { return std::make_unique<Zero>(); }, o, 1000);
-  const auto b = monte_carlo_mean_square(plant, [] { return std::make_unique<Zero>(); }, o, 1000);
+  const auto a = monte_carlo_mean_square(plant, [] { return std::make_unique<ZeroController>(); }, o, 1000);
+  const auto b = monte_carlo_mean_square(plant, [] { return std::make_unique<ZeroController>(); }, o, 1000);
   CHECK(a.mean_square == b.mean_square);
 }
 

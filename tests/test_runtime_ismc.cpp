@@ -123,25 +123,31 @@ TEST_CASE("ISMC closed loop: better angle tracking than state feedback, less sat
   CHECK(ismc.chattering_index < smc.chattering_index);
 }
 
-TEST_CASE("verify specs of the state-feedback and ISMC loops are well formed", "[ismc]") {
+TEST_CASE("verify problems of the state-feedback and ISMC loops are well formed", "[ismc]") {
   const json base = {{"plant", {{"name", "motor-rig"}}}, {"Ts", 1e-3}, {"horizon", 1.0}};
   json sf = base, ismc = base;
   sf["law"] = {{"name", "state-feedback"}, {"k", {4.0, 0.5}}, {"q", {0.1, 0.1}}};
   ismc["law"] = {{"name", "ismc"}, {"k", {4.0, 0.5}}, {"q", {0.1, 0.1}}, {"Q", {{100, 0}, {0, 1}}}};
   for (const json& j : {sf, ismc}) {
     const Scenario sc = build_scenario(j);
-    REQUIRE(sc.certify_spec);
-    const json& s = *sc.certify_spec;
-    REQUIRE(s.contains("states"));
-    REQUIRE(s.contains("drift"));
-    REQUIRE(s.contains("P"));
-    CHECK(s["drift"].size() == s["states"].size());
-    CHECK(s["diffusion"].size() == s["states"].size());
-    CHECK(s["P"][0][1] == s["P"][1][0]);
-    CHECK(s["params"]["alpha"] == json::array({-1.5, 4.5}));
-    CHECK(s["params"]["beta"] == json::array({30.0, 90.0}));
-    CHECK(!s.contains("certified"));
+    REQUIRE(sc.certificate);
+    const sliver::verify::ItoProblem& p = sc.certificate->problem;
+    REQUIRE(p.states.size() == 2);
+    CHECK(p.drift.size() == 2);
+    CHECK(p.diffusion.size() == 2);
+    CHECK(p.lyapunov_matrix[0][1] == p.lyapunov_matrix[1][0]);
+    CHECK(p.params[0].name == "alpha");
+    CHECK(p.params[0].outer.lower() == -1.5);
+    CHECK(p.params[0].outer.upper() == 4.5);
+    CHECK(p.params[1].name == "beta");
+    CHECK(p.params[1].outer.lower() == 30.0);
+    CHECK(p.params[1].outer.upper() == 90.0);
+    CHECK_NOTHROW(sliver::verify::compile_condition(p));
   }
-  CHECK(build_scenario(ismc).certify_spec->contains("constraints"));
-  CHECK(build_scenario(sf).certify_spec->contains("exclude"));
+  CHECK(!build_scenario(ismc).certificate->problem.constraints.empty());
+  // The state-feedback region: the excluded box and the saturation limit |kᵀx| <= 3.
+  const Scenario s = build_scenario(sf);
+  CHECK(!s.certificate->problem.exclude.empty());
+  REQUIRE(s.certificate->problem.constraints.size() == 1);
+  CHECK(s.certificate->problem.constraints[0].find("u_max") != std::string::npos);
 }

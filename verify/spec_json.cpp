@@ -1,5 +1,6 @@
 #include "verify/spec_json.hpp"
 
+#include <cstdio>
 #include <set>
 #include <stdexcept>
 
@@ -168,6 +169,69 @@ ItoProblem problem_from_json(const json& spec) {
     p.min_width = w;
   }
   return p;
+}
+
+namespace {
+
+// A double as JSON that reads back as exactly that double.
+Json exact_number(double v) {
+  const std::string shortest = format_double(v);
+  const Interval back = enclose_decimal(shortest);
+  if (back.lower() == v && back.upper() == v) return Json(v);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%a", v);
+  return Json(std::string(buf));
+}
+
+Json exact_range(const Interval& x) { return Json::array({exact_number(x.lower()), exact_number(x.upper())}); }
+
+// Decimal text as written: a JSON number when nlohmann reads it back to the same text's double and the
+// text is the double itself; otherwise the text as a string (decimal_text accepts both).
+Json number_text(const std::string& text) {
+  const Interval e = enclose_decimal(text);
+  if (e.lower() == e.upper()) return exact_number(e.lower());
+  return Json(text);
+}
+
+}  // namespace
+
+Json problem_to_json(const ItoProblem& p) {
+  Json spec = Json::object();
+  spec["states"] = Json::object();
+  for (const auto& s : p.states) spec["states"][s.name] = exact_range(s.outer);
+  if (!p.exclude.empty()) {
+    spec["exclude"] = Json::object();
+    for (std::size_t i = 0; i < p.states.size(); ++i) spec["exclude"][p.states[i].name] = exact_range(p.exclude[i].interior);
+  }
+  if (!p.params.empty()) {
+    spec["params"] = Json::object();
+    for (const auto& r : p.params) spec["params"][r.name] = exact_range(r.outer);
+  }
+  if (!p.constants.empty()) {
+    spec["constants"] = Json::object();
+    for (const auto& [name, text] : p.constants) spec["constants"][name] = number_text(text);
+  }
+  spec["drift"] = p.drift;
+  if (!p.diffusion.empty()) spec["diffusion"] = p.diffusion;
+  if (!p.lyapunov.empty()) {
+    spec["V"] = p.lyapunov;
+  } else {
+    Json m = Json::array();
+    for (const auto& row : p.lyapunov_matrix) {
+      Json r = Json::array();
+      for (const auto& v : row) r.push_back(number_text(v));
+      m.push_back(r);
+    }
+    spec["P"] = m;
+  }
+  if (!p.rates.empty()) {
+    Json q = Json::array();
+    for (const auto& v : p.rates) q.push_back(number_text(v));
+    spec["q"] = q;
+  }
+  if (!p.constraints.empty()) spec["constraints"] = p.constraints;
+  spec["min_width"] = exact_number(p.min_width);
+  return spec;
 }
 
 }  // namespace sliver::verify

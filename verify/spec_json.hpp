@@ -1,4 +1,4 @@
-// Reading the JSON spec of `sliver verify` / `sliver pave` into a ItoProblem.
+// The JSON spec of `sliver verify` / `sliver pave`, read into an ItoProblem and written from one.
 //
 // Spec keys (issue contract): states (required), exclude, params, constants, drift (required),
 // diffusion, V or P (exactly one), q, constraints, min_width; also "name" and "description" (ignored).
@@ -19,6 +19,13 @@ namespace sliver::verify {
 VariableRange read_range(const std::string& name, const Json& value);
 
 ItoProblem problem_from_json(const Json& spec);
+
+// The spec of a problem, keys in the order above; "states", "params" and "exclude" keep the problem's
+// order (the state order). Bounds are written exactly: as the shortest decimal when that decimal is
+// the double itself (0.5, 30), else as a hex-float string. Ranges are written from their outer
+// bounds and the exclude box from its interior, so problem_from_json of the result covers at least
+// the region of `problem` (the same region when every bound is a double, as for generated problems).
+Json problem_to_json(const ItoProblem& problem);
 
 
 }  // namespace sliver::verify

@@ -1,0 +1,39 @@
+// Runs the verifier in process on a loop's problem (runtime/motor_certificates.hpp) and reports the
+// verdict: the certificate file is the verify spec of the problem (verify/spec_json.hpp), so
+// `sliver verify FILE` re-checks it with any budget. The result JSON has "status" (proved, refuted,
+// unknown), "max_boxes", "boxes" (proved, refuted, undecided, discarded), "volume_fraction" (proved,
+// undecided) and, when refuted, "witness" (one value per variable and "value", a lower bound of F
+// there, >= 0). Deterministic: the verifier's answer does not depend on the thread count.
+#pragma once
+
+#include <cstddef>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "runtime/motor_certificates.hpp"
+#include "verify/branch_and_bound.hpp"
+
+namespace sliver::runtime {
+
+struct CertificateOptions {
+  std::size_t max_boxes = 20000;  // verifier budget
+  int threads = 0;                // 0: all cores
+};
+
+struct Certificate {
+  LoopProblem loop;
+  verify::CertifyResult result;
+  std::size_t max_boxes = 0;
+};
+
+// Throws std::invalid_argument when the verifier rejects the problem.
+Certificate certify_loop(const LoopProblem& loop, const CertificateOptions& options);
+
+nlohmann::json certificate_json(const Certificate& certificate);
+// "proved (margin M)", "refuted (witness x1 = .., ...)" or "unknown (P % of the volume proved, N boxes)".
+std::string verdict_text(const Certificate& certificate);
+
+// The verify spec of the loop's problem, as the text of a JSON file.
+std::string certificate_file_text(const LoopProblem& loop);
+
+}  // namespace sliver::runtime

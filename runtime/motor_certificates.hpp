@@ -1,0 +1,45 @@
+// The verify problems (verify::ItoProblem) of the motor-rig loops of paper 000, built from the same
+// templated model and law code the simulator runs (plants/motor_rig.hpp, runtime/law_*.hpp) with
+// expr::Expr as the scalar; the model's numbers enter as exact constants (docs/runtime.md,
+// "Certificates", says what each one proves).
+//  * State feedback (regulation, x_d = 0, u = −kᵀx, so the friction compensation T_S,nom sign ω_d is
+//    0): dx1 = x2 dt, dx2 = (α x2 + β (u − T_S sign x2)) dt + σ_p dw, for every α, β and friction
+//    T_S in [T_S]; V = ½ xᵀ P x with P common to the whole box; the region is the state box minus a
+//    box around the origin (where the Itô term and the friction dominate) intersected with
+//    |u| ≤ torque limit: the states where the commanded torque is not saturated.
+//  * ISMC (tracking-error coordinates e = x − x_d over one driving cycle, t in [0, period]): the drift
+//    with u = u_FF − kᵀx + u_S, u_S the point form (Δx_c = 0) of the three-case rule in closed form,
+//    restricted to |(P e)_2| ≥ w_m, the boundary layer the control-error box [Δx_c] gives (inside it
+//    the runtime law sets u_S = 0). Friction mismatch and input saturation are not in this problem.
+#pragma once
+
+#include <Eigen/Dense>
+#include <string>
+
+#include "plants/motor_rig.hpp"
+#include "runtime/law_ismc.hpp"
+#include "runtime/motor_design.hpp"
+#include "verify/ito_problem.hpp"
+
+namespace sliver::runtime {
+
+struct MotorCertificateOptions {
+  Eigen::Vector2d state_half_width{1.0, 10.0};    // regulation box (rad, rad/s)
+  Eigen::Vector2d exclude_half_width{0.05, 0.5};  // excluded box around 0 (rad, rad/s)
+  Eigen::Vector2d error_half_width{0.5, 5.0};     // tracking-error box of the ISMC problem
+  double min_width = 1e-3;
+};
+
+struct LoopProblem {
+  verify::ItoProblem problem;
+  std::string covers;  // one line: what a proof of `problem` says about the loop
+};
+
+LoopProblem state_feedback_problem(const MotorDesign& design, const plants::MotorRigParams& plant,
+                                   const Eigen::Vector2d& k, const Eigen::Matrix2d& P, const Eigen::Vector2d& q,
+                                   const MotorCertificateOptions& options);
+
+LoopProblem ismc_problem(const MotorDesign& design, const plants::MotorRigParams& plant, const IsmcParams& params,
+                         const MotorCertificateOptions& options);
+
+}  // namespace sliver::runtime

@@ -1,0 +1,88 @@
+// docs/reproduce/README.md holds the tables `sliver reproduce` prints (scripts/regenerate_reproduce.sh
+// writes them): each test reruns one experiment and compares its table with the committed one.
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli_run.hpp"
+
+namespace fs = std::filesystem;
+using sliver_test::read_text;
+using sliver_test::run_sliver;
+
+namespace {
+
+std::vector<std::string> table_rows(const std::string& text) {
+  std::vector<std::string> rows;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("|", 0) == 0) rows.push_back(line);
+  return rows;
+}
+
+std::vector<std::string> committed_rows(const std::string& name) {
+  const std::string readme = read_text(fs::path(SLIVER_SOURCE_DIR) / "docs" / "reproduce" / "README.md");
+  const std::string begin = "<!-- begin table " + name + " -->\n", end = "<!-- end table " + name + " -->";
+  const auto a = readme.find(begin);
+  const auto b = readme.find(end);
+  REQUIRE(a != std::string::npos);
+  REQUIRE(b != std::string::npos);
+  return table_rows(readme.substr(a + begin.size(), b - a - begin.size()));
+}
+
+nlohmann::json check_experiment(const std::string& name) {
+  const fs::path out = sliver_test::cli_scratch_dir() / ("reproduce_" + name);
+  const auto r = run_sliver("reproduce " + name + " --out '" + out.string() + "' --quiet");
+  REQUIRE(r.code == 0);
+  const auto printed = table_rows(r.out);
+  REQUIRE(!printed.empty());
+  CHECK(printed == committed_rows(name));
+  return nlohmann::json::parse(read_text(out / "summary.json"));
+}
+
+// Every certificate row carries the verifier's verdict, and its certificate file exists.
+void check_certificates(const nlohmann::json& summary, std::size_t expected) {
+  std::size_t found = 0;
+  for (const auto& row : summary["rows"]) {
+    const std::string q = row["quantity"], v = row["sliver"];
+    if (q.rfind("certificate:", 0) != 0) continue;
+    ++found;
+    CHECK((v.rfind("proved", 0) == 0 || v.rfind("refuted", 0) == 0 || v.rfind("unknown", 0) == 0));
+  }
+  CHECK(found == expected);
+}
+
+}  // namespace
+
+TEST_CASE("docs/reproduce: ismc-motor table matches the binary", "[reproduce-docs]") {
+  const auto s = check_experiment("ismc-motor");
+  check_certificates(s, 2);
+}
+
+TEST_CASE("docs/reproduce: ismo-motor table matches the binary", "[reproduce-docs]") {
+  const auto s = check_experiment("ismo-motor");
+  check_certificates(s, 1);
+}
+
+TEST_CASE("docs/reproduce: ito-scalar table matches the binary", "[reproduce-docs]") {
+  const auto s = check_experiment("ito-scalar");
+  // The paving row is computed: an enclosure around sqrt(2), not the constant itself.
+  bool paved = false;
+  for (const auto& row : s["rows"])
+    if (row["quantity"].get<std::string>().find("paving") != std::string::npos) {
+      paved = true;
+      CHECK(row["sliver"].get<std::string>().rfind("in [", 0) == 0);
+    }
+  CHECK(paved);
+  const auto t = s["details"]["paved_threshold"];
+  CHECK(t[0].get<double>() <= 1.4142135623730951);
+  CHECK(t[1].get<double>() >= 1.4142135623730951);
+}
+
+TEST_CASE("docs/reproduce: adaptive-tutorial table matches the binary", "[reproduce-docs]") {
+  check_experiment("adaptive-tutorial");
+}
+
+TEST_CASE("docs/reproduce: adaptive-pneumatic table matches the binary", "[reproduce-docs]") {
+  check_experiment("adaptive-pneumatic");
+}

@@ -4,11 +4,14 @@
 //  2. The 004 tutorial with Plestan Algorithm 2 at Te = 1e−4 over 300 s (3·10^6 samples), rows not
 //     kept. Target < 5 s.
 //  3. The interval η computation alone (µs per evaluation).
+//  4. The loop certificates of ismc-motor on one core (verifier in process): state feedback with the
+//     robust P (proved), and the ISMC point form with a 200000-box budget (seconds, verdict).
 // Build: add_executable(bench_runtime bench_runtime.cpp), linked to sliver_all.
 #include <chrono>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "runtime/certificate.hpp"
 #include "runtime/law_ismc.hpp"
 #include "runtime/scenario.hpp"
 
@@ -64,5 +67,15 @@ int main() {
   for (int i = 0; i < reps; ++i) sink += ismc_amplitudes(pr).u_switch;
   const double t_eta = seconds_since(t0);
   std::printf("interval eta (three-case rule, n = 2): %.3f us per evaluation (checksum %g)\n", 1e6 * t_eta / reps, sink);
+
+  nlohmann::json sf = ismc;
+  sf["law"] = {{"name", "state-feedback"}, {"k", ismc["law"]["k"]}, {"q", ismc["law"]["q"]}};
+  for (const auto* loop : {&sf, &ismc}) {
+    const Scenario s = build_scenario(*loop);
+    const auto t1 = Clock::now();
+    const Certificate c = certify_loop(s.certificate(), {200000, 1});
+    std::printf("certificate %s on one core: %.2f s, %s\n", s.law_name.c_str(), seconds_since(t1),
+                verdict_text(c).c_str());
+  }
   return 0;
 }

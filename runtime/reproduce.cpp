@@ -198,9 +198,9 @@ void ismc_motor(Context& ctx) {
                   fmt(b.max_abs_command) + " / " + fmt(c.max_abs_command),
                   "ISMC's η ∝ 1/[M] grows without bound at the boundary layer edge; the torque is saturated at ±3"});
   certificate_row(ctx, "certificate_state_feedback.json", "certificate: state feedback u = −kᵀx with the robust P",
-                  *r_sf.scenario.certificate, state_feedback_region(r_sf.scenario));
+                  r_sf.scenario.certificate(), state_feedback_region(r_sf.scenario));
   certificate_row(ctx, "certificate_ismc.json", "certificate: ISMC, point form of the switching law (Δx_c = 0)",
-                  *r_ismc.scenario.certificate,
+                  r_ismc.scenario.certificate(),
                   "tracking error |e1| ≤ 0.5 rad, |e2| ≤ 5 rad/s, t over one cycle, outside the boundary layer "
                   "|(P e)_2| < |p21|δ1 + |p22|δ2; no friction mismatch, saturation ignored (not the law as it runs)");
   ctx.report.extra["eta_classical"] = eta_worst;
@@ -281,7 +281,7 @@ void ismo_motor(Context& ctx) {
                   percent(active / static_cast<double>(r.result.steps)),
                   "h_s = 0 while [e_m] = e_m ± 3σ contains 0 (three-case rule)"});
   certificate_row(ctx, "certificate_state_feedback.json", "certificate: state feedback u = −kᵀx with the robust P",
-                  *r.scenario.certificate, state_feedback_region(r.scenario));
+                  r.scenario.certificate(), state_feedback_region(r.scenario));
   const std::string f = "ismo.csv";
   Figure states{"fig_state_estimation.png", {}, 2, 1, 1000, 700};
   states.panels = {

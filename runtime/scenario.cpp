@@ -165,6 +165,11 @@ Eigen::Vector2d vec2(const std::vector<double>& v) { return Eigen::Vector2d(v[0]
 
 }  // namespace
 
+LoopProblem Scenario::certificate() const {
+  if (!certificate_builder) throw std::invalid_argument("law \"" + law_name + "\" has no certificate");
+  return certificate_builder();
+}
+
 std::vector<Monitor*> Scenario::monitor_pointers() const {
   std::vector<Monitor*> out;
   for (const auto& m : monitors) out.push_back(m.get());
@@ -210,17 +215,13 @@ void build_state_feedback(Scenario& sc, MotorLawInput& in) {
     lp.finish();
     // Default P: common to the whole parameter box (robust), so one certificate covers every (α, β).
     // Without one (a gain that does not stabilise every vertex) the loop runs uncertified.
-    Eigen::Matrix2d P = read_matrix2(law_json, "P", Eigen::Matrix2d::Zero());
-    if (P.isZero()) {
-      try {
-        P = motor_robust_lyapunov(k, d.alpha_lo, d.alpha_hi, d.beta_lo, d.beta_hi);
-      } catch (const std::invalid_argument& e) {
-        sc.certificate_error = e.what();
-      }
-    }
+    const Eigen::Matrix2d given = read_matrix2(law_json, "P", Eigen::Matrix2d::Zero());
     sc.controller = std::make_unique<StateFeedbackLaw>(d, k, S, std::move(obs));
-    if (sc.certificate_error.empty())
-      sc.certificate = state_feedback_problem(d, m.params, k, P, q, MotorCertificateOptions{});
+    sc.certificate_builder = [d, plant = m.params, k, q, given] {
+      const Eigen::Matrix2d P =
+          given.isZero() ? motor_robust_lyapunov(k, d.alpha_lo, d.alpha_hi, d.beta_lo, d.beta_hi) : given;
+      return state_feedback_problem(d, plant, k, P, q, MotorCertificateOptions{});
+    };
   }
 }
 
@@ -266,7 +267,7 @@ void build_ismc(Scenario& sc, MotorLawInput& in) {
     ip.P = P;
     ip.G_p = Eigen::Matrix2d::Zero();
     ip.G_p(1, 0) = m.params.process_noise;
-    sc.certificate = ismc_problem(d, m.params, ip, MotorCertificateOptions{});
+    sc.certificate_builder = [d, plant = m.params, ip] { return ismc_problem(d, plant, ip, MotorCertificateOptions{}); };
     sc.controller = std::make_unique<IsmcLaw>(d, ip, std::move(obs));
   }
 }

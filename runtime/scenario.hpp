@@ -5,6 +5,7 @@
 // non-finite or non-numeric values) and throws ScenarioError with a one-line message.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -28,9 +29,12 @@ struct Scenario {
   SimOptions options;
   std::string plant_name, law_name;
   // The verify problem of the closed loop, built from the same model and law, for the laws that
-  // have one (state-feedback, ismc).
-  std::optional<LoopProblem> certificate;
-  std::string certificate_error;  // why a law that has a certificate has none for these gains
+  // have one (state-feedback, ismc); built on demand (the robust P search costs milliseconds, which
+  // runs that only simulate, e.g. gain tuning, do not pay). Empty for the other laws.
+  std::function<LoopProblem()> certificate_builder;
+  bool has_certificate() const { return static_cast<bool>(certificate_builder); }
+  // Throws std::invalid_argument when the loop has none for these gains (no common P).
+  LoopProblem certificate() const;
   std::vector<Monitor*> monitor_pointers() const;
 };
 

@@ -77,19 +77,21 @@ SimulateOutcome simulate_to_directory(const nlohmann::json& scenario_json, const
   summary["diverged"] = result.diverged;
   if (result.diverged) summary["message"] = result.divergence_message;
   summary["metrics"] = metrics_json(result.metrics);
-  if (sc.certificate) {
-    write_file_atomic(path("certify_spec.json"), certificate_file_text(*sc.certificate));
-    out.files.push_back("certify_spec.json");
-    summary["certify_spec"] = {{"file", "certify_spec.json"}, {"covers", sc.certificate->covers}};
-    if (certify_boxes > 0) {
-      const Certificate c = certify_loop(*sc.certificate, {certify_boxes, 0});
-      summary["certified"] = c.result.status == verify::CertificateStatus::proved;
-      summary["certification"] = certificate_json(c);
+  if (sc.has_certificate()) {
+    try {
+      const LoopProblem loop = sc.certificate();
+      write_file_atomic(path("certify_spec.json"), certificate_file_text(loop));
+      out.files.push_back("certify_spec.json");
+      summary["certify_spec"] = {{"file", "certify_spec.json"}, {"covers", loop.covers}};
+      if (certify_boxes > 0) {
+        const Certificate c = certify_loop(loop, {certify_boxes, 0});
+        summary["certified"] = c.result.status == verify::CertificateStatus::proved;
+        summary["certification"] = certificate_json(c);
+      }
+    } catch (const std::invalid_argument& e) {
+      summary["certification"] = {{"error", e.what()}};
+      out.warnings.push_back(std::string("no certificate: ") + e.what());
     }
-  }
-  if (!sc.certificate_error.empty()) {
-    summary["certification"] = {{"error", sc.certificate_error}};
-    out.warnings.push_back("no certificate: " + sc.certificate_error);
   }
   const auto pngs = render_figures(dir, default_figures(result, "trajectory.csv", ""), out.warnings);
   out.files.insert(out.files.end(), pngs.begin(), pngs.end());

@@ -74,12 +74,11 @@ TEST_CASE("one model: one plant parameter changes the simulation and the verifie
   const auto ra = runtime::simulate(*a.plant, *a.controller, {}, a.options);
   const auto rb = runtime::simulate(*b.plant, *b.controller, {}, b.options);
   CHECK(ra.metrics.rms_tracking_error != rb.metrics.rms_tracking_error);
-  REQUIRE(a.certificate);
-  REQUIRE(b.certificate);
-  CHECK(a.certificate->problem.constants.at("g") != b.certificate->problem.constants.at("g"));
-  CHECK(a.certificate->problem.constants.at("g") == plants::exact_text(0.05));
-  const auto ca = runtime::certify_loop(*a.certificate, {200000, 0});
-  const auto cb = runtime::certify_loop(*b.certificate, {200000, 0});
+  const runtime::LoopProblem la = a.certificate(), lb = b.certificate();
+  CHECK(la.problem.constants.at("g") != lb.problem.constants.at("g"));
+  CHECK(la.problem.constants.at("g") == plants::exact_text(0.05));
+  const auto ca = runtime::certify_loop(la, {200000, 0});
+  const auto cb = runtime::certify_loop(lb, {200000, 0});
   CHECK(ca.result.status == verify::CertificateStatus::proved);
   CHECK(cb.result.status != verify::CertificateStatus::proved);
 }
@@ -128,10 +127,9 @@ TEST_CASE("state order: phi, omega gets the verdict of x1, x2 on every path", "[
 }
 
 TEST_CASE("problem_to_json round-trips a generated problem", "[model]") {
-  const runtime::Scenario sc = runtime::build_scenario(sf_scenario(0.05));
-  const verify::ItoProblem& p = sc.certificate->problem;
-  const verify::ItoProblem q =
-      verify::problem_from_json(parse_json_keeping_decimals(runtime::certificate_file_text(*sc.certificate)));
+  const runtime::LoopProblem loop = runtime::build_scenario(sf_scenario(0.05)).certificate();
+  const verify::ItoProblem& p = loop.problem;
+  const verify::ItoProblem q = verify::problem_from_json(parse_json_keeping_decimals(runtime::certificate_file_text(loop)));
   REQUIRE(q.states.size() == p.states.size());
   for (std::size_t i = 0; i < p.states.size(); ++i) {
     CHECK(q.states[i].name == p.states[i].name);

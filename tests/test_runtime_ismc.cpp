@@ -130,8 +130,8 @@ TEST_CASE("verify problems of the state-feedback and ISMC loops are well formed"
   ismc["law"] = {{"name", "ismc"}, {"k", {4.0, 0.5}}, {"q", {0.1, 0.1}}, {"Q", {{100, 0}, {0, 1}}}};
   for (const json& j : {sf, ismc}) {
     const Scenario sc = build_scenario(j);
-    REQUIRE(sc.certificate);
-    const sliver::verify::ItoProblem& p = sc.certificate->problem;
+    REQUIRE(sc.has_certificate());
+    const sliver::verify::ItoProblem p = sc.certificate().problem;
     REQUIRE(p.states.size() == 2);
     CHECK(p.drift.size() == 2);
     CHECK(p.diffusion.size() == 2);
@@ -144,10 +144,10 @@ TEST_CASE("verify problems of the state-feedback and ISMC loops are well formed"
     CHECK(p.params[1].outer.upper() == 90.0);
     CHECK_NOTHROW(sliver::verify::compile_condition(p));
   }
-  CHECK(!build_scenario(ismc).certificate->problem.constraints.empty());
+  CHECK(!build_scenario(ismc).certificate().problem.constraints.empty());
   // The state-feedback region: the excluded box and the saturation limit |kᵀx| <= 3.
-  const Scenario s = build_scenario(sf);
-  CHECK(!s.certificate->problem.exclude.empty());
-  REQUIRE(s.certificate->problem.constraints.size() == 1);
-  CHECK(s.certificate->problem.constraints[0].find("u_max") != std::string::npos);
+  const sliver::verify::ItoProblem s = build_scenario(sf).certificate().problem;
+  CHECK(!s.exclude.empty());
+  REQUIRE(s.constraints.size() == 1);
+  CHECK(s.constraints[0].find("u_max") != std::string::npos);
 }

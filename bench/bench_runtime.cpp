@@ -70,7 +70,7 @@ int main() {
 
   nlohmann::json sf = ismc;
   sf["law"] = {{"name", "state-feedback"}, {"k", ismc["law"]["k"]}, {"q", ismc["law"]["q"]}};
-  for (const auto* loop : {&sf, &ismc}) {
+  for (const nlohmann::json* loop : {static_cast<const nlohmann::json*>(&sf), &ismc}) {
     const Scenario s = build_scenario(*loop);
     const auto t1 = Clock::now();
     const Certificate c = certify_loop(s.certificate(), {200000, 1});

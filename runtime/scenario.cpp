@@ -206,73 +206,65 @@ struct MotorLawInput {
 
 void build_state_feedback(Scenario& sc, MotorLawInput& in) {
   auto& [lp, law_json, m, d, obs] = in;
-  {
-    const Eigen::Vector2d k = vec2(lp.vector("k", 2, {}, true));
-    const auto s = lp.vector("S", 3, {});
-    const Eigen::Vector3d S = s.empty() ? d.flat_feedforward(k) : Eigen::Vector3d(s[0], s[1], s[2]);
-    const Eigen::Vector2d q = vec2(lp.vector("q", 2, {0.0, 0.0}));
-    lp.ignore("P");
-    lp.finish();
-    // Default P: common to the whole parameter box (robust), so one certificate covers every (α, β).
-    // Without one (a gain that does not stabilise every vertex) the loop runs uncertified.
-    const Eigen::Matrix2d given = read_matrix2(law_json, "P", Eigen::Matrix2d::Zero());
-    sc.controller = std::make_unique<StateFeedbackLaw>(d, k, S, std::move(obs));
-    sc.certificate_builder = [d, plant = m.params, k, q, given] {
-      const Eigen::Matrix2d P =
-          given.isZero() ? motor_robust_lyapunov(k, d.alpha_lo, d.alpha_hi, d.beta_lo, d.beta_hi) : given;
-      return state_feedback_problem(d, plant, k, P, q, MotorCertificateOptions{});
-    };
-  }
+  const Eigen::Vector2d k = vec2(lp.vector("k", 2, {}, true));
+  const auto s = lp.vector("S", 3, {});
+  const Eigen::Vector3d S = s.empty() ? d.flat_feedforward(k) : Eigen::Vector3d(s[0], s[1], s[2]);
+  const Eigen::Vector2d q = vec2(lp.vector("q", 2, {0.0, 0.0}));
+  lp.ignore("P");
+  lp.finish();
+  // Default P: common to the whole parameter box (robust), so one certificate covers every (α, β).
+  // Without one (a gain that does not stabilise every vertex) the loop runs uncertified.
+  const Eigen::Matrix2d given = read_matrix2(law_json, "P", Eigen::Matrix2d::Zero());
+  sc.controller = std::make_unique<StateFeedbackLaw>(d, k, S, std::move(obs));
+  sc.certificate_builder = [d, plant = m.params, k, q, given] {
+    const Eigen::Matrix2d P =
+        given.isZero() ? motor_robust_lyapunov(k, d.alpha_lo, d.alpha_hi, d.beta_lo, d.beta_hi) : given;
+    return state_feedback_problem(d, plant, k, P, q, MotorCertificateOptions{});
+  };
 }
 
 void build_classical_smc(Scenario& sc, MotorLawInput& in) {
-  auto& [lp, law_json, m, d, obs] = in;
-  {
-    const double lambda = lp.required_positive("lambda");
-    const double eta = lp.required("eta");
-    if (eta < 0) throw ScenarioError("law \"classical-smc\": \"eta\" must be ≥ 0");
-    const double band = lp.positive("reach_band", 0.05);
-    lp.finish();
-    sc.controller = std::make_unique<ClassicalSmcLaw>(d, lambda, eta, band, std::move(obs));
-  }
+  Params& lp = in.lp;
+  const double lambda = lp.required_positive("lambda");
+  const double eta = lp.required("eta");
+  if (eta < 0) throw ScenarioError("law \"classical-smc\": \"eta\" must be ≥ 0");
+  const double band = lp.positive("reach_band", 0.05);
+  lp.finish();
+  sc.controller = std::make_unique<ClassicalSmcLaw>(in.d, lambda, eta, band, std::move(in.obs));
 }
 
 void build_ismc(Scenario& sc, MotorLawInput& in) {
   auto& [lp, law_json, m, d, obs] = in;
-  {
-    IsmcParams ip;
-    ip.k = vec2(lp.vector("k", 2, {}, true));
-    ip.q = vec2(lp.vector("q", 2, {}, true));
-    if (ip.q(0) <= 0 || ip.q(1) <= 0) throw ScenarioError("law \"ismc\": \"q\" must be positive");
-    const auto s = lp.vector("S", 3, {});
-    ip.S = s.empty() ? d.flat_feedforward(ip.k) : Eigen::Vector3d(s[0], s[1], s[2]);
-    ip.epsilon = lp.number("epsilon", 0.01);
-    if (ip.epsilon < 0) throw ScenarioError("law \"ismc\": \"epsilon\" must be ≥ 0");
-    ip.delta_xc = vec2(lp.vector("delta_xc", 2, {1e-3, 0.05}));
-    if (ip.delta_xc(0) < 0 || ip.delta_xc(1) < 0) throw ScenarioError("law \"ismc\": \"delta_xc\" must be ≥ 0");
-    lp.ignore("P");
-    lp.ignore("Q");
-    lp.finish();
-    Eigen::Matrix2d P = read_matrix2(law_json, "P", Eigen::Matrix2d::Zero());
-    if (P.isZero()) {
-      const Eigen::Matrix2d a_cl = motor_A(d.alpha_nominal) - motor_B(d.beta_nominal) * ip.k.transpose();
-      try {
-        P = lyapunov_AtP_PA(a_cl, read_matrix2(law_json, "Q", Eigen::Matrix2d::Identity()));
-      } catch (const std::invalid_argument& e) {
-        throw ScenarioError(std::string("law \"ismc\": ") + e.what());
-      }
+  IsmcParams ip;
+  ip.k = vec2(lp.vector("k", 2, {}, true));
+  ip.q = vec2(lp.vector("q", 2, {}, true));
+  if (ip.q(0) <= 0 || ip.q(1) <= 0) throw ScenarioError("law \"ismc\": \"q\" must be positive");
+  const auto s = lp.vector("S", 3, {});
+  ip.S = s.empty() ? d.flat_feedforward(ip.k) : Eigen::Vector3d(s[0], s[1], s[2]);
+  ip.epsilon = lp.number("epsilon", 0.01);
+  if (ip.epsilon < 0) throw ScenarioError("law \"ismc\": \"epsilon\" must be ≥ 0");
+  ip.delta_xc = vec2(lp.vector("delta_xc", 2, {1e-3, 0.05}));
+  if (ip.delta_xc(0) < 0 || ip.delta_xc(1) < 0) throw ScenarioError("law \"ismc\": \"delta_xc\" must be ≥ 0");
+  lp.ignore("P");
+  lp.ignore("Q");
+  lp.finish();
+  Eigen::Matrix2d P = read_matrix2(law_json, "P", Eigen::Matrix2d::Zero());
+  if (P.isZero()) {
+    const Eigen::Matrix2d a_cl = motor_A(d.alpha_nominal) - motor_B(d.beta_nominal) * ip.k.transpose();
+    try {
+      P = lyapunov_AtP_PA(a_cl, read_matrix2(law_json, "Q", Eigen::Matrix2d::Identity()));
+    } catch (const std::invalid_argument& e) {
+      throw ScenarioError(std::string("law \"ismc\": ") + e.what());
     }
-    if (std::abs(P(0, 1) - P(1, 0)) > 1e-12 * P.norm() || P.determinant() <= 0 || P(0, 0) <= 0)
-      throw ScenarioError("law \"ismc\": P must be symmetric positive definite");
-    ip.P = P;
-    ip.G_p = Eigen::Matrix2d::Zero();
-    ip.G_p(1, 0) = m.params.process_noise;
-    sc.certificate_builder = [d, plant = m.params, ip] { return ismc_problem(d, plant, ip, MotorCertificateOptions{}); };
-    sc.controller = std::make_unique<IsmcLaw>(d, ip, std::move(obs));
   }
+  if (std::abs(P(0, 1) - P(1, 0)) > 1e-12 * P.norm() || P.determinant() <= 0 || P(0, 0) <= 0)
+    throw ScenarioError("law \"ismc\": P must be symmetric positive definite");
+  ip.P = P;
+  ip.G_p = Eigen::Matrix2d::Zero();
+  ip.G_p(1, 0) = m.params.process_noise;
+  sc.certificate_builder = [d, plant = m.params, ip] { return ismc_problem(d, plant, ip, MotorCertificateOptions{}); };
+  sc.controller = std::make_unique<IsmcLaw>(d, ip, std::move(obs));
 }
-
-
 
 // ---- registries ------------------------------------------------------------------------------
 

@@ -70,11 +70,7 @@ TEST_CASE("Itô noise: E[x^2] of dx = -x dt + p x dw grows like exp((p^2 - 2) t)
     o.sample_time = 1e-3;
     o.horizon = 0.3;
     o.substeps = 1;
-    struct Zero : Controller {
-      std::string name() const override { return "none"; }
-      double control(const StepInput&) override { return 0.0; }
-    };
-    const auto r = monte_carlo_mean_square(plant, [] { return std::make_unique<Zero>(); }, o, 20000);
+    const auto r = monte_carlo_mean_square(plant, [] { return std::make_unique<ZeroController>(); }, o, 20000);
     const double rate = mean_square_growth_rate(r, 0.0, 0.3);
     CHECK(std::abs(rate - (p * p - 2.0)) < 0.2);
     CHECK((rate < 0) == (p * p < 2.0));
@@ -87,10 +83,6 @@ TEST_CASE("Monte Carlo does not depend on the number of threads (fixed blocks)",
   o.sample_time = 1e-2;
   o.horizon = 0.1;
   o.substeps = 1;
-  struct Zero : Controller {
-    std::string name() const override { return "none"; }
-    double control(const StepInput&) override { return 0.0; }
-  };
   // One worker thread, then four (an explicit arena, so even a one-core machine runs four threads).
   auto run_with = [&](int threads) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
@@ -98,7 +90,7 @@ TEST_CASE("Monte Carlo does not depend on the number of threads (fixed blocks)",
     MeanSquareResult r;
     arena.execute([&] {
       CHECK(tbb::this_task_arena::max_concurrency() == threads);
-      r = monte_carlo_mean_square(plant, [] { return std::make_unique<Zero>(); }, o, 1000);
+      r = monte_carlo_mean_square(plant, [] { return std::make_unique<ZeroController>(); }, o, 1000);
     });
     return r;
   };

@@ -1,0 +1,60 @@
+#include "runtime/certificate.hpp"
+
+#include <cstdio>
+
+#include "numerics/decimal.hpp"
+#include "numerics/json_decimal.hpp"
+#include "verify/result_json.hpp"
+#include "verify/spec_json.hpp"
+
+namespace sliver::runtime {
+
+Certificate certify_loop(const LoopProblem& loop, const CertificateOptions& o) {
+  const verify::CompiledCondition condition = verify::compile_condition(loop.problem);
+  verify::CertifyOptions options;
+  options.min_width = loop.problem.min_width;
+  options.max_boxes = o.max_boxes;
+  options.threads = o.threads;
+  options.quiet = true;
+  Certificate c{loop, verify::certify_ito_condition(loop.problem, condition, options), o.max_boxes};
+  return c;
+}
+
+nlohmann::json certificate_json(const Certificate& c) {
+  nlohmann::json j = nlohmann::json::parse(dump_json(verify::certify_result_json(c.loop.problem, c.result), -1));
+  j["max_boxes"] = c.max_boxes;
+  return j;
+}
+
+std::string verdict_text(const Certificate& c) {
+  const verify::CertifyResult& r = c.result;
+  switch (r.status) {
+    case verify::CertificateStatus::proved:
+      return "proved (" + std::string(r.lyapunov ? "Lyapunov certificate" : "decrease only: V not proved positive definite") +
+             ", sup F = " + format_double(r.margin) + " < 0, " + std::to_string(r.boxes.proved) + " boxes)";
+    case verify::CertificateStatus::vacuous:
+      return "vacuous (the region is empty)";
+    case verify::CertificateStatus::refuted: {
+      std::string w;
+      const auto names = c.loop.problem.variable_names();
+      for (std::size_t i = 0; i < names.size() && r.witness; ++i)
+        w += (w.empty() ? "" : ", ") + names[i] + " = " + format_double(r.witness->point[i]);
+      return "refuted (witness " + w + ")";
+    }
+    case verify::CertificateStatus::unknown:
+      break;
+  }
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.1f %%", 100.0 * r.volume_proved);
+  return "unknown (" + std::string(buf) + " of the volume proved in " + std::to_string(c.max_boxes) + " boxes)";
+}
+
+std::string certificate_file_text(const LoopProblem& loop) {
+  Json spec = verify::problem_to_json(loop.problem);
+  Json out = Json::object();
+  out["description"] = loop.covers;
+  for (auto it = spec.begin(); it != spec.end(); ++it) out[it.key()] = it.value();
+  return dump_json(out, 2) + "\n";
+}
+
+}  // namespace sliver::runtime

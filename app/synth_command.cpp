@@ -1,9 +1,10 @@
 // sliver synth lyap|care|dnn-riccati|place SPEC.json [--json]
 //
 // Verified Lyapunov / Riccati solutions, the DNN-observer Riccati conditions of paper 001 and gains
-// (docs/synthesis.md has the spec and output fields). Exit codes (CONTRACTS 7): 0 with an answer (an
-// infeasible DNN Riccati condition is an answer); 1 when a well-formed CARE has no stabilizing
-// solution; 2 for malformed input and for a Lyapunov equation without a unique solution.
+// (docs/synthesis.md has the spec and output fields). Exit codes: 0 with an answer (a proved
+// infeasible DNN Riccati condition is an answer); 1 when a well-formed CARE is proved to have no
+// stabilizing solution; 2 for malformed input and for a Lyapunov equation proved to have no unique
+// solution; 20 when neither the answer nor its negation could be proved ("status": "unknown").
 #include <CLI/CLI.hpp>
 
 #include <complex>
@@ -23,12 +24,14 @@
 #include "synthesis/gains.hpp"
 #include "synthesis/lyapunov.hpp"
 #include "synthesis/riccati.hpp"
+#include "synthesis/undecided.hpp"
 #include "synthesis/verified_matrix.hpp"
 
 namespace sliver::app {
 namespace {
 
 constexpr int kExitNoStabilizingSolution = 1;
+constexpr int kExitUnknown = 20;
 
 struct SynthOptions {
   std::string spec;
@@ -64,6 +67,19 @@ IntervalMatrix square_field(const Json& spec, const char* name, Eigen::Index n) 
 
 Interval scalar_field(const Json& spec, const char* name) { return json_enclosure(field(spec, name), name); }
 
+double finite_midpoint(const Json& v, const std::string& what) {
+  const Interval x = json_enclosure(v, what);
+  if (is_empty(x) || !is_bounded(x)) throw std::invalid_argument(what + ": must be a finite number");
+  return midpoint(x);
+}
+
+// A matrix for the float computations of `place`: finite entries, their midpoints.
+Eigen::MatrixXd finite_matrix_field(const Json& spec, const char* name) {
+  const IntervalMatrix m = matrix_field(spec, name);
+  require_finite(m, name);
+  return midpoint(m);
+}
+
 // A pole: a number or [re, im] (midpoints of the enclosures; placement is a float computation).
 std::vector<std::complex<double>> poles_field(const Json& spec, const char* name) {
   const Json& v = field(spec, name);
@@ -74,9 +90,9 @@ std::vector<std::complex<double>> poles_field(const Json& spec, const char* name
     const Json& p = v[k];
     if (p.is_array()) {
       if (p.size() != 2) throw std::invalid_argument(what + ": a complex pole is [re, im]");
-      poles.emplace_back(midpoint(json_enclosure(p[0], what + "[0]")), midpoint(json_enclosure(p[1], what + "[1]")));
+      poles.emplace_back(finite_midpoint(p[0], what + "[0]"), finite_midpoint(p[1], what + "[1]"));
     } else {
-      poles.emplace_back(midpoint(json_enclosure(p, what)), 0.0);
+      poles.emplace_back(finite_midpoint(p, what), 0.0);
     }
   }
   return poles;
@@ -123,6 +139,7 @@ std::string solution_text(const char* name, const Eigen::MatrixXd& x, bool verif
 }
 
 int run_lyap(const Json& spec, bool json) {
+  require_known_keys(spec, {"A", "Q", "form"}, "spec");
   const IntervalMatrix a = matrix_field(spec, "A");
   const IntervalMatrix q = matrix_field(spec, "Q");
   const LyapunovForm form = form_field(spec);
@@ -140,6 +157,9 @@ int run_lyap(const Json& spec, bool json) {
 }
 
 int run_care(const Json& spec, bool json) {
+  require_known_keys(spec, {"A", "B", "C", "Q", "R"}, "spec");
+  if (spec.contains("B") && spec.contains("C"))
+    throw std::invalid_argument("give \"B\" (LQR) or \"C\" (the dual LQE form), not both");
   const IntervalMatrix a = matrix_field(spec, "A");
   const IntervalMatrix q = matrix_field(spec, "Q");
   const IntervalMatrix r = matrix_field(spec, "R");
@@ -174,12 +194,18 @@ int run_care(const Json& spec, bool json) {
   return kExitOk;
 }
 
+const char* feasibility(Certainty c) {
+  return c == Certainty::proved ? "feasible" : c == Certainty::refuted ? "infeasible" : "unknown";
+}
+
 Json dnn_json(const DnnRiccatiResult& d) {
   Json out = Json::object();
-  out["feasible"] = d.feasible;
+  out["status"] = feasibility(d.feasible);
+  // "feasible" is a decided answer; an unknown one leaves it out rather than read as false.
+  if (d.feasible != Certainty::unknown) out["feasible"] = d.feasible == Certainty::proved;
   out["reason"] = d.reason;
   out["margin"] = json_from_double(d.margin);
-  if (d.feasible) {
+  if (d.feasible == Certainty::proved) {
     add_solution(out, "P", d.P, d.enclosure, d.verified, d.max_rel_width, d.positive_definite, d.residual);
     out["stabilizing"] = to_string(d.stabilizing);
   }
@@ -187,9 +213,10 @@ Json dnn_json(const DnnRiccatiResult& d) {
 }
 
 std::string dnn_text(const DnnRiccatiResult& d) {
-  std::string s = std::string("feasible: ") + (d.feasible ? "yes" : "no") + " (" + d.reason + ")\n";
+  std::string s = std::string(feasibility(d.feasible)) + " (" + d.reason + ")\n";
   s += "margin (min |Re lambda| of the Hamiltonian): " + format_double(d.margin) + "\n";
-  if (d.feasible) s += solution_text("P", d.P, d.verified, d.max_rel_width, d.positive_definite, d.residual);
+  if (d.feasible == Certainty::proved)
+    s += solution_text("P", d.P, d.verified, d.max_rel_width, d.positive_definite, d.residual);
   return s;
 }
 
@@ -226,24 +253,41 @@ DnnObserverData observer_data(const Json& spec) {
 
 int run_dnn_riccati(const Json& spec, bool json) {
   if (spec.contains("R")) {
+    require_known_keys(spec, {"A", "R", "Q"}, "spec");
     const DnnRiccatiResult d = solve_dnn_riccati(matrix_field(spec, "A"), matrix_field(spec, "R"), matrix_field(spec, "Q"));
     if (json)
       std::cout << dump_json(dnn_json(d)) << "\n";
     else
       std::cout << "DNN Riccati P A + A^T P + P R P + Q = 0\n" << dnn_text(d);
-    return kExitOk;
+    return d.feasible == Certainty::unknown ? kExitUnknown : kExitOk;
   }
+  require_known_keys(spec,
+                     {"A", "C", "K1", "W1", "W2", "Lambda_sigma", "Lambda_phi", "Lambda_f", "Lambda_xi1", "Lambda_xi2",
+                      "Lambda_1", "Lambda_2", "Lambda_fbar", "Lambda_ftilde", "Lambda_K1", "Lambda_K2", "Lambda_u", "Q0",
+                      "delta", "f1", "f2", "l_sigma", "phi_plus", "v1"},
+                     "spec");
   const auto data = dnn_riccati_data(observer_data(spec));
+  // R_j >= 0 and Q_j >= 0 hold by construction once dnn_riccati_data has proved the hypotheses.
+  DnnRiccatiAssumptions assumed;
+  assumed.q_positive_semidefinite = true;
+  assumed.r_positive_semidefinite = true;
   DnnRiccatiResult results[2];
-  for (int j = 0; j < 2; ++j) results[j] = solve_dnn_riccati(data[j].A, data[j].R, data[j].Q);
-  const bool feasible = results[0].feasible && results[1].feasible;
-  std::string reason = feasible ? "both Riccati conditions (17) have positive definite solutions" : "";
+  for (int j = 0; j < 2; ++j) results[j] = solve_dnn_riccati(data[j].A, data[j].R, data[j].Q, {}, assumed);
+  Certainty feasible = Certainty::proved;
+  for (const auto& r : results)
+    if (r.feasible == Certainty::refuted)
+      feasible = Certainty::refuted;
+    else if (r.feasible == Certainty::unknown && feasible == Certainty::proved)
+      feasible = Certainty::unknown;
+  std::string reason = feasible == Certainty::proved ? "both Riccati conditions (17) have proved positive definite solutions" : "";
   for (int j = 0; j < 2; ++j)
-    if (!results[j].feasible)
-      reason += std::string(reason.empty() ? "" : "; ") + "j = " + std::to_string(j + 1) + ": " + results[j].reason;
+    if (results[j].feasible != Certainty::proved)
+      reason += std::string(reason.empty() ? "" : "; ") + "j = " + std::to_string(j + 1) + " " +
+                feasibility(results[j].feasible) + ": " + results[j].reason;
   if (json) {
     Json out = Json::object();
-    out["feasible"] = feasible;
+    out["status"] = feasibility(feasible);
+    if (feasible != Certainty::unknown) out["feasible"] = feasible == Certainty::proved;
     out["reason"] = reason;
     for (int j = 0; j < 2; ++j) {
       Json eq = dnn_json(results[j]);
@@ -254,12 +298,11 @@ int run_dnn_riccati(const Json& spec, bool json) {
     }
     std::cout << dump_json(out) << "\n";
   } else {
-    std::cout << "DNN observer Riccati conditions (paper 001, eq. 17): " << (feasible ? "feasible" : "infeasible")
-              << "\n";
+    std::cout << "DNN observer Riccati conditions (paper 001, eq. 17): " << feasibility(feasible) << "\n";
     for (int j = 0; j < 2; ++j)
       std::cout << "j = " << j + 1 << ": P A_j + A_j^T P + P R_j P + Q_j = 0\n" << dnn_text(results[j]);
   }
-  return kExitOk;
+  return feasible == Certainty::unknown ? kExitUnknown : kExitOk;
 }
 
 Json poles_json(const std::vector<std::complex<double>>& poles) {
@@ -271,18 +314,22 @@ Json poles_json(const std::vector<std::complex<double>>& poles) {
 }
 
 int run_place(const Json& spec, bool json) {
+  require_known_keys(spec, {"A", "B", "C", "poles", "observer_poles"}, "spec");
   NearestRounding nearest;
-  const Eigen::MatrixXd a = midpoint(matrix_field(spec, "A"));
+  const Eigen::MatrixXd a = finite_matrix_field(spec, "A");
   Json out = Json::object();
   std::string text;
   const bool has_b = spec.contains("B");
   const bool has_c = spec.contains("C");
   if (!has_b && !(has_c && spec.contains("observer_poles")))
     throw std::invalid_argument("missing field \"B\" (or \"C\" with \"observer_poles\")");
+  if (!has_b && spec.contains("poles")) throw std::invalid_argument("\"poles\" needs \"B\"");
+  if (has_b && !spec.contains("poles")) throw std::invalid_argument("missing field \"poles\"");
+  if (spec.contains("observer_poles") && !has_c) throw std::invalid_argument("\"observer_poles\" needs \"C\"");
   Eigen::MatrixXd c;
-  if (has_c) c = midpoint(matrix_field(spec, "C"));
+  if (has_c) c = finite_matrix_field(spec, "C");
   if (has_b) {
-    const Eigen::MatrixXd b = midpoint(matrix_field(spec, "B"));
+    const Eigen::MatrixXd b = finite_matrix_field(spec, "B");
     const PlaceResult r = place_poles(a, b, poles_field(spec, "poles"));
     out["K"] = json_from_matrix(r.K);
     out["method"] = r.method;
@@ -318,6 +365,16 @@ int run(const std::string& kind, const SynthOptions& o) {
   } catch (const NoStabilizingSolution& e) {
     std::cerr << "sliver synth " << kind << ": " << e.what() << "\n";
     return kExitNoStabilizingSolution;
+  } catch (const UndecidedAnswer& e) {
+    if (o.json) {
+      Json out = Json::object();
+      out["status"] = "unknown";
+      out["reason"] = e.what();
+      std::cout << dump_json(out) << "\n";
+    } else {
+      std::cout << "unknown: " << e.what() << "\n";
+    }
+    return kExitUnknown;
   } catch (const std::exception& e) {
     std::cerr << "sliver synth " << kind << ": " << e.what() << "\n";
     return kExitBadInput;

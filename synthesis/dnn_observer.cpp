@@ -5,6 +5,7 @@
 
 #include "numerics/rounding.hpp"
 #include "synthesis/ball_matrix.hpp"
+#include "synthesis/lyapunov.hpp"
 #include "synthesis/verified_matrix.hpp"
 
 namespace sliver {
@@ -56,6 +57,23 @@ IntervalMatrix inverse_of(const IntervalMatrix& m, const char* name) {
   return *inv;
 }
 
+// Theorem 1's hypotheses, each proved for every member of the data or reported by name.
+void require_positive_definite(const IntervalMatrix& m, const char* name) {
+  require_symmetric(m, name);
+  const Certainty c = positive_definite(m);
+  if (c == Certainty::proved) return;
+  throw std::invalid_argument(std::string(name) + " must be positive definite" +
+                              (c == Certainty::refuted ? "" : " (it could not be proved)"));
+}
+
+void require_positive_scalar(const Interval& x, const char* name) {
+  if (!(x.lower() > 0.0)) throw std::invalid_argument(std::string(name) + " must be positive");
+}
+
+void require_nonnegative_scalar(const Interval& x, const char* name) {
+  if (!(x.lower() >= 0.0)) throw std::invalid_argument(std::string(name) + " must be nonnegative");
+}
+
 Interval lambda_max(const IntervalMatrix& m, const char* name) {
   require_symmetric(m, name);
   const Interval l = symmetric_spectrum_bounds(m).lambda_max;
@@ -100,6 +118,26 @@ std::array<DnnRiccatiData, 2> dnn_riccati_data(const DnnObserverData& d) {
   require_finite_scalar(d.l_sigma, "l_sigma");
   require_finite_scalar(d.phi_plus, "phi_plus");
   require_finite_scalar(d.v1, "v1");
+
+  const Certainty hurwitz = prove_hurwitz(d.A);
+  if (hurwitz != Certainty::proved)
+    throw std::invalid_argument(hurwitz == Certainty::refuted ? "A must be Hurwitz (it is proved not to be)"
+                                                              : "A must be Hurwitz (it could not be proved)");
+  const struct {
+    const IntervalMatrix& m;
+    const char* name;
+  } lambdas[] = {{d.Lambda_sigma, "Lambda_sigma"}, {d.Lambda_phi, "Lambda_phi"},   {d.Lambda_f, "Lambda_f"},
+                 {d.Lambda_xi1, "Lambda_xi1"},     {d.Lambda_xi2, "Lambda_xi2"},   {d.Lambda_1, "Lambda_1"},
+                 {d.Lambda_2, "Lambda_2"},         {d.Lambda_fbar, "Lambda_fbar"}, {d.Lambda_ftilde, "Lambda_ftilde"},
+                 {d.Lambda_K1, "Lambda_K1"},       {d.Lambda_K2, "Lambda_K2"},     {d.Lambda_u, "Lambda_u"},
+                 {d.Q0, "Q0"}};
+  for (const auto& l : lambdas) require_positive_definite(l.m, l.name);
+  require_positive_scalar(d.delta, "delta");
+  require_nonnegative_scalar(d.f1, "f1");
+  require_nonnegative_scalar(d.f2, "f2");
+  require_nonnegative_scalar(d.l_sigma, "l_sigma");
+  require_nonnegative_scalar(d.phi_plus, "phi_plus");
+  require_nonnegative_scalar(d.v1, "v1");
 
   const IntervalMatrix inv_sigma = inverse_of(d.Lambda_sigma, "Lambda_sigma");
   const IntervalMatrix inv_phi = inverse_of(d.Lambda_phi, "Lambda_phi");

@@ -50,8 +50,12 @@ struct DnnRiccatiData {
   IntervalMatrix A, R, Q;
 };
 
-// {j = 1, j = 2}. Throws std::invalid_argument naming the field for mismatched sizes, a Lambda that
-// is not symmetric or cannot be proven invertible, or non-finite data.
+// {j = 1, j = 2}. Throws std::invalid_argument naming the field for mismatched sizes, non-finite
+// data, and a hypothesis of the paper's Theorem 1 that is not proved for every member of the data:
+// A Hurwitz (prove_hurwitz), every Lambda and Q0 symmetric positive definite, delta > 0, and
+// f1, f2, l_sigma, phi_plus, v1 >= 0. With these, every R_j and Q_j is positive semidefinite by
+// construction (sums of congruences of positive definite matrices and nonnegative multiples of I),
+// and Q_1 >= Q0 > 0.
 std::array<DnnRiccatiData, 2> dnn_riccati_data(const DnnObserverData& data);
 
 }  // namespace sliver

@@ -14,6 +14,9 @@
 #include "numerics/decimal.hpp"
 #include "numerics/rounding.hpp"
 #include "synthesis/lyapunov_operator.hpp"
+#include "synthesis/power_scaling.hpp"
+#include "synthesis/structural.hpp"
+#include "synthesis/undecided.hpp"
 #include "synthesis/verified_matrix.hpp"
 
 namespace sliver {
@@ -84,8 +87,8 @@ MatrixXd solve_mx_xmt(const MatrixXd& M, const MatrixXd& C, double singular_tole
   for (size_t i = 0; i < ev.size(); ++i)
     for (size_t j = i; j < ev.size(); ++j)
       if (std::abs(ev[i] + ev[j]) <= threshold)
-        throw std::invalid_argument("no unique solution: eigenvalues " + format_complex(ev[i]) + " and " +
-                                    format_complex(ev[j]) + " of A have lambda_i + lambda_j ~ 0");
+        throw std::invalid_argument("the eigenvalues " + format_complex(ev[i]) + " and " + format_complex(ev[j]) +
+                                    " of A have lambda_i + lambda_j ~ 0 in floating point");
 
   // T Y + Y T^T = U^T C U, by block columns from the right and block rows from the bottom.
   const MatrixXd ct = u.transpose() * C * u;
@@ -114,7 +117,7 @@ MatrixXd solve_mx_xmt(const MatrixXd& M, const MatrixXd& C, double singular_tole
     }
   }
   MatrixXd x = u * y * u.transpose();
-  if (!x.allFinite()) throw std::invalid_argument("no unique solution: the Lyapunov solve overflowed");
+  if (!x.allFinite()) throw std::invalid_argument("the floating-point Lyapunov solve overflowed");
   return x;
 }
 
@@ -505,26 +508,33 @@ MatrixXd solve_lyapunov_float(const MatrixXd& A, const MatrixXd& Q, LyapunovForm
   return lyapunov_detail::solve_mx_xmt(m, -Q, singular_tolerance);
 }
 
-LyapunovResult solve_lyapunov(const IntervalMatrix& A, const IntervalMatrix& Q, LyapunovForm form,
-                              const LyapunovOptions& options) {
-  require_square(A, "A");
-  require_finite(A, "A");
-  if (Q.rows() != A.rows() || Q.cols() != A.cols())
-    throw std::invalid_argument("Q must have the size of A (" + std::to_string(A.rows()) + "x" +
-                                std::to_string(A.cols()) + ")");
-  require_symmetric(Q, "Q");
-  require_finite(Q, "Q");
-  const Index n = A.rows();
+namespace {
 
+// The solve for data scaled to size about 1 (see solve_lyapunov). `original` names A in messages.
+LyapunovResult solve_scaled_lyapunov(const IntervalMatrix& A, const IntervalMatrix& Q, LyapunovForm form,
+                                     const LyapunovOptions& options, const IntervalMatrix& original) {
+  const Index n = A.rows();
   RealBall m = ball::to_ball(A);
   if (form == LyapunovForm::AtP_PA) m = ball::transpose(m);
   RealBall q = ball::to_ball(Q);
   const MatrixXd q_mid = symmetric_midpoint(Q);
 
   LyapunovResult result;
+  std::string near_singular;  // set when the float test suggests that the operator is singular
   {
     NearestRounding nearest;
-    result.P = lyapunov_detail::solve_mx_xmt(m.mid, -q_mid, options.singular_tolerance);
+    try {
+      result.P = lyapunov_detail::solve_mx_xmt(m.mid, -q_mid, options.singular_tolerance);
+    } catch (const std::invalid_argument& e) {
+      // A singular operator is a negative claim: made only when the zero pattern proves it.
+      if (const auto why = prove_lyapunov_singular(original)) throw std::invalid_argument(*why);
+      near_singular = e.what();
+      try {
+        result.P = lyapunov_detail::solve_mx_xmt(m.mid, -q_mid, 0.0);
+      } catch (const std::invalid_argument&) {
+        throw UndecidedAnswer(near_singular + ": whether the solution is unique is neither proved nor refuted");
+      }
+    }
     result.P = symmetrized(result.P);
   }
   const MatrixXd& p = result.P;
@@ -548,9 +558,42 @@ LyapunovResult solve_lyapunov(const IntervalMatrix& A, const IntervalMatrix& Q, 
     result.positive_definite = positive_definite(result.enclosure);
     result.max_rel_width = max_relative_width(result.enclosure);
   } else {
+    if (!near_singular.empty())
+      throw UndecidedAnswer(near_singular + " and the solution could not be verified (" + correction.failure +
+                            "): whether it is unique is neither proved nor refuted");
     result.enclosure = entire_matrix(n, n);
     result.positive_definite = Certainty::unknown;
     result.max_rel_width = kInf;
+  }
+  return result;
+}
+
+}  // namespace
+
+LyapunovResult solve_lyapunov(const IntervalMatrix& A, const IntervalMatrix& Q, LyapunovForm form,
+                              const LyapunovOptions& options) {
+  require_square(A, "A");
+  require_finite(A, "A");
+  if (Q.rows() != A.rows() || Q.cols() != A.cols())
+    throw std::invalid_argument("Q must have the size of A (" + std::to_string(A.rows()) + "x" +
+                                std::to_string(A.cols()) + ")");
+  require_symmetric(Q, "Q");
+  require_finite(Q, "Q");
+  // A^T P + P A + Q = 0 with A = 2^a Ah, Q = 2^q Qh and P = 2^(q - a) Ph is Ah^T Ph + Ph Ah + Qh = 0:
+  // the float solve and its tolerances see data of size about 1 and no norm overflows. Positive
+  // definiteness and the relative width and residual do not change with the factor.
+  const int a_exp = magnitude_exponent(A), q_exp_raw = magnitude_exponent(Q);
+  if (a_exp == kZeroExponent) {
+    if (const auto why = prove_lyapunov_singular(A)) throw std::invalid_argument(*why);
+  }
+  const int a_shift = a_exp == kZeroExponent ? 0 : std::clamp(a_exp, -1000, 1000);
+  const int q_shift = q_exp_raw == kZeroExponent ? 0 : std::clamp(q_exp_raw, -1000, 1000);
+  LyapunovResult result = solve_scaled_lyapunov(scale_by_power_of_two(A, -a_shift), scale_by_power_of_two(Q, -q_shift),
+                                                form, options, A);
+  const int p_shift = q_shift - a_shift;
+  if (p_shift != 0) {
+    result.P = scale_by_power_of_two(result.P, p_shift);
+    if (result.verified) result.enclosure = scale_by_power_of_two(result.enclosure, p_shift);
   }
   return result;
 }
@@ -565,7 +608,11 @@ LyapunovResult solve_lyapunov_point(const MatrixXd& A, const MatrixXd& Q, Lyapun
 
 Certainty prove_hurwitz(const IntervalMatrix& A) {
   if (A.rows() != A.cols()) return Certainty::unknown;
-  return lyapunov_detail::prove_hurwitz(ball::to_ball(A));
+  // Hurwitz is invariant under positive scaling; scaled to size about 1, the float Lyapunov solve
+  // inside neither overflows nor meets its tolerance for no reason.
+  const int e = magnitude_exponent(A);
+  if (e == kZeroExponent) return Certainty::refuted;
+  return lyapunov_detail::prove_hurwitz(ball::to_ball(scale_by_power_of_two(A, -std::clamp(e, -1000, 1000))));
 }
 
 }  // namespace sliver

@@ -15,8 +15,12 @@
 //    exact solution of every symmetric Q in Q (the claims ignore the non-symmetric members of Q).
 //  * residual: an upper bound, over all point data in the inputs, of the relative residual
 //    ||A^T P + P A + Q||_F / (2 ||A||_F ||P||_F + ||Q||_F) of the float P (the same with the other form).
-// No unique solution (eigenvalues with lambda_i + lambda_j ~ 0, |lambda_i + lambda_j| <=
-// singular_tolerance * ||A||_F): std::invalid_argument with a one-line reason, as for bad input.
+// The data are first scaled by powers of two to size about 1 (exact; the solution scales back by a
+// power of two), so tolerances are relative and no norm overflows (A = -1e160 I is solved).
+// No unique solution: std::invalid_argument with a one-line reason, as for bad input, only when it is
+// proved (structural.hpp: diagonal blocks of the zero pattern with A_jj = -A_ii^T exactly). When the
+// float test merely finds |lambda_i + lambda_j| <= singular_tolerance * ||A||_F and the solution
+// cannot be verified either, UndecidedAnswer (undecided.hpp) with the reason.
 // All functions here are safe to call in any rounding mode (they open their own rounding scopes).
 #pragma once
 
@@ -67,9 +71,10 @@ Eigen::MatrixXd solve_lyapunov_float(const Eigen::MatrixXd& A, const Eigen::Matr
                                      double singular_tolerance = 1e-10);
 
 // Is every matrix in the interval matrix A Hurwitz (all eigenvalues in Re < 0)? proved: a point
-// matrix P > 0 with A^T P + P A < 0 for all A in the box (P from A_mid^T P + P A_mid = -I);
-// refuted: A^T P + P A < 0 proven for all A while P is proven not positive definite (then, by the
-// inertia theorem, every A in the box has an eigenvalue with Re > 0); unknown otherwise.
+// matrix P > 0 with A^T P + P A < 0 for all A in the box (P from A_mid^T P + P A_mid = -I, after
+// scaling A by a power of two); refuted: A is exactly 0, or A^T P + P A < 0 proven for all A while P
+// is proven not positive definite (then, by the inertia theorem, every A in the box has an
+// eigenvalue with Re > 0); unknown otherwise.
 Certainty prove_hurwitz(const IntervalMatrix& A);
 
 }  // namespace sliver

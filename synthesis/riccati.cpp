@@ -4,14 +4,20 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <optional>
+#include <vector>
 
 #include "numerics/decimal.hpp"
 #include "numerics/rounding.hpp"
 #include "synthesis/ball_matrix.hpp"
+#include "synthesis/frequency_witness.hpp"
 #include "synthesis/lyapunov_operator.hpp"
+#include "synthesis/power_scaling.hpp"
+#include "synthesis/structural.hpp"
+#include "synthesis/undecided.hpp"
 #include "synthesis/verified_matrix.hpp"
 
 namespace sliver {
@@ -74,7 +80,9 @@ void swap_adjacent(MatrixXcd& t, MatrixXcd& u, Index j) {
 struct SchurSolve {
   enum class Status { ok, imaginary_axis, not_graph, failed } status = Status::failed;
   MatrixXd X;
-  double margin = 0.0;  // min |Re lambda(H)|
+  double margin = 0.0;      // min |Re lambda(H)|
+  bool near_axis = false;   // margin <= imaginary_axis_tolerance ||H||_F
+  std::vector<cdouble> eigenvalues;
 };
 
 // The solution of A^T X + X A - X G X + Q = 0 spanned by the stable invariant subspace of
@@ -91,11 +99,12 @@ SchurSolve stable_subspace_solution(const MatrixXd& a, const MatrixXd& g, const 
   MatrixXcd t = schur.matrixT();
   MatrixXcd u = schur.matrixU();
   out.margin = kInf;
-  for (Index k = 0; k < 2 * n; ++k) out.margin = std::min(out.margin, std::abs(t(k, k).real()));
-  if (out.margin <= options.imaginary_axis_tolerance * h.norm()) {
-    out.status = SchurSolve::Status::imaginary_axis;
-    return out;
+  for (Index k = 0; k < 2 * n; ++k) {
+    out.margin = std::min(out.margin, std::abs(t(k, k).real()));
+    out.eigenvalues.push_back(t(k, k));
   }
+  // Near the axis the float count below may still come out right; the verification decides.
+  out.near_axis = out.margin <= options.imaginary_axis_tolerance * h.norm();
   Index target = 0;
   for (Index k = 0; k < 2 * n; ++k)
     if (t(k, k).real() < 0.0) {
@@ -162,10 +171,12 @@ double max_real_eigenvalue(const MatrixXd& m) {
   return es.eigenvalues().real().maxCoeff();
 }
 
-void require_stabilizable(const MatrixXd& a, const MatrixXd& b, double tol) {
+// What the floating-point PBH test suggests (an uncontrollable mode with Re lambda >= 0), or "".
+std::string pbh_hint(const MatrixXd& a, const MatrixXd& b, double tol) {
   NearestRounding nearest;
   const Index n = a.rows(), m = b.cols();
   const Eigen::EigenSolver<MatrixXd> es(a, false);
+  if (es.info() != Eigen::Success) return "";
   MatrixXd ab(n, n + m);
   ab << a, b;
   const double scale = ab.norm(), a_norm = a.norm();
@@ -176,9 +187,10 @@ void require_stabilizable(const MatrixXd& a, const MatrixXd& b, double tol) {
     pbh << a.cast<cdouble>() - lambda * MatrixXcd::Identity(n, n), b.cast<cdouble>();
     const Eigen::JacobiSVD<MatrixXcd> svd(pbh);
     if (svd.singularValues().minCoeff() <= tol * scale)
-      throw NoStabilizingSolution("(A, B) is not stabilizable: the mode " + format_complex(lambda) +
-                                  " of A is not controllable, so no stabilizing solution exists");
+      return "the floating-point PBH test finds the mode " + format_complex(lambda) +
+             " (scaled) nearly uncontrollable";
   }
+  return "";
 }
 
 struct RiccatiVerification {
@@ -261,19 +273,16 @@ void require_riccati_data(const IntervalMatrix& a, const IntervalMatrix& q, cons
 
 }  // namespace
 
-CareResult solve_care(const IntervalMatrix& A, const IntervalMatrix& B, const IntervalMatrix& Q,
-                      const IntervalMatrix& R, const RiccatiOptions& options) {
-  require_riccati_data(A, Q, "Q");
-  const Index n = A.rows();
-  if (B.rows() != n || B.cols() == 0)
-    throw std::invalid_argument("B must have " + std::to_string(n) + " rows and at least one column");
-  require_finite(B, "B");
-  require_symmetric(R, "R");
-  require_finite(R, "R");
-  if (R.rows() != B.cols())
-    throw std::invalid_argument("R must be " + std::to_string(B.cols()) + "x" + std::to_string(B.cols()) +
-                                " (B has " + std::to_string(B.cols()) + " columns)");
+namespace {
 
+std::string unscaled_margin(double margin, int a_exp) { return format_double(std::ldexp(margin, a_exp)); }
+
+// The CARE for data scaled by power_scaling.hpp (a_exp: the Hamiltonian is 2^a_exp times the scaled
+// one, used in messages). A failure of the float method is an UndecidedAnswer; solve_care turns it
+// into NoStabilizingSolution when non-existence can be proved.
+CareResult solve_scaled_care(const IntervalMatrix& A, const IntervalMatrix& B, const IntervalMatrix& Q,
+                             const IntervalMatrix& R, const RiccatiOptions& options, int a_exp) {
+  const Index n = A.rows();
   MatrixXd am, bm, qm, rm, gm;
   Eigen::LLT<MatrixXd> r_llt;
   {
@@ -283,36 +292,33 @@ CareResult solve_care(const IntervalMatrix& A, const IntervalMatrix& B, const In
     qm = symmetric_midpoint(Q);
     rm = symmetric_midpoint(R);
     r_llt.compute(rm);
-    if (r_llt.info() != Eigen::Success) throw std::invalid_argument("R is not positive definite");
+    if (r_llt.info() != Eigen::Success)
+      throw UndecidedAnswer("R is positive definite but too ill-conditioned for a floating-point Cholesky factor");
     gm = bm * r_llt.solve(bm.transpose());
     gm = symmetrized(gm);
   }
   const SchurSolve s = stable_subspace_solution(am, gm, qm, options);
-  // A stabilizing solution implies (A, B) stabilizable; the PBH test only runs to name the reason
-  // of a failure.
-  if (s.status != SchurSolve::Status::ok) require_stabilizable(am, bm, options.stabilizability_tolerance);
+  const auto undecided = [&](const std::string& what) {
+    const std::string hint = pbh_hint(am, bm, options.stabilizability_tolerance);
+    return UndecidedAnswer(what + (hint.empty() ? "" : "; " + hint) +
+                           "; that no stabilizing solution exists is not proved");
+  };
   switch (s.status) {
     case SchurSolve::Status::ok: break;
     case SchurSolve::Status::imaginary_axis:
-      throw NoStabilizingSolution("the Hamiltonian has eigenvalues on the imaginary axis (min |Re lambda| = " +
-                                  format_double(s.margin) + "), so no stabilizing solution exists");
+      throw undecided("in floating point the Hamiltonian has eigenvalues on or near the imaginary axis (min |Re lambda| = " +
+                      unscaled_margin(s.margin, a_exp) + ")");
     case SchurSolve::Status::not_graph:
-      throw NoStabilizingSolution(
-          "the stable invariant subspace of the Hamiltonian is not a graph (U11 singular): no stabilizing solution");
-    default: throw NoStabilizingSolution("the Schur decomposition of the Hamiltonian did not converge");
+      throw undecided("in floating point the stable invariant subspace of the Hamiltonian is not a graph (U11 singular)");
+    default: throw undecided("the Schur decomposition of the Hamiltonian did not converge");
   }
   CareResult result;
   result.hamiltonian_margin = s.margin;
   result.X = newton_refine(am, gm, qm, s.X, options);
   const double closed_loop = max_real_eigenvalue(am - gm * result.X);
-  if (!(closed_loop < 0.0)) require_stabilizable(am, bm, options.stabilizability_tolerance);
   if (!(closed_loop < 0.0))
-    throw NoStabilizingSolution("the computed solution is not stabilizing (max Re lambda(A - B R^-1 B^T X) = " +
-                                format_double(closed_loop) + ")");
-  {
-    NearestRounding nearest;
-    result.K = r_llt.solve(bm.transpose() * result.X);
-  }
+    throw undecided("the floating-point solution is not stabilizing (max Re lambda(A - B R^-1 B^T X) = " +
+                    unscaled_margin(closed_loop, a_exp) + ")");
 
   const auto r_inv = verified_inverse(ball::to_ball(R));
   RiccatiVerification v;
@@ -324,10 +330,16 @@ CareResult solve_care(const IntervalMatrix& A, const IntervalMatrix& B, const In
       g = ball::multiply(ball::multiply(b, *r_inv), ball::transpose(b));
     }
     v = verify_riccati(ball::to_ball(A), &b, *r_inv, g, ball::to_ball(Q), result.X, options.lyapunov);
-    NearestRounding nearest;
-    result.K = r_llt.solve(bm.transpose() * result.X);
   } else {
     v.enclosure = IntervalMatrix::Constant(n, n, entire_interval());
+  }
+  // Within the float tolerance of the axis an unverified float solution means nothing.
+  if (s.near_axis && !(v.verified && v.stabilizing == Certainty::proved))
+    throw undecided("in floating point the Hamiltonian has eigenvalues near the imaginary axis (min |Re lambda| = " +
+                    unscaled_margin(s.margin, a_exp) + ") and the solution could not be verified");
+  {
+    NearestRounding nearest;
+    result.K = r_llt.solve(bm.transpose() * result.X);
   }
   result.enclosure = v.enclosure;
   result.verified = v.verified;
@@ -342,78 +354,173 @@ CareResult solve_care(const IntervalMatrix& A, const IntervalMatrix& B, const In
   return result;
 }
 
+// The magnitude exponent of G = B R^-1 B^T, from B and R scaled to size 1 (no overflow).
+int gain_exponent(const IntervalMatrix& B, const IntervalMatrix& R, int b_exp, int r_exp) {
+  if (b_exp == kZeroExponent) return kZeroExponent;
+  NearestRounding nearest;
+  const MatrixXd bh = sliver::midpoint(scale_by_power_of_two(B, -b_exp));
+  const MatrixXd rh = symmetric_midpoint(scale_by_power_of_two(R, -r_exp));
+  const Eigen::LLT<MatrixXd> llt(rh);
+  if (llt.info() != Eigen::Success) return 2 * b_exp - r_exp;
+  const MatrixXd g = bh * llt.solve(bh.transpose());
+  const double top = g.cwiseAbs().maxCoeff();
+  if (!(top > 0.0) || !std::isfinite(top)) return 2 * b_exp - r_exp;
+  return 2 * b_exp - r_exp + std::ilogb(top);
+}
+
+}  // namespace
+
+CareResult solve_care(const IntervalMatrix& A, const IntervalMatrix& B, const IntervalMatrix& Q,
+                      const IntervalMatrix& R, const RiccatiOptions& options) {
+  require_riccati_data(A, Q, "Q");
+  const Index n = A.rows();
+  if (B.rows() != n || B.cols() == 0)
+    throw std::invalid_argument("B must have " + std::to_string(n) + " rows and at least one column");
+  require_finite(B, "B");
+  require_symmetric(R, "R");
+  require_finite(R, "R");
+  if (R.rows() != B.cols())
+    throw std::invalid_argument("R must be " + std::to_string(B.cols()) + "x" + std::to_string(B.cols()) +
+                                " (B has " + std::to_string(B.cols()) + " columns)");
+  const Certainty r_pd = positive_definite(R);
+  if (r_pd == Certainty::refuted) throw std::invalid_argument("R is not positive definite");
+  if (r_pd != Certainty::proved) throw std::invalid_argument("R could not be proved positive definite");
+
+  // X = 2^s Xh, the equation divided by 2^a (power_scaling.hpp); B scaled to size 1 as well:
+  // Ah = A / 2^a, Bh = B / 2^b, Rh = R 2^(a - s - 2b) (so that Gh = Bh Rh^-1 Bh^T = 2^(s - a) G),
+  // Qh = Q / 2^(s + a); then X = 2^s Xh and K = R^-1 B^T X = 2^(a - b) Rh^-1 Bh^T Xh.
+  const int b_raw = magnitude_exponent(B), r_exp = magnitude_exponent(R);
+  const RiccatiScaling sc =
+      riccati_scaling(magnitude_exponent(A), gain_exponent(B, R, b_raw, r_exp), magnitude_exponent(Q));
+  const int b_exp = b_raw == kZeroExponent ? 0 : std::clamp(b_raw, -1000, 1000);
+  CareResult result;
+  try {
+    result = solve_scaled_care(scale_by_power_of_two(A, -sc.a_exp), scale_by_power_of_two(B, -b_exp),
+                               scale_by_power_of_two(Q, -(sc.s_exp + sc.a_exp)),
+                               scale_by_power_of_two(R, sc.a_exp - sc.s_exp - 2 * b_exp), options, sc.a_exp);
+  } catch (const UndecidedAnswer&) {
+    if (const auto why = prove_not_stabilizable(A, B)) throw NoStabilizingSolution(*why + ", so no stabilizing solution exists");
+    if (const auto why = prove_imaginary_hamiltonian_mode(A, Q))
+      throw NoStabilizingSolution(*why + ", so no stabilizing solution exists");
+    throw;
+  }
+  result.X = scale_by_power_of_two(result.X, sc.s_exp);
+  if (result.verified) result.enclosure = scale_by_power_of_two(result.enclosure, sc.s_exp);
+  result.K = scale_by_power_of_two(result.K, sc.a_exp - b_exp);
+  result.hamiltonian_margin = std::ldexp(result.hamiltonian_margin, sc.a_exp);
+  return result;
+}
+
 CareResult solve_care_point(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, const MatrixXd& R,
                             const RiccatiOptions& options) {
   return solve_care(to_interval(A), to_interval(B), to_interval(Q), to_interval(R), options);
 }
 
 DnnRiccatiResult solve_dnn_riccati(const IntervalMatrix& A, const IntervalMatrix& R, const IntervalMatrix& Q,
-                                   const RiccatiOptions& options) {
+                                   const RiccatiOptions& options, const DnnRiccatiAssumptions& assumed) {
   require_riccati_data(A, Q, "Q");
   require_riccati_data(A, R, "R");
   const Index n = A.rows();
-  MatrixXd am, rm, qm;
-  {
-    NearestRounding nearest;
-    am = sliver::midpoint(A);
-    rm = symmetric_midpoint(R);
-    qm = symmetric_midpoint(Q);
-    const Eigen::SelfAdjointEigenSolver<MatrixXd> r_eig(rm, Eigen::EigenvaluesOnly);
-    if (r_eig.eigenvalues().minCoeff() < -1e-12 * rm.norm())
-      throw std::invalid_argument("R must be positive semidefinite (its smallest eigenvalue is " +
-                                  format_double(r_eig.eigenvalues().minCoeff()) + ")");
-    const Eigen::SelfAdjointEigenSolver<MatrixXd> q_eig(qm, Eigen::EigenvaluesOnly);
-    if (!(q_eig.eigenvalues().minCoeff() > 0.0))
-      throw std::invalid_argument("Q must be positive definite (its smallest eigenvalue is " +
-                                  format_double(q_eig.eigenvalues().minCoeff()) + ")");
-  }
-  const MatrixXd gm = -rm;
+  const Certainty q_pd = positive_definite(Q);
+  if (q_pd != Certainty::proved && !assumed.q_positive_semidefinite)
+    throw std::invalid_argument(q_pd == Certainty::refuted ? "Q must be positive definite"
+                                                           : "Q must be positive definite (it could not be proved)");
+  const Certainty r_psd = assumed.r_positive_semidefinite ? Certainty::proved : positive_semidefinite(R);
+  if (r_psd == Certainty::refuted) throw std::invalid_argument("R must be positive semidefinite");
+
   DnnRiccatiResult result;
-  result.feasible = false;
+  result.feasible = Certainty::unknown;
   result.verified = false;
   result.max_rel_width = kInf;
   result.positive_definite = Certainty::unknown;
   result.stabilizing = Certainty::unknown;
   result.residual = kInf;
   result.enclosure = IntervalMatrix::Constant(n, n, entire_interval());
-  const SchurSolve s = stable_subspace_solution(am, gm, qm, options);
-  result.margin = s.margin;
-  const double a_max = max_real_eigenvalue(am);
-  if (!(a_max < 0.0)) {
-    result.reason = "A is not Hurwitz (max Re lambda = " + format_double(a_max) +
-                    "): a positive definite P would make A^T P + P A = -(Q + P R P) negative definite";
-    return result;
-  }
-  if (s.status == SchurSolve::Status::imaginary_axis) {
-    result.reason = "the Hamiltonian [[A, R], [-Q, -A^T]] has eigenvalues on the imaginary axis (min |Re lambda| = " +
-                    format_double(s.margin) + "): no stabilizing solution";
-    return result;
-  }
-  if (s.status != SchurSolve::Status::ok) {
-    result.reason = "the stable invariant subspace of the Hamiltonian [[A, R], [-Q, -A^T]] is not a graph";
-    return result;
-  }
-  result.P = newton_refine(am, gm, qm, s.X, options);
+
+  // The CARE with G = -R, scaled as in solve_care: P = 2^s Ph, Ah = A / 2^a, Rh = R 2^(s - a),
+  // Qh = Q / 2^(s + a).
+  const RiccatiScaling sc = riccati_scaling(magnitude_exponent(A), magnitude_exponent(R), magnitude_exponent(Q));
+  const IntervalMatrix as = scale_by_power_of_two(A, -sc.a_exp);
+  const IntervalMatrix rs = scale_by_power_of_two(R, sc.s_exp - sc.a_exp);
+  const IntervalMatrix qs = scale_by_power_of_two(Q, -(sc.s_exp + sc.a_exp));
+  MatrixXd am, rm, qm;
   {
     NearestRounding nearest;
-    if (Eigen::LLT<MatrixXd>(result.P).info() != Eigen::Success) {
-      result.reason = "the stabilizing solution is not positive definite";
+    am = sliver::midpoint(as);
+    rm = symmetric_midpoint(rs);
+    qm = symmetric_midpoint(qs);
+  }
+  const SchurSolve s = stable_subspace_solution(am, MatrixXd(-rm), qm, options);
+  result.margin = std::ldexp(s.margin, sc.a_exp);
+  // A positive definite P gives A^T P + P A = -(Q + P R P) < 0, so A must be Hurwitz.
+  if (q_pd == Certainty::proved && r_psd == Certainty::proved)
+    if (const auto why = prove_not_hurwitz(A)) {
+      result.feasible = Certainty::refuted;
+      result.reason = "A is not Hurwitz (" + *why +
+                      "): a positive definite P would make A^T P + P A = -(Q + P R P) negative definite";
+      return result;
+    }
+  std::string why_not;
+  if (s.status == SchurSolve::Status::ok) {
+    MatrixXd p = newton_refine(am, -rm, qm, s.X, options);
+    bool float_pd;
+    {
+      NearestRounding nearest;
+      float_pd = Eigen::LLT<MatrixXd>(p).info() == Eigen::Success;
+    }
+    if (float_pd) {
+      const RealBall g = ball::negate(ball::to_ball(rs));
+      const RiccatiVerification v = verify_riccati(ball::to_ball(as), nullptr, g, g, ball::to_ball(qs), p, options.lyapunov);
+      if (v.verified && v.stabilizing == Certainty::proved && v.positive_definite == Certainty::proved) {
+        result.feasible = Certainty::proved;
+        result.P = scale_by_power_of_two(p, sc.s_exp);
+        result.enclosure = scale_by_power_of_two(v.enclosure, sc.s_exp);
+        result.verified = true;
+        result.max_rel_width = v.max_rel_width;
+        result.positive_definite = v.positive_definite;
+        result.stabilizing = v.stabilizing;
+        result.residual = v.residual;
+        result.reason = "the stabilizing solution (A + R P Hurwitz) is enclosed and proved positive definite";
+        return result;
+      }
+      why_not = v.verified ? "the floating-point solution is enclosed but not proved stabilizing and positive definite"
+                           : "the floating-point solution could not be verified";
+    } else {
+      why_not = "the floating-point stabilizing solution is not positive definite";
+    }
+  } else if (s.status == SchurSolve::Status::imaginary_axis) {
+    why_not = "in floating point the Hamiltonian [[A, R], [-Q, -A^T]] has eigenvalues on or near the imaginary axis (min |Re lambda| = " +
+              format_double(result.margin) + ")";
+  } else if (s.status == SchurSolve::Status::not_graph) {
+    why_not = "in floating point the stable invariant subspace of the Hamiltonian is not a graph";
+  } else {
+    why_not = "the Schur decomposition of the Hamiltonian did not converge";
+  }
+
+  if (r_psd == Certainty::proved) {
+    // Frequencies where the gain bound is most likely violated: 0, the imaginary parts of the
+    // Hamiltonian eigenvalues near the axis, the points between them, and a logarithmic grid.
+    std::vector<double> omegas{0.0};
+    std::vector<double> crossings;
+    for (const cdouble& l : s.eigenvalues)
+      if (std::abs(l.real()) <= 1e-3 * (1.0 + std::abs(l))) crossings.push_back(std::abs(l.imag()));
+    std::sort(crossings.begin(), crossings.end());
+    for (size_t k = 0; k < crossings.size(); ++k) {
+      omegas.push_back(crossings[k]);
+      if (k > 0) omegas.push_back(0.5 * (crossings[k - 1] + crossings[k]));
+    }
+    for (int k = -12; k <= 12; ++k) omegas.push_back(std::pow(2.0, k));
+    if (const auto w = riccati_frequency_witness(as, rs, qs, omegas)) {
+      result.feasible = Certainty::refuted;
+      result.reason = "no symmetric solution exists: at omega = " + format_double(std::ldexp(w->omega, sc.a_exp)) +
+                      " a vector z with x = (j omega I - A)^-1 R z gives x* Q x > z* R z (proved in interval "
+                      "arithmetic), while every symmetric solution forces x* Q x <= z* R z";
       return result;
     }
   }
-  result.feasible = true;
-  const RealBall g = ball::negate(ball::to_ball(R));
-  const RiccatiVerification v =
-      verify_riccati(ball::to_ball(A), nullptr, g, g, ball::to_ball(Q), result.P, options.lyapunov);
-  result.enclosure = v.enclosure;
-  result.verified = v.verified;
-  result.max_rel_width = v.max_rel_width;
-  result.positive_definite = v.positive_definite;
-  result.stabilizing = v.stabilizing;
-  result.residual = v.residual;
-  result.reason = "A is Hurwitz and the Hamiltonian has no eigenvalues on the imaginary axis (min |Re lambda| = " +
-                  format_double(s.margin) + "): the stabilizing solution is positive definite" +
-                  (v.positive_definite == Certainty::proved ? " (proved)" : " (not proved)");
+  result.reason = why_not + (r_psd == Certainty::proved ? "; no certificate of infeasibility was found"
+                                                        : "; R is not proved positive semidefinite, so infeasibility "
+                                                          "cannot be certified");
   return result;
 }
 

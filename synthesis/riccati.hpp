@@ -15,6 +15,11 @@
 // one, hence symmetric, and positive definiteness is decided on the enclosure's symmetric members.
 // Interval data: every claim holds for all point data (A, B, Q, R) in the input intervals (symmetric
 // Q, R). All functions are safe to call in any rounding mode.
+// Scaling: the data are scaled by powers of two (power_scaling.hpp) before anything is computed, so
+// the float tolerances are relative to balanced data (Q = 1e12 I, R = 1e-10 or A = -1e200 are solved).
+// Negative answers are proofs: NoStabilizingSolution only for a proved reason (structural.hpp), an
+// infeasible DNN condition only with a proof; a failed float method without such a proof is an
+// UndecidedAnswer (undecided.hpp) / an unknown feasibility with the reason.
 #pragma once
 
 #include <Eigen/Core>
@@ -35,12 +40,13 @@ class NoStabilizingSolution : public std::runtime_error {
 };
 
 struct RiccatiOptions {
-  // Hamiltonian eigenvalues with |Re lambda| <= this times ||H||_F count as on the imaginary axis.
-  // (An eigenvalue pair that meets on the axis splits by about sqrt(eps) ||H|| in floating point, so
-  // margins below ~1e-8 relative cannot be told apart from the boundary case.)
+  // Hamiltonian eigenvalues with |Re lambda| <= this times ||H||_F (of the scaled data) are near the
+  // imaginary axis: a float solution is then only reported when it is verified and proved
+  // stabilizing. (An eigenvalue pair that meets on the axis splits by about sqrt(eps) ||H|| in
+  // floating point, so margins below ~1e-8 relative cannot be told apart from the boundary case.)
   double imaginary_axis_tolerance = 1e-8;
-  // PBH test: a mode lambda of A with Re lambda >= -tol ||A||_F is uncontrollable when
-  // sigma_min([A - lambda I, B]) <= tol ||[A, B]||_F.
+  // The float PBH test named in an undecided answer: a mode lambda of A with Re lambda >= -tol ||A||_F
+  // looks uncontrollable when sigma_min([A - lambda I, B]) <= tol ||[A, B]||_F (a hint, not a proof).
   double stabilizability_tolerance = 1e-9;
   // sigma_min(U11) below this (U has orthonormal columns) means "the stable subspace is not a graph".
   double graph_tolerance = 1e-10;
@@ -63,8 +69,12 @@ struct CareResult {
 };
 
 // Throws std::invalid_argument for malformed input (sizes, non-finite entries, Q or R not
-// symmetric, R not positive definite) and NoStabilizingSolution when (A, B) is not stabilizable, the
-// Hamiltonian has eigenvalues on the imaginary axis, or its stable subspace is not a graph.
+// symmetric, R not proved positive definite); NoStabilizingSolution when non-existence is proved:
+// an unstable block of A that no input reaches through the exact zeros of (A, B), or an exactly
+// skew-symmetric block of A invisible to Q (an imaginary Hamiltonian eigenvalue); UndecidedAnswer
+// when the float method fails (eigenvalues near the imaginary axis, a stable subspace that is not a
+// graph, a non-stabilizing float solution) without such a proof, or when the Hamiltonian is within
+// the float tolerance of the axis and the solution cannot be verified stabilizing.
 CareResult solve_care(const IntervalMatrix& A, const IntervalMatrix& B, const IntervalMatrix& Q,
                       const IntervalMatrix& R, const RiccatiOptions& options = {});
 // Point data (doubles taken as exact); a template so that Eigen expressions are accepted.
@@ -79,11 +89,13 @@ CareResult solve_care(const Eigen::MatrixBase<DA>& A, const Eigen::MatrixBase<DB
 }
 
 struct DnnRiccatiResult {
-  // A positive definite solution exists (numerically; see positive_definite / verified for proofs).
-  bool feasible;
-  std::string reason;   // one line: why feasible or why not
+  // proved: a positive definite solution is enclosed (verified, stabilizing and P > 0 proved);
+  // refuted: proved that none exists (A not Hurwitz, or a frequency witness that no symmetric
+  // solution exists, frequency_witness.hpp); unknown: neither could be proved.
+  Certainty feasible;
+  std::string reason;   // one line: why feasible, why not, or what could not be proved
   double margin;        // min |Re lambda| of the Hamiltonian [[A, R], [-Q, -A^T]] (float)
-  // The remaining fields are meaningful when feasible.
+  // The remaining fields are meaningful when feasible is proved.
   Eigen::MatrixXd P;    // the stabilizing solution (A + R P Hurwitz): the minimal solution
   IntervalMatrix enclosure;
   bool verified;
@@ -93,11 +105,20 @@ struct DnnRiccatiResult {
   double residual;        // as for the CARE with G = -R
 };
 
+// What the caller knows about its data by construction (e.g. sums of congruences of positive
+// definite matrices), so that the solver need not prove it on the enclosure.
+struct DnnRiccatiAssumptions {
+  bool q_positive_semidefinite = false;  // Q >= 0: Q is then accepted without a proof of Q > 0
+  bool r_positive_semidefinite = false;  // R >= 0: needed by both infeasibility certificates
+};
+
 // P A + A^T P + P R P + Q = 0. Throws std::invalid_argument for malformed input (sizes, non-finite,
-// R or Q not symmetric, R not positive semidefinite, Q not positive definite). Infeasibility is an
-// answer, not an error: A not Hurwitz (a positive definite P would make A^T P + P A = -(Q + P R P)
-// negative definite), imaginary-axis Hamiltonian eigenvalues, or a stable subspace that is not a graph.
+// R or Q not symmetric, R proved not positive semidefinite, Q not proved positive definite unless
+// assumed semidefinite). Infeasibility is an answer, not an error, and is only stated with a proof
+// (R >= 0 proved or assumed): A proved not Hurwitz (with Q > 0 proved: a positive definite P would
+// make A^T P + P A = -(Q + P R P) negative definite), or a frequency witness. Otherwise, when no
+// positive definite solution is proved, feasible is unknown with the reason.
 DnnRiccatiResult solve_dnn_riccati(const IntervalMatrix& A, const IntervalMatrix& R, const IntervalMatrix& Q,
-                                   const RiccatiOptions& options = {});
+                                   const RiccatiOptions& options = {}, const DnnRiccatiAssumptions& assumed = {});
 
 }  // namespace sliver

@@ -124,6 +124,15 @@ Certainty positive_definite(const RealBall& s) {
 
 Certainty positive_definite(const IntervalMatrix& s) { return positive_definite(ball::to_ball(s)); }
 
+Certainty positive_semidefinite(const IntervalMatrix& s) {
+  if (s.rows() != s.cols()) return Certainty::unknown;
+  if (s.rows() == 0) return Certainty::proved;
+  const Interval l = symmetric_spectrum_bounds(s).lambda_min;
+  if (l.lower() >= 0.0) return Certainty::proved;
+  if (l.upper() < 0.0) return Certainty::refuted;
+  return Certainty::unknown;
+}
+
 double max_relative_width(const IntervalMatrix& m) {
   UpwardRounding up;
   double scale = 0.0;

@@ -38,6 +38,11 @@ SymmetricSpectrumBounds symmetric_spectrum_bounds(const IntervalMatrix& s);
 Certainty positive_definite(const IntervalMatrix& s);
 Certainty positive_definite(const ball::RealBall& s);  // [upward] inside
 
+// Is every symmetric matrix inside `s` positive semidefinite? proved: the enclosure of the smallest
+// eigenvalue (symmetric_spectrum_bounds) is >= 0; refuted: it is < 0; unknown otherwise (a singular
+// positive semidefinite matrix is usually unknown: rounding leaves its smallest eigenvalue ~ -1e-16).
+Certainty positive_semidefinite(const IntervalMatrix& s);
+
 // max over entries of width / |midpoint|; for an entry containing 0, width / max_kl |midpoint_kl|
 // (its width measured against the size of the matrix). inf if an entry is unbounded or empty.
 double max_relative_width(const IntervalMatrix& m);

@@ -361,7 +361,7 @@ TEST_CASE("DNN Riccati condition: feasible with proof, infeasible with the margi
   // Scalar: 2 a p + r p^2 + q = 0 with a = -1, r = 1/2, q = 3/2: p = 1 (the smaller root).
   const IntervalMatrix a = decimal_matrix({{"-1"}});
   const DnnRiccatiResult f = solve_dnn_riccati(a, decimal_matrix({{"0.5"}}), decimal_matrix({{"1.5"}}));
-  REQUIRE(f.feasible);
+  REQUIRE(f.feasible == Certainty::proved);
   REQUIRE(f.verified);
   REQUIRE(f.positive_definite == Certainty::proved);
   REQUIRE(f.stabilizing == Certainty::proved);
@@ -369,14 +369,15 @@ TEST_CASE("DNN Riccati condition: feasible with proof, infeasible with the margi
   REQUIRE(f.margin == Approx(0.5));
   // a^2 < r q: the Hamiltonian eigenvalues are +-i, no solution.
   const DnnRiccatiResult g = solve_dnn_riccati(a, decimal_matrix({{"1"}}), decimal_matrix({{"2"}}));
-  REQUIRE_FALSE(g.feasible);
-  REQUIRE(g.reason.find("imaginary axis") != std::string::npos);
+  // Proved by the frequency witness: at omega = 0, x = -A^-1 R z = z and x* Q x = 2 > 1 = z* R z.
+  REQUIRE(g.feasible == Certainty::refuted);
+  REQUIRE(g.reason.find("no symmetric solution") != std::string::npos);
   REQUIRE(g.margin < 1e-12);
   // A not Hurwitz: no positive definite solution whatever R and Q are.
   const DnnRiccatiResult h = solve_dnn_riccati(decimal_matrix({{"0.5", "0"}, {"0", "-1"}}),
                                                decimal_matrix({{"0.1", "0"}, {"0", "0.1"}}),
                                                decimal_matrix({{"1", "0"}, {"0", "1"}}));
-  REQUIRE_FALSE(h.feasible);
+  REQUIRE(h.feasible == Certainty::refuted);
   REQUIRE(h.reason.find("not Hurwitz") != std::string::npos);
   // Bad input: Q not positive definite.
   REQUIRE_THROWS_AS(solve_dnn_riccati(a, decimal_matrix({{"1"}}), decimal_matrix({{"-2"}})), std::invalid_argument);
@@ -384,7 +385,7 @@ TEST_CASE("DNN Riccati condition: feasible with proof, infeasible with the margi
   const DnnRiccatiResult k = solve_dnn_riccati(decimal_matrix({{"-2", "0.5", "0"}, {"0", "-1.5", "0.3"}, {"0.1", "0", "-1"}}),
                                                decimal_matrix({{"0.2", "0.05", "0"}, {"0.05", "0.1", "0"}, {"0", "0", "0.1"}}),
                                                decimal_matrix({{"1", "0", "0"}, {"0", "1", "0"}, {"0", "0", "1"}}));
-  REQUIRE(k.feasible);
+  REQUIRE(k.feasible == Certainty::proved);
   REQUIRE(k.verified);
   REQUIRE(k.positive_definite == Certainty::proved);
   REQUIRE(k.residual < 1e-12);
@@ -442,7 +443,7 @@ TEST_CASE("DNN observer data of eq. 17: R_j and Q_j") {
   for (int j = 0; j < 2; ++j) {
     const DnnRiccatiResult res = solve_dnn_riccati(data[j].A, data[j].R, data[j].Q);
     INFO("j = " << j + 1 << ": " << res.reason);
-    REQUIRE(res.feasible);
+    REQUIRE(res.feasible == Certainty::proved);
     REQUIRE(res.positive_definite == Certainty::proved);
   }
   d.Lambda_phi = decimal_matrix({{"0"}});

@@ -12,9 +12,13 @@
 #include "numerics/eigen_interval.hpp"
 #include "synthesis/ball_matrix.hpp"
 #include "synthesis/dnn_observer.hpp"
+#include "synthesis/frequency_witness.hpp"
 #include "synthesis/gains.hpp"
 #include "synthesis/lyapunov.hpp"
+#include "synthesis/power_scaling.hpp"
 #include "synthesis/riccati.hpp"
+#include "synthesis/structural.hpp"
+#include "synthesis/undecided.hpp"
 #include "synthesis/verified_matrix.hpp"
 
 using namespace sliver;
@@ -501,4 +505,118 @@ TEST_CASE("pole placement, observer gain, LQE duality and the feedforward S") {
   REQUIRE((e.L - e.care.X * c.transpose() / 0.5).norm() < 1e-12);
   const Eigen::EigenSolver<MatrixXd> el(a - e.L * c, false);
   REQUIRE(el.eigenvalues().real().maxCoeff() < 0);
+}
+
+TEST_CASE("Structural proofs: only exact zero patterns prove the non-generic negative claims") {
+  MatrixXd saddle(2, 2), rotation(2, 2), swap(2, 2), b(2, 1);
+  saddle << 1, 0, 0, -1;
+  rotation << 0, 1, -1, 0;
+  swap << 0, 1, 1, 0;
+  b << 0, 1;
+  REQUIRE(prove_not_stabilizable(to_interval(saddle), to_interval(b)));
+  MatrixXd integrator(2, 2);
+  integrator << 0, 1, 0, 0;
+  REQUIRE_FALSE(prove_not_stabilizable(to_interval(integrator), to_interval(b)));   // controllable
+  MatrixXd b1(2, 1);
+  b1 << 1, 0;
+  REQUIRE_FALSE(prove_not_stabilizable(to_interval(saddle), to_interval(b1)));      // x2 stable on its own
+  // An unreached block with trace 0 (eigenvalues +-i) is not Hurwitz either.
+  MatrixXd a3 = MatrixXd::Zero(3, 3);
+  a3.topLeftCorner(2, 2) = rotation;
+  a3(2, 2) = -1;
+  MatrixXd b3(3, 1);
+  b3 << 0, 0, 1;
+  REQUIRE(prove_not_stabilizable(to_interval(a3), to_interval(b3)));
+
+  REQUIRE(prove_lyapunov_singular(to_interval(saddle)));
+  REQUIRE(prove_lyapunov_singular(to_interval(rotation)));
+  REQUIRE(prove_lyapunov_singular(to_interval(integrator)));  // eigenvalue 0 (a zero row)
+  REQUIRE_FALSE(prove_lyapunov_singular(to_interval(swap)));  // +-1, but no zero pattern shows it
+  REQUIRE_FALSE(prove_lyapunov_singular(decimal_matrix({{"0.1", "0"}, {"0", "-0.1"}})));  // not point data
+  REQUIRE_FALSE(prove_lyapunov_singular(to_interval(MatrixXd(-MatrixXd::Identity(3, 3)))));
+
+  REQUIRE(prove_imaginary_hamiltonian_mode(to_interval(rotation), to_interval(MatrixXd::Zero(2, 2))));
+  REQUIRE_FALSE(prove_imaginary_hamiltonian_mode(to_interval(rotation), to_interval(MatrixXd::Identity(2, 2))));
+  MatrixXd q1 = MatrixXd::Zero(3, 3);
+  q1(2, 2) = 1;  // Q sees x3 only, and x3 does not depend on the oscillator x1, x2
+  REQUIRE(prove_imaginary_hamiltonian_mode(to_interval(a3), to_interval(q1)));
+  a3(2, 0) = 1;  // now x3 depends on x1: the oscillator is visible through x3
+  REQUIRE_FALSE(prove_imaginary_hamiltonian_mode(to_interval(a3), to_interval(q1)));
+
+  REQUIRE(prove_not_hurwitz(to_interval(saddle)));
+  REQUIRE(prove_not_hurwitz(to_interval(MatrixXd::Zero(2, 2))));
+  REQUIRE(prove_not_hurwitz(to_interval(swap)));  // the inertia test finds the eigenvalue +1
+  REQUIRE_FALSE(prove_not_hurwitz(to_interval(MatrixXd(-MatrixXd::Identity(2, 2)))));
+}
+
+TEST_CASE("Power-of-two scaling: exact for doubles, outward for decimals, no overflow") {
+  REQUIRE(magnitude_exponent(to_interval(MatrixXd::Constant(1, 1, 3.0))) == 1);
+  REQUIRE(magnitude_exponent(to_interval(MatrixXd::Zero(2, 2))) == kZeroExponent);
+  const IntervalMatrix tenth = decimal_matrix({{"0.1"}});
+  const IntervalMatrix scaled = scale_by_power_of_two(tenth, -3);
+  REQUIRE(scaled(0, 0).lower() == tenth(0, 0).lower() / 8);
+  REQUIRE(scaled(0, 0).upper() == tenth(0, 0).upper() / 8);
+  // Below the normal range the bounds are rounded outward.
+  const IntervalMatrix tiny = scale_by_power_of_two(tenth, -1070);
+  REQUIRE(tiny(0, 0).lower() <= std::ldexp(0.1, -1070));
+  REQUIRE(tiny(0, 0).upper() >= std::ldexp(0.1, -1070));
+  REQUIRE(tiny(0, 0).upper() > 0.0);
+  // Hurwitz proofs and Lyapunov solves at extreme scales.
+  REQUIRE(prove_hurwitz(to_interval(MatrixXd(-1e160 * MatrixXd::Identity(3, 3)))) == Certainty::proved);
+  REQUIRE(prove_hurwitz(to_interval(MatrixXd(-1e-300 * MatrixXd::Identity(3, 3)))) == Certainty::proved);
+  const LyapunovResult l = solve_lyapunov(MatrixXd(-1e-200 * MatrixXd::Identity(2, 2)),
+                                          MatrixXd(1e100 * MatrixXd::Identity(2, 2)), LyapunovForm::AtP_PA);
+  REQUIRE(l.verified);
+  REQUIRE(l.positive_definite == Certainty::proved);
+  REQUIRE(contains(l.enclosure(0, 0), 5e299) );
+  REQUIRE(l.P(0, 0) == Approx(5e299).epsilon(1e-14));
+}
+
+TEST_CASE("Lyapunov and CARE: unproved negative claims are undecided, proved ones are errors") {
+  MatrixXd swap(2, 2);
+  swap << 0, 1, 1, 0;
+  REQUIRE_THROWS_AS(solve_lyapunov(swap, MatrixXd::Identity(2, 2), LyapunovForm::AtP_PA), UndecidedAnswer);
+  MatrixXd b(2, 1), r(1, 1);
+  b << 0, 1;
+  r << 1;
+  MatrixXd hidden(2, 2);
+  hidden << 1, 2, -1, -1;  // eigenvalues +-i, not skew-symmetric: with Q = 0 not provable
+  REQUIRE_THROWS_AS(solve_care(hidden, b, MatrixXd::Zero(2, 2), r), UndecidedAnswer);
+  // Q = 1e12 I, R = 1e-10: solved and verified.
+  MatrixXd integrator(2, 2);
+  integrator << 0, 1, 0, 0;
+  const CareResult big = solve_care(integrator, b, MatrixXd(1e12 * MatrixXd::Identity(2, 2)), r);
+  REQUIRE(big.stabilizing == Certainty::proved);
+  REQUIRE(big.K(0, 0) == Approx(1e6).epsilon(1e-12));
+  // A = 0 with B = e2: x1 is reached by no input and does not decay, proved.
+  REQUIRE_THROWS_AS(solve_care(MatrixXd::Zero(2, 2), b, MatrixXd(1e12 * MatrixXd::Identity(2, 2)), r),
+                    NoStabilizingSolution);
+  const CareResult small = solve_care(MatrixXd::Zero(2, 2), MatrixXd::Identity(2, 2), MatrixXd::Identity(2, 2),
+                                      MatrixXd(1e-10 * MatrixXd::Identity(2, 2)));
+  REQUIRE(small.stabilizing == Certainty::proved);
+  // A = 0, B = I, Q = I, R = rI: X = sqrt(r) I, K = I / sqrt(r).
+  REQUIRE(small.enclosure(0, 0).lower() <= 1e-5 * (1 + 1e-15));
+  REQUIRE(small.enclosure(0, 0).upper() >= 1e-5 * (1 - 1e-15));
+  REQUIRE(small.K(0, 0) == Approx(1e5).epsilon(1e-12));
+}
+
+TEST_CASE("DNN Riccati: the frequency witness proves that no symmetric solution exists") {
+  // 2 a p + r p^2 + q = 0 has no real root when a^2 < r q.
+  const auto w = riccati_frequency_witness(decimal_matrix({{"-1"}}), decimal_matrix({{"1"}}), decimal_matrix({{"2"}}), {0.0});
+  REQUIRE(w);
+  REQUIRE(w->gain.lower() > w->reference.upper());
+  // Feasible data (p = 1 for a = -1, r = 1/2, q = 3/2): no frequency violates the bound.
+  std::vector<double> grid;
+  for (int k = -20; k <= 20; ++k) grid.push_back(std::pow(2.0, k * 0.5));
+  REQUIRE_FALSE(riccati_frequency_witness(decimal_matrix({{"-1"}}), decimal_matrix({{"0.5"}}), decimal_matrix({{"1.5"}}), grid));
+  // An oscillatory 2x2 example: lightly damped A, the gain peak at omega ~ 1 exceeds the bound while
+  // omega = 0 does not (|G(0)|^2 = q r / |det A|^2 ...): the solver finds the witness itself.
+  const DnnRiccatiResult d = solve_dnn_riccati(decimal_matrix({{"0", "1"}, {"-1", "-0.1"}}),
+                                               decimal_matrix({{"0", "0"}, {"0", "0.1"}}),
+                                               decimal_matrix({{"0.1", "0"}, {"0", "0.1"}}));
+  REQUIRE(d.feasible == Certainty::refuted);
+  REQUIRE(d.reason.find("no symmetric solution") != std::string::npos);
+  // The boundary case a = -1, r = q = 1 (p = 1 solves it, not stabilizing) is left unknown.
+  const DnnRiccatiResult u = solve_dnn_riccati(decimal_matrix({{"-1"}}), decimal_matrix({{"1"}}), decimal_matrix({{"1"}}));
+  REQUIRE(u.feasible == Certainty::unknown);
 }

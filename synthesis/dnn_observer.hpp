@@ -5,8 +5,8 @@
 //  R2 = K1 (C LK1 C^T + Lxi2^-1) K1^T + 2 LK2^-1
 //  Q2 = (2 f1 lambda_max(Lfbar) + f2 lambda_max(Lftilde)) I + 2 phi_plus v1 Lu
 //       + W1* Ls^-1 W1*^T + W2* Lp^-1 W2*^T + lambda_max(Ls) l_sigma I
-// (Ls = Lambda_sigma, Lp = Lambda_phi, ..., as in /work/shared/seeds/DIGEST.md section 001; the sign
-// choice A_1 = A - K1 C is the digest's: the observer correction +K1 (y - C x^) gives the error
+// (Ls = Lambda_sigma, Lp = Lambda_phi, ..., the paper's weights; the sign choice A_1 = A - K1 C
+// follows from the observer correction +K1 (y - C x^), which gives the error
 // dynamics A - K1 C). Every matrix is an interval matrix; the inverses and lambda_max are verified
 // enclosures, so R_j and Q_j enclose the exact matrices for all data in the intervals.
 // Safe to call in any rounding mode.

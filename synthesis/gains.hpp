@@ -1,7 +1,7 @@
 // Feedback, observer and feedforward gains (floating point, round to nearest; the Riccati-based
 // gains come with the verified solution they are computed from).
 //
-// Conventions (shared/CONTRACTS.md 8): state feedback u = -K x, so the closed loop is A - B K;
+// Conventions: state feedback u = -K x, so the closed loop is A - B K;
 // observer  x^' = A x^ + B u + L (y - C x^), error dynamics A - L C.
 //  * place_poles: eig(A - B K) = poles. Single input: Ackermann's formula K = e_n^T Ctrb^-1 p(A)
 //    (cross-checked; when its achieved poles are off, the Sylvester method below is used instead).

@@ -209,9 +209,22 @@ MatrixXd sylvester_place(const MatrixXd& a, const MatrixXd& b, const std::vector
 
 }  // namespace
 
+namespace {
+
+// A gain that overflowed is no gain: refused rather than printed as nan.
+PlaceResult finite_gain(PlaceResult r) {
+  if (!r.K.allFinite())
+    throw std::invalid_argument("the gain is not finite: the poles or the data are too large for double precision");
+  return r;
+}
+
+}  // namespace
+
 PlaceResult place_poles(const MatrixXd& A, const MatrixXd& B, const std::vector<cdouble>& poles,
                         const PlaceOptions& options) {
   NearestRounding nearest;
+  for (const cdouble& p : poles)
+    if (!std::isfinite(p.real()) || !std::isfinite(p.imag())) throw std::invalid_argument("the poles must be finite");
   const Index n = A.rows();
   if (n == 0 || A.cols() != n) throw std::invalid_argument("A must be a nonempty square matrix");
   if (B.rows() != n || B.cols() == 0)
@@ -233,7 +246,7 @@ PlaceResult place_poles(const MatrixXd& A, const MatrixXd& B, const std::vector<
     } catch (const std::invalid_argument&) {
       // A nearly singular controllability matrix: leave the decision to the Sylvester method.
     }
-    if (have && result.max_pole_error <= 1e-8 * scale) return result;
+    if (have && result.max_pole_error <= 1e-8 * scale) return finite_gain(result);
     // Ackermann's formula is numerically unstable for larger n: try the Sylvester method.
     try {
       PlaceResult alt;
@@ -245,13 +258,13 @@ PlaceResult place_poles(const MatrixXd& A, const MatrixXd& B, const std::vector<
     } catch (const std::invalid_argument&) {
       if (!have) throw;
     }
-    return result;
+    return finite_gain(result);
   }
   result.K = sylvester_place(A, B, ordered, options);
   result.method = "sylvester";
   result.achieved = eigenvalues(A - B * result.K);
   result.max_pole_error = max_pole_error(ordered, result.achieved);
-  return result;
+  return finite_gain(result);
 }
 
 MatrixXd place_observer(const MatrixXd& A, const MatrixXd& C, const std::vector<cdouble>& poles,
@@ -293,7 +306,9 @@ MatrixXd static_feedforward(const MatrixXd& A, const MatrixXd& B, const MatrixXd
   const Eigen::FullPivLU<MatrixXd> dc_lu(dc);
   if (!dc_lu.isInvertible())
     throw std::invalid_argument("feedforward: the DC gain C (A - B K)^-1 B is singular (a zero at s = 0)");
-  return -dc_lu.inverse();
+  const MatrixXd s = -dc_lu.inverse();
+  if (!s.allFinite()) throw std::invalid_argument("feedforward: S is not finite (the DC gain is too small)");
+  return s;
 }
 
 }  // namespace sliver

@@ -595,6 +595,9 @@ LyapunovResult solve_lyapunov(const IntervalMatrix& A, const IntervalMatrix& Q, 
     result.P = scale_by_power_of_two(result.P, p_shift);
     if (result.verified) result.enclosure = scale_by_power_of_two(result.enclosure, p_shift);
   }
+  if (!result.P.allFinite())
+    throw UndecidedAnswer("the solution has entries beyond the double range (P = 2^" + std::to_string(p_shift) +
+                          " times a matrix of size about 1)");
   return result;
 }
 
@@ -610,6 +613,9 @@ Certainty prove_hurwitz(const IntervalMatrix& A) {
   if (A.rows() != A.cols()) return Certainty::unknown;
   // Hurwitz is invariant under positive scaling; scaled to size about 1, the float Lyapunov solve
   // inside neither overflows nor meets its tolerance for no reason.
+  for (Index j = 0; j < A.cols(); ++j)
+    for (Index i = 0; i < A.rows(); ++i)
+      if (is_empty(A(i, j)) || !is_bounded(A(i, j))) return Certainty::unknown;
   const int e = magnitude_exponent(A);
   if (e == kZeroExponent) return Certainty::refuted;
   return lyapunov_detail::prove_hurwitz(ball::to_ball(scale_by_power_of_two(A, -std::clamp(e, -1000, 1000))));

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "numerics/rounding.hpp"
 
@@ -12,7 +13,8 @@ int magnitude_exponent(const IntervalMatrix& m) {
   for (Eigen::Index j = 0; j < m.cols(); ++j)
     for (Eigen::Index i = 0; i < m.rows(); ++i)
       top = std::max({top, std::abs(m(i, j).lower()), std::abs(m(i, j).upper())});
-  if (top == 0.0 || !std::isfinite(top)) return kZeroExponent;
+  if (top == 0.0) return kZeroExponent;
+  if (!std::isfinite(top)) return std::numeric_limits<double>::max_exponent;  // NaN or inf: no scaling can help
   return std::ilogb(top);
 }
 

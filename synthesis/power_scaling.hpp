@@ -13,7 +13,8 @@
 
 namespace sliver {
 
-// floor(log2(max |entry|)) over the interval bounds of m; kZeroExponent when every entry is [0, 0].
+// floor(log2(max |entry|)) over the interval bounds of m; kZeroExponent when every entry is [0, 0],
+// 1024 when a bound is infinite or NaN.
 constexpr int kZeroExponent = -100000;
 int magnitude_exponent(const IntervalMatrix& m);
 

@@ -408,6 +408,9 @@ CareResult solve_care(const IntervalMatrix& A, const IntervalMatrix& B, const In
   if (result.verified) result.enclosure = scale_by_power_of_two(result.enclosure, sc.s_exp);
   result.K = scale_by_power_of_two(result.K, sc.a_exp - b_exp);
   result.hamiltonian_margin = std::ldexp(result.hamiltonian_margin, sc.a_exp);
+  if (!result.X.allFinite() || !result.K.allFinite())
+    throw UndecidedAnswer("the solution has entries beyond the double range (X = 2^" + std::to_string(sc.s_exp) +
+                          " times a matrix of size about 1)");
   return result;
 }
 

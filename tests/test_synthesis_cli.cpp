@@ -222,6 +222,10 @@ TEST_CASE("synth: a suggested but unproved negative claim is unknown, exit 20") 
   const Run t = synth("lyap", R"({"A": [[0, 1], [1, 0]], "Q": [[1, 0], [0, 1]]})", false);
   REQUIRE(t.code == 20);
   REQUIRE(t.out.rfind("unknown: ", 0) == 0);
+  // A solution beyond the double range (p = 1e300 / 2e-320) is no answer to print.
+  const Run huge = synth("lyap", R"({"A": [[-1e-320]], "Q": [[1e300]]})");
+  REQUIRE(huge.code == 20);
+  REQUIRE(nlohmann::json::parse(huge.out)["reason"].get<std::string>().find("double range") != std::string::npos);
   // Decimal data: diag(0.1, -0.1) is an interval box whose members are not all singular.
   REQUIRE(synth("lyap", R"({"A": [[0.1, 0], [0, -0.1]], "Q": [[1, 0], [0, 1]]})").code == 20);
   // Exact doubles: diag(0.5, -0.5) is proved singular.
@@ -292,6 +296,7 @@ TEST_CASE("synth: strict input (unknown keys, non-finite entries and poles)") {
            {"place", R"({"A": [[0, 1], [0, 0]], "B": [[0], [1]], "C": [[1, 0]], "poles": [-1, -2], "observer_poles": ["-inf", -3]})", "observer_poles[0]"},
            {"place", R"({"A": [[0, "inf"], [0, 0]], "B": [[0], [1]], "poles": [-1, -2]})", "A"},
            {"place", R"({"A": [[0, 1], [0, 0]], "B": [[0], [1]]})", "poles"},
+           {"place", R"({"A": [[0, 1], [0, 0]], "B": [[0], [1]], "poles": [[0, 1e308], [0, -1e308]]})", "not finite"},
        }) {
     INFO(kind << " " << spec);
     const Run r = synth(kind, spec);

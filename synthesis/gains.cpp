@@ -288,7 +288,12 @@ CareResult lqr_gain(const IntervalMatrix& A, const IntervalMatrix& B, const Inte
 LqeResult lqe_gain(const IntervalMatrix& A, const IntervalMatrix& C, const IntervalMatrix& W, const IntervalMatrix& V,
                    const RiccatiOptions& options) {
   LqeResult out;
-  out.care = solve_care(A.transpose(), C.transpose(), W, V, options);
+  try {
+    out.care = solve_care(A.transpose(), C.transpose(), W, V, options);
+  } catch (const NoStabilizingSolution& e) {
+    // The reasons speak of (A, B); here they concern the dual pair, i.e. detectability of (C, A).
+    throw NoStabilizingSolution(std::string("dual CARE with (A^T, C^T): ") + e.what());
+  }
   out.L = out.care.K.transpose();
   return out;
 }

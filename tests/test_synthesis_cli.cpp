@@ -155,8 +155,8 @@ TEST_CASE("synth place: K, S and L") {
 
 namespace {
 
-// The observer-data spec of the test above with one field replaced (a JSON fragment `"key": value`).
-std::string observer_spec(const std::string& key, const std::string& value) {
+// The observer-data spec of the test above with fields replaced (`patch`: a JSON object).
+std::string observer_spec_patched(const std::string& patch) {
   nlohmann::json j = nlohmann::json::parse(R"({
     "A": [[-2, 1], [0, -3]], "C": [[1, 0]], "K1": [[0.5], [0.2]],
     "W1": [[0.1, 0], [0, 0.1]], "W2": [[0.2], [0.1]],
@@ -164,8 +164,12 @@ std::string observer_spec(const std::string& key, const std::string& value) {
     "Lambda_1": 2, "Lambda_2": 2, "Lambda_fbar": [[0.1, 0], [0, 0.2]], "Lambda_ftilde": [[0.3, 0], [0, 0.1]],
     "Lambda_K1": 2, "Lambda_K2": 20, "Lambda_u": 0.1, "Q0": 1,
     "delta": 0.1, "f1": 0.5, "f2": 0.25, "l_sigma": 1, "phi_plus": 1, "v1": 0.5})");
-  j[key] = nlohmann::json::parse(value);
+  j.merge_patch(nlohmann::json::parse(patch));
   return j.dump();
+}
+
+std::string observer_spec(const std::string& key, const std::string& value) {
+  return observer_spec_patched("{\"" + key + "\": " + value + "}");
 }
 
 }  // namespace
@@ -276,6 +280,15 @@ TEST_CASE("synth dnn-riccati: Theorem 1's hypotheses are proved before any verdi
   REQUIRE(jk["status"] == "infeasible");
   REQUIRE(jk["riccati_1"]["status"] == "infeasible");
   REQUIRE(jk["riccati_1"]["reason"].get<std::string>().find("not Hurwitz") != std::string::npos);
+  // Large nominal weights make R_1 = W1 Lsigma^-1 W1^T + ... ~ 1e4 I: the gain bound fails at
+  // omega = 0 and the frequency witness proves condition 1 infeasible (R_1 >= 0 by construction).
+  const Run w = synth("dnn-riccati", observer_spec_patched(R"({"W1": [[10, 0], [0, 10]], "Lambda_sigma": 0.01})"));
+  const auto jw = nlohmann::json::parse(w.out);
+  INFO(w.out);
+  REQUIRE(w.code == 0);
+  REQUIRE(jw["status"] == "infeasible");
+  REQUIRE(jw["riccati_1"]["status"] == "infeasible");
+  REQUIRE(jw["riccati_1"]["reason"].get<std::string>().find("no symmetric solution") != std::string::npos);
   // The direct form: Q must be proved positive definite, R positive semidefinite.
   REQUIRE(synth("dnn-riccati", R"({"A": [[-1]], "R": [[-1]], "Q": [[2]]})").code == 2);
   REQUIRE(synth("dnn-riccati", R"({"A": [[-1]], "R": [[1]], "Q": [[0]]})").code == 2);

@@ -122,6 +122,22 @@ bool exactly_negative_transpose(const IntervalMatrix& a, const Indices& p, const
   return true;
 }
 
+// A 2x2 point block with exactly zero trace: its eigenvalues sum to 0 (they are mu and -mu).
+bool zero_trace_pair(const IntervalMatrix& a, const Indices& c) {
+  if (c.size() != 2) return false;
+  const Interval& p = a(c[0], c[0]);
+  const Interval& q = a(c[1], c[1]);
+  return is_point(p) && is_point(q) && p.lower() == -q.lower();
+}
+
+// ... and with a determinant proved > 0 its eigenvalues are +-i sqrt(det), on the imaginary axis.
+bool imaginary_pair(const IntervalMatrix& a, const Indices& c) {
+  if (!zero_trace_pair(a, c)) return false;
+  UpwardRounding up;
+  const Interval det = a(c[0], c[0]) * a(c[1], c[1]) - a(c[0], c[1]) * a(c[1], c[0]);
+  return det.lower() > 0.0;
+}
+
 }  // namespace
 
 std::optional<std::string> prove_not_hurwitz(const IntervalMatrix& A) {
@@ -166,16 +182,25 @@ std::optional<std::string> prove_imaginary_hamiltonian_mode(const IntervalMatrix
   for (Index i = 0; i < n; ++i)
     if (!seen[i]) unseen.push_back(i);
   if (unseen.empty()) return std::nullopt;
-  for (const Indices& c : components(A, unseen))
+  for (const Indices& c : components(A, unseen)) {
     if (exactly_negative_transpose(A, c, c))
       return "the Hamiltonian has eigenvalues on the imaginary axis: the block of " + state_list(c) +
              " of A is exactly skew-symmetric (imaginary eigenvalues) and invisible to Q (exact zeros of A and Q)";
+    if (imaginary_pair(A, c))
+      return "the Hamiltonian has eigenvalues on the imaginary axis: the 2x2 block of " + state_list(c) +
+             " of A has trace exactly 0 and a positive determinant (eigenvalues +-i sqrt(det)) and is invisible "
+             "to Q (exact zeros of A and Q)";
+  }
   return std::nullopt;
 }
 
 std::optional<std::string> prove_lyapunov_singular(const IntervalMatrix& A) {
   if (A.rows() != A.cols() || A.rows() == 0) return std::nullopt;
   const auto cs = components(A, all_states(A.rows()));
+  for (const Indices& c : cs)
+    if (zero_trace_pair(A, c))
+      return "no unique solution: the 2x2 diagonal block of " + state_list(c) +
+             " of A (exact zeros elsewhere) has trace exactly 0, so its eigenvalues satisfy lambda_1 + lambda_2 = 0";
   for (size_t i = 0; i < cs.size(); ++i)
     for (size_t j = i; j < cs.size(); ++j)
       if (exactly_negative_transpose(A, cs[i], cs[j]))

@@ -29,13 +29,14 @@ std::optional<std::string> prove_not_stabilizable(const IntervalMatrix& A, const
 // The Hamiltonian [[A, -G], [-Q, -A^T]] has an eigenvalue on the imaginary axis for every G: the
 // states U that the zero pattern of A never lets reach the support of Q form a block A_UU with
 // A x = [0; A_UU v] and Q x = 0 for x = [0; v], so every eigenvalue of A_UU is one of H; a diagonal
-// block of A_UU that is an exactly skew-symmetric point matrix (e.g. [[0]] or [[0, w], [-w, 0]]) has
-// only imaginary eigenvalues.
+// block of A_UU that is an exactly skew-symmetric point matrix (e.g. [[0]] or [[0, w], [-w, 0]]), or a
+// 2x2 point block with trace exactly 0 and determinant proved > 0, has only imaginary eigenvalues.
 std::optional<std::string> prove_imaginary_hamiltonian_mode(const IntervalMatrix& A, const IntervalMatrix& Q);
 
 // The Lyapunov operator P -> A^T P + P A is singular: two diagonal blocks A_ii and A_jj (i = j
 // allowed) that are point matrices with A_jj = -A_ii^T exactly, so their eigenvalues pair up to
-// lambda + mu = 0 (e.g. diag(1, -1), a zero row, a skew-symmetric block).
+// lambda + mu = 0 (e.g. diag(1, -1), a zero row, a skew-symmetric block), or a 2x2 point block with
+// trace exactly 0 (its two eigenvalues sum to 0, e.g. [[0, 1], [1, 0]]).
 std::optional<std::string> prove_lyapunov_singular(const IntervalMatrix& A);
 
 }  // namespace sliver

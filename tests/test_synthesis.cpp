@@ -531,12 +531,19 @@ TEST_CASE("Structural proofs: only exact zero patterns prove the non-generic neg
   REQUIRE(prove_lyapunov_singular(to_interval(saddle)));
   REQUIRE(prove_lyapunov_singular(to_interval(rotation)));
   REQUIRE(prove_lyapunov_singular(to_interval(integrator)));  // eigenvalue 0 (a zero row)
-  REQUIRE_FALSE(prove_lyapunov_singular(to_interval(swap)));  // +-1, but no zero pattern shows it
+  REQUIRE(prove_lyapunov_singular(to_interval(swap)));  // a 2x2 block with trace exactly 0: +-1
+  MatrixXd a1(3, 3);  // S diag(1, -1, -2) S^-1, S = [[1, 1, 0], [0, 1, 1], [1, 0, 1]]: one dense block
+  a1 << 0, -1, 1, 0.5, -1.5, -0.5, 1.5, -1.5, -0.5;
+  REQUIRE_FALSE(prove_lyapunov_singular(to_interval(a1)));  // singular, but nothing structural shows it
   REQUIRE_FALSE(prove_lyapunov_singular(decimal_matrix({{"0.1", "0"}, {"0", "-0.1"}})));  // not point data
   REQUIRE_FALSE(prove_lyapunov_singular(to_interval(MatrixXd(-MatrixXd::Identity(3, 3)))));
 
   REQUIRE(prove_imaginary_hamiltonian_mode(to_interval(rotation), to_interval(MatrixXd::Zero(2, 2))));
   REQUIRE_FALSE(prove_imaginary_hamiltonian_mode(to_interval(rotation), to_interval(MatrixXd::Identity(2, 2))));
+  MatrixXd hidden(2, 2);
+  hidden << 1, 2, -1, -1;  // trace 0, det 1: eigenvalues +-i
+  REQUIRE(prove_imaginary_hamiltonian_mode(to_interval(hidden), to_interval(MatrixXd::Zero(2, 2))));
+  REQUIRE_FALSE(prove_imaginary_hamiltonian_mode(to_interval(swap), to_interval(MatrixXd::Zero(2, 2))));  // det < 0
   MatrixXd q1 = MatrixXd::Zero(3, 3);
   q1(2, 2) = 1;  // Q sees x3 only, and x3 does not depend on the oscillator x1, x2
   REQUIRE(prove_imaginary_hamiltonian_mode(to_interval(a3), to_interval(q1)));
@@ -575,13 +582,21 @@ TEST_CASE("Power-of-two scaling: exact for doubles, outward for decimals, no ove
 TEST_CASE("Lyapunov and CARE: unproved negative claims are undecided, proved ones are errors") {
   MatrixXd swap(2, 2);
   swap << 0, 1, 1, 0;
-  REQUIRE_THROWS_AS(solve_lyapunov(swap, MatrixXd::Identity(2, 2), LyapunovForm::AtP_PA), UndecidedAnswer);
+  REQUIRE_THROWS_AS(solve_lyapunov(swap, MatrixXd::Identity(2, 2), LyapunovForm::AtP_PA), std::invalid_argument);
+  MatrixXd a1(3, 3);  // eigenvalues 1, -1, -2 in one dense block
+  a1 << 0, -1, 1, 0.5, -1.5, -0.5, 1.5, -1.5, -0.5;
+  REQUIRE_THROWS_AS(solve_lyapunov(a1, MatrixXd::Identity(3, 3), LyapunovForm::AtP_PA), UndecidedAnswer);
   MatrixXd b(2, 1), r(1, 1);
   b << 0, 1;
   r << 1;
   MatrixXd hidden(2, 2);
-  hidden << 1, 2, -1, -1;  // eigenvalues +-i, not skew-symmetric: with Q = 0 not provable
-  REQUIRE_THROWS_AS(solve_care(hidden, b, MatrixXd::Zero(2, 2), r), UndecidedAnswer);
+  hidden << 1, 2, -1, -1;  // eigenvalues +-i (trace 0, det 1), Q = 0: proved
+  REQUIRE_THROWS_AS(solve_care(hidden, b, MatrixXd::Zero(2, 2), r), NoStabilizingSolution);
+  MatrixXd a2(3, 3);  // S [[0, 1, 0], [-1, 0, 0], [0, 0, -1]] S^-1: +-i and -1 in one dense block
+  a2 << 0, 1, -1, 0, 0, -1, 1, 0, -1;
+  MatrixXd b3(3, 1);
+  b3 << 0, 0, 1;
+  REQUIRE_THROWS_AS(solve_care(a2, b3, MatrixXd::Zero(3, 3), r), UndecidedAnswer);
   // Q = 1e12 I, R = 1e-10: solved and verified.
   MatrixXd integrator(2, 2);
   integrator << 0, 1, 0, 0;

@@ -215,15 +215,17 @@ TEST_CASE("synth: badly scaled well-posed problems are solved, not refused") {
 }
 
 TEST_CASE("synth: a suggested but unproved negative claim is unknown, exit 20") {
-  // The eigenvalues +-1 of [[0, 1], [1, 0]] sum to 0, but no exact zero pattern proves it.
-  const Run l = synth("lyap", R"({"A": [[0, 1], [1, 0]], "Q": [[1, 0], [0, 1]]})");
+  // S diag(1, -1, -2) S^-1 (S = [[1, 1, 0], [0, 1, 1], [1, 0, 1]]): the eigenvalues 1 and -1 sum to 0,
+  // but A is one dense block and nothing structural proves it.
+  const char* a1 = R"({"A": [[0, -1, 1], [0.5, -1.5, -0.5], [1.5, -1.5, -0.5]], "Q": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]})";
+  const Run l = synth("lyap", a1);
   REQUIRE(l.code == 20);
   const auto jl = nlohmann::json::parse(l.out);
   REQUIRE(jl["status"] == "unknown");
   REQUIRE(jl["reason"].get<std::string>().find("neither proved nor refuted") != std::string::npos);
   REQUIRE(l.err.empty());
   // Without --json: one line on stdout.
-  const Run t = synth("lyap", R"({"A": [[0, 1], [1, 0]], "Q": [[1, 0], [0, 1]]})", false);
+  const Run t = synth("lyap", a1, false);
   REQUIRE(t.code == 20);
   REQUIRE(t.out.rfind("unknown: ", 0) == 0);
   // A solution beyond the double range (p = 1e300 / 2e-320) is no answer to print.
@@ -232,15 +234,23 @@ TEST_CASE("synth: a suggested but unproved negative claim is unknown, exit 20") 
   REQUIRE(nlohmann::json::parse(huge.out)["reason"].get<std::string>().find("double range") != std::string::npos);
   // Decimal data: diag(0.1, -0.1) is an interval box whose members are not all singular.
   REQUIRE(synth("lyap", R"({"A": [[0.1, 0], [0, -0.1]], "Q": [[1, 0], [0, 1]]})").code == 20);
-  // Exact doubles: diag(0.5, -0.5) is proved singular.
+  // Exact doubles: diag(0.5, -0.5) and [[0, 1], [1, 0]] (trace exactly 0) are proved singular.
   const Run p = synth("lyap", R"({"A": [[0.5, 0], [0, -0.5]], "Q": [[1, 0], [0, 1]]})");
   REQUIRE(p.code == 2);
   REQUIRE(p.err.find("no unique solution") != std::string::npos);
-  // CARE with Q = 0 and A with eigenvalues +-i that is not skew-symmetric: the Hamiltonian has them
-  // on the axis, but that is not proved, so no "no stabilizing solution".
-  const Run c = synth("care", R"({"A": [[1, 2], [-1, -1]], "B": [[0], [1]], "Q": [[0, 0], [0, 0]], "R": [[1]]})");
+  const Run sw = synth("lyap", R"({"A": [[0, 1], [1, 0]], "Q": [[1, 0], [0, 1]]})");
+  REQUIRE(sw.code == 2);
+  REQUIRE(sw.err.find("trace exactly 0") != std::string::npos);
+  // CARE with Q = 0 and A = S [[0, 1, 0], [-1, 0, 0], [0, 0, -1]] S^-1 (eigenvalues +-i, -1, one dense
+  // block): the Hamiltonian has +-i, but that is not proved, so no "no stabilizing solution".
+  const Run c = synth("care", R"({"A": [[0, 1, -1], [0, 0, -1], [1, 0, -1]], "B": [[0], [0], [1]],
+                                  "Q": [[0, 0, 0], [0, 0, 0], [0, 0, 0]], "R": [[1]]})");
   REQUIRE(c.code == 20);
   REQUIRE(nlohmann::json::parse(c.out)["status"] == "unknown");
+  // The 2x2 A = [[1, 2], [-1, -1]] (trace exactly 0, det 1: +-i) with Q = 0 is proved.
+  const Run c2 = synth("care", R"({"A": [[1, 2], [-1, -1]], "B": [[0], [1]], "Q": [[0, 0], [0, 0]], "R": [[1]]})");
+  REQUIRE(c2.code == 1);
+  REQUIRE(c2.err.find("imaginary axis") != std::string::npos);
   // DNN boundary case a = -1, r = q = 1: p = 1 solves it (not stabilizing), the Hamiltonian has a
   // double eigenvalue 0; neither feasibility nor infeasibility is proved.
   const Run d = synth("dnn-riccati", R"({"A": [[-1]], "R": [[1]], "Q": [[1]]})");

@@ -15,6 +15,7 @@
 #include "runtime/observer_ismo.hpp"
 #include "runtime/observer_least_squares.hpp"
 #include "runtime/plant_adapters.hpp"
+#include "synthesis/undecided.hpp"
 
 namespace sliver::runtime {
 namespace {
@@ -255,6 +256,8 @@ void build_ismc(Scenario& sc, MotorLawInput& in) {
       P = lyapunov_AtP_PA(a_cl, read_matrix2(law_json, "Q", Eigen::Matrix2d::Identity()));
     } catch (const std::invalid_argument& e) {
       throw ScenarioError(std::string("law \"ismc\": ") + e.what());
+    } catch (const UndecidedAnswer& e) {  // the design needs a P: an undecided solve cannot give one
+      throw ScenarioError(std::string("law \"ismc\": no P could be computed: ") + e.what());
     }
   }
   if (std::abs(P(0, 1) - P(1, 0)) > 1e-12 * P.norm() || P.determinant() <= 0 || P(0, 0) <= 0)

@@ -90,6 +90,7 @@ SimulateOutcome simulate_to_directory(const nlohmann::json& scenario_json, const
         summary["certification"] = certificate_json(c);
       }
     } catch (const std::invalid_argument& e) {
+      if (certify_boxes > 0) summary["certified"] = false;
       summary["certification"] = {{"error", e.what()}};
       out.warnings.push_back(std::string("no certificate: ") + e.what());
     }

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
+#include <boost/random/uniform_real_distribution.hpp>
 #include <random>
 #include <set>
 #include <sstream>
@@ -101,7 +102,8 @@ class SampleSet {
     // worst points of F tend to lie there. Parameters are at a corner of their box half the time.
     std::mt19937_64 rng(seed * 0x9E3779B97F4A7C15ULL + 0x5DEECE66DULL);
     auto uniform = [&rng](double lo, double hi) {
-      return std::min(hi, std::uniform_real_distribution<double>(lo, std::nextafter(hi, kInf))(rng));
+      // Boost's distribution: the same samples with every standard library.
+      return std::min(hi, boost::random::uniform_real_distribution<double>(lo, std::nextafter(hi, kInf))(rng));
     };
     std::vector<double> point(layout.num_variables, 0.0);
     for (std::size_t tries = 0; count() < corners_ + random_count && tries < 50 * random_count + 50; ++tries) {

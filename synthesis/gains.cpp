@@ -5,6 +5,7 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <boost/random/normal_distribution.hpp>
 #include <random>
 #include <stdexcept>
 
@@ -173,7 +174,8 @@ MatrixXd sylvester_place(const MatrixXd& a, const MatrixXd& b, const std::vector
   const Index n = a.rows(), m = b.cols();
   const MatrixXd lambda = pole_matrix(poles, m);
   std::mt19937 gen(options.seed);
-  std::normal_distribution<double> normal;
+  // Boost's distribution: the same draws with every standard library (std:: leaves the method open).
+  boost::random::normal_distribution<double> normal;
   MatrixXd best_k;
   double best_cond = kInf;
   // When a requested pole is an eigenvalue of A the Sylvester equation is singular: shift A by a

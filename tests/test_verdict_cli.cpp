@@ -114,9 +114,19 @@ TEST_CASE("simulate: a diverging state feedback with an indefinite P is not cert
   const CliRun r = run_sliver("simulate '" + scenario + "' --out '" + out.string() + "' --quiet");
   REQUIRE(fs::exists(out / "summary.json"));
   const sliver::Json summary = json_of(read_text(out / "summary.json"));
+  // No P common to the parameter box exists for this gain: the loop runs uncertified.
   CHECK(summary["certified"] == false);
-  CHECK(summary["certification"]["lyapunov"] == false);
   (void)r;
+  // The same loop with an indefinite P written in the scenario: the decrease may be checked, but the
+  // loop is never certified because V is not positive definite.
+  const fs::path out2 = cli_scratch_dir() / "sf_diverging_given_p";
+  const std::string with_p = write_scratch_file(
+      R"J({"plant": "motor-rig", "law": {"name": "state-feedback", "k": [-100, -100], "P": [[1, 0], [0, -1]]}, "Ts": 0.001, "horizon": 1})J");
+  run_sliver("simulate '" + with_p + "' --out '" + out2.string() + "' --quiet");
+  REQUIRE(fs::exists(out2 / "summary.json"));
+  const sliver::Json summary2 = json_of(read_text(out2 / "summary.json"));
+  CHECK(summary2["certified"] == false);
+  CHECK(summary2["certification"]["lyapunov"] == false);
 }
 
 TEST_CASE("SIGINT stops a run with exit 130 and no output") {

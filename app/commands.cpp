@@ -17,8 +17,10 @@ int run_command_line(int argc, char** argv) {
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = cli.exit(e);
-    return code == 0 ? 0 : kExitBadInput;
+    if (e.get_exit_code() == 0) return cli.exit(e);  // --help, --version
+    // One line, like every other input error (CLI11's own report adds a "Run with --help" line).
+    std::cerr << "sliver: " << e.what() << "\n";
+    return kExitBadInput;
   }
   return action ? action() : kExitBadInput;
 }

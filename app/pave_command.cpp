@@ -1,8 +1,10 @@
 // sliver pave: pave parameter boxes into certified / refuted / undecided boxes, with JSON and a picture.
+#include <cmath>
 #include <iostream>
 #include <sstream>
 
 #include "app/builtin_specs.hpp"
+#include "app/option_checks.hpp"
 #include "numerics/json_decimal.hpp"
 #include "app/output_files.hpp"
 #include "app/pave_plot.hpp"
@@ -106,7 +108,11 @@ int run_pave(const PaveCliOptions& o) {
       if (std::find(options.paved.begin(), options.paved.end(), index) != options.paved.end())
         throw std::invalid_argument("--over: '" + name + "' given twice");
       options.paved.push_back(index);
-      widest = std::max(widest, width(problem.params[index - problem.states.size()].outer));
+      const Interval& range = problem.params[index - problem.states.size()].outer;
+      if (!(std::nextafter(range.lower(), kInf) < range.upper()))
+        throw std::invalid_argument("--over: the range of '" + name +
+                                    "' has no double strictly inside, so it cannot be split");
+      widest = std::max(widest, width(range));
     }
     axes_names = o.axes.empty() ? std::vector<std::string>(over.begin(), over.begin() + std::min<std::size_t>(2, over.size()))
                                 : split_names(o.axes);
@@ -159,11 +165,13 @@ void add_pave_command(CLI::App& cli, Action& action) {
   CLI::App* cmd = cli.add_subcommand("pave", "Pave parameter boxes into certified, refuted and undecided sets");
   cmd->add_option("spec", o->spec, "Spec JSON file, or builtin:NAME (" + builtin_spec_names() + ")")->required();
   cmd->add_option("--over", o->over, "Comma-separated parameters to pave")->required();
-  cmd->add_option("--min-width", o->min_width, "Do not split paved sides narrower than this (default: 1/100 of the widest)");
-  cmd->add_option("--state-min-width", o->state_min_width, "Minimum width of state sides (default: the spec's min_width)");
+  cmd->add_option("--min-width", o->min_width, "Do not split paved sides narrower than this (default: 1/100 of the widest)")
+      ->check(positive_finite());
+  cmd->add_option("--state-min-width", o->state_min_width, "Minimum width of state sides (default: the spec's min_width)")
+      ->check(positive_finite());
   cmd->add_option("--out", o->out, "Directory for pave.json, pave.png, pave.svg");
   cmd->add_option("--axes", o->axes, "One or two paved parameters for the picture (default: the first two)");
-  cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)");
+  cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(integer_in(0, kMaxThreads));
   cmd->add_flag("--json", o->json, "Print the paving as JSON");
   cmd->add_flag("--quiet", o->quiet, "No progress on stderr");
   cmd->callback([&action, o] { action = [o] { return run_pave(*o); }; });

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <memory>
 
+#include "app/option_checks.hpp"
 #include "app/subcommands.hpp"
 #include "verify/spec_json.hpp"
 #include "runtime/output.hpp"
@@ -49,6 +50,7 @@ namespace {
 struct SimulateOptions {
   std::string scenario, out;
   bool quiet = false;
+  bool allow_long = false;
   std::size_t certify_boxes = 20000;
 };
 
@@ -59,7 +61,7 @@ int run_simulate(const SimulateOptions& o) {
   nlohmann::json scenario;
   try {
     scenario = runtime::read_scenario_file(o.scenario);
-    auto outcome = runtime::simulate_to_directory(scenario, o.out, !o.quiet);
+    auto outcome = runtime::simulate_to_directory(scenario, o.out, !o.quiet, o.allow_long);
     if (outcome.summary.contains("certify_spec") && o.certify_boxes > 0) {
       const std::string spec = (std::filesystem::path(o.out) / "certify_spec.json").string();
       try {
@@ -103,7 +105,10 @@ void add_simulate_command(CLI::App& cli, Action& action) {
   cmd->add_flag("--quiet", options->quiet, "No progress or notes on stderr");
   cmd->add_option("--certify-boxes", options->certify_boxes,
                   "Box budget of the verifier run on certify_spec.json (0: do not run it)")
-      ->default_val(20000);
+      ->default_val(20000)
+      ->check(integer_in(0, kMaxBoxes));
+  cmd->add_flag("--allow-long", options->allow_long,
+                "Run scenarios of more than 1e8 samples or 1e9 integration steps (refused without it)");
   cmd->callback([&action, options] { action = [options] { return run_simulate(*options); }; });
 }
 

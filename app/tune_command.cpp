@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "numerics/json_decimal.hpp"
+#include "app/option_checks.hpp"
 #include "app/output_files.hpp"
 #include "app/subcommands.hpp"
 #include "app/tune_spec.hpp"
@@ -126,7 +127,6 @@ int run_tune(const TuneOptions& o) {
       if (*o.seed < 0) throw std::invalid_argument("--seed must be >= 0");
       t.options.search.seed = static_cast<std::uint64_t>(*o.seed);
     }
-    if (o.threads < 0 || o.threads > 1024) throw std::invalid_argument("--threads must be from 0 to 1024");
     t.options.threads = o.threads;
   } catch (const std::exception& e) {
     std::cerr << "sliver tune: " << e.what() << "\n";
@@ -173,7 +173,8 @@ void add_tune_command(CLI::App& cli, Action& action) {
   cmd->add_flag("--json", o->json, "Print the result as JSON");
   cmd->add_flag("--quiet", o->quiet, "No progress on stderr");
   cmd->add_option("--seed", o->seed, "Seed of the global search (default: the spec's, else 1)");
-  cmd->add_option("--threads", o->threads, "Verifier threads (default: all cores; the answer does not depend on it)");
+  cmd->add_option("--threads", o->threads, "Verifier threads (default: all cores; the answer does not depend on it)")
+      ->check(integer_in(0, kMaxThreads));
   cmd->add_option("--out", o->out, "Also write the JSON result to this file (atomically)");
   cmd->callback([&action, o] { action = [o] { return run_tune(*o); }; });
 }

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "app/builtin_specs.hpp"
+#include "app/option_checks.hpp"
 #include "numerics/json_decimal.hpp"
 #include "app/subcommands.hpp"
 #include "verify/spec_json.hpp"
@@ -95,9 +96,12 @@ void add_verify_command(CLI::App& cli, Action& action) {
   CLI::App* cmd = cli.add_subcommand("verify", "Prove L V < -q^T|x| over a state x parameter box (exit 0 proved, 10 refuted, 20 unknown)");
   cmd->add_option("spec", o->spec, "Spec JSON file, or builtin:NAME (" + builtin_spec_names() + ")")->required();
   cmd->add_flag("--json", o->json, "Print the result as JSON");
-  cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)");
-  cmd->add_option("--max-boxes", o->max_boxes, "Budget of boxes to process")->default_val(2'000'000);
-  cmd->add_option("--min-width", o->min_width, "Do not split sides narrower than this (default: the spec's min_width, else 1e-3)");
+  cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(integer_in(0, kMaxThreads));
+  cmd->add_option("--max-boxes", o->max_boxes, "Budget of boxes to process")
+      ->default_val(2'000'000)
+      ->check(integer_in(1, kMaxBoxes));
+  cmd->add_option("--min-width", o->min_width, "Do not split sides narrower than this (default: the spec's min_width, else 1e-3)")
+      ->check(positive_finite());
   cmd->add_flag("--quiet", o->quiet, "No progress on stderr");
   cmd->add_flag("--natural-only", o->natural_only, "Use only the natural interval extension (no affine, no centered form)");
   cmd->callback([&action, o] { action = [o] { return run_verify(*o); }; });

@@ -22,7 +22,9 @@ using Json = nlohmann::ordered_json;
 
 constexpr char kDecimalMarker = '\x1d';
 
-// Throws std::invalid_argument with nlohmann's one-line message on malformed JSON.
+// Strict: throws std::invalid_argument with a one-line message (and where it is known, the line and
+// column, or the key path such as 'states') on malformed JSON, a NUL byte, bytes that are not UTF-8, a
+// key written twice in one object, and a string holding U+0000 or the marker U+001D.
 Json parse_json_keeping_decimals(std::string_view text);
 
 // Is this value a number stored as its decimal text?
@@ -39,6 +41,9 @@ Json restore_numbers(const Json& value);
 // Throws std::invalid_argument ("unknown key 'k'", plus " in 'where'" when `where` is given) for a
 // key of `object` outside `allowed`, and ("'where' must be an object") if it is not an object.
 void require_known_keys(const Json& object, const std::set<std::string>& allowed, const std::string& where = "");
+// The same check for the plain (key-sorted) nlohmann::json that simulate scenarios are held in.
+void require_known_keys(const nlohmann::json& object, const std::set<std::string>& allowed,
+                        const std::string& where = "");
 
 // Reads a JSON file with parse_json_keeping_decimals; throws std::invalid_argument naming the path on
 // I/O or JSON errors.

@@ -5,6 +5,8 @@
 #include <set>
 #include <sstream>
 
+#include "numerics/decimal.hpp"
+#include "numerics/json_input.hpp"
 #include "runtime/adaptive_smc.hpp"
 #include "runtime/certify_spec.hpp"
 #include "runtime/law_classical_smc.hpp"
@@ -79,8 +81,11 @@ class Params {
   }
   void ignore(const std::string& key) { used_.insert(key); }
   void finish() const {
-    for (const auto& [key, value] : j_.items())
-      if (!used_.count(key)) throw ScenarioError(where_ + ": unknown key \"" + key + "\"");
+    try {
+      require_known_keys(j_, used_, where_);
+    } catch (const std::invalid_argument& e) {
+      throw ScenarioError(e.what());
+    }
   }
 
  private:
@@ -278,31 +283,39 @@ std::unique_ptr<AdaptiveGain> build_gain(const std::string& law, Params& lp) {
 
 }  // namespace
 
+json parse_scenario_text(std::string_view text) {
+  try {
+    // The strict reader (duplicate keys, NUL bytes, invalid UTF-8, numbers beyond a double); the
+    // decimal texts it keeps become the nearest doubles.
+    return json(restore_numbers(parse_json_keeping_decimals(text)));
+  } catch (const std::invalid_argument& e) {
+    throw ScenarioError(std::string("not valid JSON: ") + e.what());
+  }
+}
+
 json read_scenario_file(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError("cannot read scenario file " + path);
   std::stringstream buffer;
   buffer << in.rdbuf();
   try {
-    return json::parse(buffer.str());
-  } catch (const json::exception& e) {  // syntax errors, and numbers that overflow a double (1e999)
-    std::string what = e.what();
-    const auto pos = what.find("] ");
-    throw ScenarioError("scenario " + path + " is not valid JSON: " + (pos == std::string::npos ? what : what.substr(pos + 2)));
+    return parse_scenario_text(buffer.str());
+  } catch (const ScenarioError& e) {
+    throw ScenarioError("scenario " + path + " is " + e.what());
   }
 }
 
-static Scenario build_scenario_checked(const json& j);
+static Scenario build_scenario_checked(const json& j, bool allow_long);
 
-Scenario build_scenario(const json& j) {
+Scenario build_scenario(const json& j, bool allow_long) {
   try {
-    return build_scenario_checked(j);
+    return build_scenario_checked(j, allow_long);
   } catch (const json::exception& e) {  // a value of the wrong JSON type somewhere
     throw ScenarioError(std::string("scenario: ") + e.what());
   }
 }
 
-static Scenario build_scenario_checked(const json& j) {
+static Scenario build_scenario_checked(const json& j, bool allow_long) {
   if (!j.is_object()) throw ScenarioError("scenario must be a JSON object");
   Params top(j, "scenario");
   top.ignore("plant");
@@ -320,7 +333,6 @@ static Scenario build_scenario_checked(const json& j) {
   if (!(o.sample_time > 0)) throw ScenarioError("scenario: \"Ts\" must be positive");
   o.horizon = top.required("horizon");
   if (!(o.horizon > 0)) throw ScenarioError("scenario: \"horizon\" must be positive");
-  if (o.horizon / o.sample_time > 1e9) throw ScenarioError("scenario: more than 1e9 samples");
   const double seed = top.number("seed", 1.0);
   if (seed < 0 || seed != std::floor(seed) || seed > 9.007199254740992e15)
     throw ScenarioError("scenario: \"seed\" must be a non-negative integer");
@@ -329,6 +341,13 @@ static Scenario build_scenario_checked(const json& j) {
   if (substeps < 1 || substeps != std::floor(substeps) || substeps > 1e6)
     throw ScenarioError("scenario: \"substeps\" must be a positive integer");
   o.substeps = static_cast<int>(substeps);
+  const double samples = o.horizon / o.sample_time;
+  if (!(samples <= kMaxSamplesAllowed))
+    throw ScenarioError("scenario: \"horizon\" / \"Ts\" is more than 1e15 samples");
+  if (!allow_long && (samples > kMaxSamples || samples * substeps > kMaxSteps))
+    throw ScenarioError("scenario: \"horizon\" / \"Ts\" is " + format_double(std::ceil(samples)) +
+                        " samples of " + std::to_string(o.substeps) +
+                        " steps (limits 1e8 samples, 1e9 steps; allow a long run explicitly: simulate --allow-long)");
   const std::string integrator = top.string("integrator", "rk4");
   if (integrator == "rk4")
     o.integrator = Integrator::rk4;
@@ -336,8 +355,12 @@ static Scenario build_scenario_checked(const json& j) {
     o.integrator = Integrator::dopri5;
   else
     throw ScenarioError("scenario: unknown integrator \"" + integrator + "\" (rk4, dopri5)");
-  o.abs_tol = top.positive("abs_tol", o.abs_tol);
-  o.rel_tol = top.positive("rel_tol", o.rel_tol);
+  // Below about 1e-14 the error estimate of dopri5 is rounding noise: the step size would shrink
+  // without end instead of meeting the tolerance.
+  o.abs_tol = top.number("abs_tol", o.abs_tol);
+  if (!(o.abs_tol >= 1e-14 && o.abs_tol <= 1)) throw ScenarioError("scenario: \"abs_tol\" must be in [1e-14, 1]");
+  o.rel_tol = top.number("rel_tol", o.rel_tol);
+  if (!(o.rel_tol >= 1e-14 && o.rel_tol <= 1)) throw ScenarioError("scenario: \"rel_tol\" must be in [1e-14, 1]");
   if (j.contains("saturation")) {
     const auto [lo, hi] = top.range("saturation", {0.0, 0.0});
     if (!(lo < hi)) throw ScenarioError("scenario: \"saturation\" must be [lo, hi] with lo < hi");

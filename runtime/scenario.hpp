@@ -1,7 +1,8 @@
 // Scenario files of `sliver simulate` (format in docs/runtime.md): which plant, which law, which
 // monitors (observers that run beside the controller), sampling, horizon, noise seed, integrator,
 // saturation. build_scenario validates everything (unknown names or keys, missing gains, Ts ≤ 0,
-// non-finite or non-numeric values) and throws ScenarioError with a one-line message.
+// non-finite or non-numeric values, dopri5 tolerances outside [1e-14, 1], too many samples) and throws
+// ScenarioError with a one-line message.
 #pragma once
 
 #include <memory>
@@ -9,6 +10,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "runtime/simulator.hpp"
@@ -31,9 +33,16 @@ struct Scenario {
   std::vector<Monitor*> monitor_pointers() const;
 };
 
-Scenario build_scenario(const nlohmann::json& scenario);
+// A run of more than kMaxSamples samples (horizon / Ts) or kMaxSteps integration steps (samples ×
+// substeps) is refused unless allow_long is set (`simulate --allow-long`): a typo in Ts should not
+// start a run of days. Even then kMaxSamplesAllowed bounds the count (it must fit the sample counter).
+constexpr double kMaxSamples = 1e8, kMaxSteps = 1e9, kMaxSamplesAllowed = 1e15;
+Scenario build_scenario(const nlohmann::json& scenario, bool allow_long = false);
 
-// Reads and parses a scenario file (ScenarioError on I/O or JSON syntax errors).
+// Reads and parses a scenario file with the strict JSON reader (ScenarioError on I/O or JSON errors,
+// duplicate keys, NUL bytes, invalid UTF-8).
 nlohmann::json read_scenario_file(const std::string& path);
+// The same for scenario text already in memory (ScenarioError on JSON errors).
+nlohmann::json parse_scenario_text(std::string_view text);
 
 }  // namespace sliver::runtime

@@ -47,8 +47,9 @@ std::vector<Figure> default_figures(const SimResult& r, const std::string& csv, 
   return figures;
 }
 
-SimulateOutcome simulate_to_directory(const nlohmann::json& scenario_json, const std::string& dir, bool progress) {
-  Scenario sc = build_scenario(scenario_json);
+SimulateOutcome simulate_to_directory(const nlohmann::json& scenario_json, const std::string& dir, bool progress,
+                                      bool allow_long) {
+  Scenario sc = build_scenario(scenario_json, allow_long);
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir)) throw std::runtime_error("cannot create output directory " + dir);

@@ -21,8 +21,10 @@ struct SimulateOutcome {
   nlohmann::json summary;
 };
 
-// Throws ScenarioError for bad input, std::runtime_error for I/O failures.
-SimulateOutcome simulate_to_directory(const nlohmann::json& scenario, const std::string& directory, bool progress);
+// Throws ScenarioError for bad input, std::runtime_error for I/O failures. allow_long: see
+// build_scenario.
+SimulateOutcome simulate_to_directory(const nlohmann::json& scenario, const std::string& directory, bool progress,
+                                      bool allow_long = false);
 
 // Runs the scenario in memory (no rows kept, no files) and returns its metrics (metrics_json) with
 // "diverged" (bool) added. Throws ScenarioError for bad input. Used by gain tuning's simulation cost.

@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages sliver needs to build, test and benchmark. Idempotent; run as root.
+# Installs the Debian 12 packages sliver needs to build, test, fuzz (clang and its libFuzzer runtime)
+# and benchmark. Idempotent; run as root.
 set -euo pipefail
 packages=(
   cmake g++ make pkg-config
   libboost-dev libeigen3-dev coinor-libipopt-dev libnlopt-cxx-dev catch2 libginac-dev
   nlohmann-json3-dev libcli11-dev libtbb-dev libmpfr-dev libgmp-dev gnuplot-nox
   libmpfi-dev libbenchmark-dev libslicot-dev
+  clang libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -131,6 +131,8 @@ ItoProblem problem_from_json(const json& spec) {
   }
   if (spec.contains("V")) {
     p.lyapunov = expression_text(spec.at("V"), "V");
+    // An empty text would read as "no V given" further on (the P form).
+    if (p.lyapunov.find_first_not_of(" \t\r\n") == std::string::npos) throw std::invalid_argument("'V' is empty");
   } else {
     const json& m = require_array(spec, "P");
     if (m.size() != n) throw std::invalid_argument("'P' must be " + std::to_string(n) + "x" + std::to_string(n));
@@ -153,7 +155,9 @@ ItoProblem problem_from_json(const json& spec) {
     if (q.size() != n) throw std::invalid_argument("'q' has " + std::to_string(q.size()) + " entries for " + std::to_string(n) + " states");
     for (std::size_t i = 0; i < n; ++i) {
       const std::string t = decimal_text(q[i], "q[" + std::to_string(i) + "]");
-      if (enclose_decimal(t).lower() < 0) throw std::invalid_argument("q[" + std::to_string(i) + "] must be >= 0");
+      const Interval qi = enclose_decimal(t);
+      if (!(qi.lower() >= 0) || !std::isfinite(qi.upper()))
+        throw std::invalid_argument("q[" + std::to_string(i) + "] must be finite and >= 0");
       p.rates.push_back(t);
     }
   }

@@ -19,7 +19,9 @@ option(SLIVER_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 # nor reassociate. -ffast-math is never used anywhere.
 add_compile_options(-Wall -Wextra -Wpedantic -frounding-math -fno-fast-math)
 # GCC 12 reports false -Wrestrict positives inside libstdc++ string code (GCC bug 105329).
-add_compile_options(-Wno-restrict)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-restrict)
+endif()
 if(SLIVER_WERROR)
   add_compile_options(-Werror)
 endif()

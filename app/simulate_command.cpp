@@ -9,6 +9,7 @@
 #include <iostream>
 #include <memory>
 
+#include "app/option_checks.hpp"
 #include "app/subcommands.hpp"
 #include "runtime/output_set.hpp"
 #include "runtime/simulate_run.hpp"
@@ -20,6 +21,7 @@ namespace {
 struct SimulateOptions {
   std::string scenario, out;
   bool quiet = false;
+  bool allow_long = false;
   std::size_t certify_boxes = 20000;
 };
 
@@ -32,7 +34,7 @@ int run_simulate(const SimulateOptions& o) {
     scenario = runtime::read_scenario_file(o.scenario);
     // Staged: an interrupted run never leaves new files beside old ones.
     runtime::OutputSet set(o.out);
-    auto outcome = runtime::simulate_to_directory(scenario, set.staging().string(), !o.quiet, o.certify_boxes);
+    auto outcome = runtime::simulate_to_directory(scenario, set.staging().string(), !o.quiet, o.certify_boxes, o.allow_long);
     set.commit();
     if (!o.quiet)
       for (const auto& w : outcome.warnings) std::cerr << "sliver simulate: warning: " << w << "\n";
@@ -64,7 +66,10 @@ void add_simulate_command(CLI::App& cli, Action& action) {
   cmd->add_flag("--quiet", options->quiet, "No progress or notes on stderr");
   cmd->add_option("--certify-boxes", options->certify_boxes,
                   "Box budget of the verifier run on certify_spec.json (0: do not run it)")
-      ->default_val(20000);
+      ->default_val(20000)
+      ->check(integer_in(0, kMaxBoxes));
+  cmd->add_flag("--allow-long", options->allow_long,
+                "Run scenarios of more than 1e8 samples or 1e9 integration steps (refused without it)");
   cmd->callback([&action, options] { action = [options] { return run_simulate(*options); }; });
 }
 

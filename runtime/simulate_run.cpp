@@ -49,8 +49,8 @@ std::vector<Figure> default_figures(const SimResult& r, const std::string& csv, 
 }
 
 SimulateOutcome simulate_to_directory(const nlohmann::json& scenario_json, const std::string& dir, bool progress,
-                                      std::size_t certify_boxes) {
-  Scenario sc = build_scenario(scenario_json);
+                                      std::size_t certify_boxes, bool allow_long) {
+  Scenario sc = build_scenario(scenario_json, allow_long);
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir)) throw std::runtime_error("cannot create output directory " + dir);

@@ -24,9 +24,9 @@ struct SimulateOutcome {
 };
 
 // Throws ScenarioError for bad input, std::runtime_error for I/O failures.
-// certify_boxes = 0: the problem is written, the verifier is not run.
+// certify_boxes = 0: the problem is written, the verifier is not run. allow_long: see build_scenario.
 SimulateOutcome simulate_to_directory(const nlohmann::json& scenario, const std::string& directory, bool progress,
-                                      std::size_t certify_boxes = 0);
+                                      std::size_t certify_boxes = 0, bool allow_long = false);
 
 // Runs the scenario in memory (no rows kept, no files) and returns its metrics (metrics_json) with
 // "diverged" (bool) added. Throws ScenarioError for bad input. Used by gain tuning's simulation cost.

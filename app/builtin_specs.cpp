@@ -1,5 +1,7 @@
 #include "app/builtin_specs.hpp"
 
+#include "numerics/json_decimal.hpp"
+
 #include <functional>
 #include <map>
 #include <stdexcept>
@@ -58,7 +60,9 @@ const std::map<std::string, std::function<Json()>>& specs() {
 
 std::string builtin_spec_text(const std::string& name) {
   const auto it = specs().find(name);
-  return it == specs().end() ? std::string() : it->second().dump(2);
+  // Decimal numbers are written back as numbers (their shortest text parses to the same decimal for
+  // the short literals of the built-ins), so the text reads back as the same spec.
+  return it == specs().end() ? std::string() : dump_json(restore_numbers(it->second()), 2);
 }
 
 std::string builtin_spec_names() {

@@ -13,7 +13,8 @@ namespace sliver::app {
 Json load_spec(const std::string& name_or_path);
 // Comma-separated list of the built-in names.
 std::string builtin_spec_names();
-// The JSON text of a built-in spec (empty if unknown).
+// The JSON text of a built-in spec (empty if unknown); decimal numbers are written as the shortest
+// text of their nearest double (the same decimals for the short literals of the built-ins).
 std::string builtin_spec_text(const std::string& name);
 
 }  // namespace sliver::app

@@ -4,6 +4,6 @@ file(GLOB SLIVER_PROOF_CHECKS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/chec
 foreach(src ${SLIVER_PROOF_CHECKS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE sliver_verify)
+  target_link_libraries(${name} PRIVATE sliver_verify sliver_runtime)
   add_test(NAME proofs_checks.${name} COMMAND ${name})
 endforeach()

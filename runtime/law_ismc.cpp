@@ -11,25 +11,40 @@ bool IsmcAmplitudes::active() const {
   return false;
 }
 
-IsmcAmplitudes ismc_amplitudes(const IsmcProblem& pr) {
-  UpwardRounding up;
+IsmcInputs ismc_inputs(const IsmcProblem& pr) {
   const Eigen::Index n = pr.x_hat.size();
-  IsmcAmplitudes out;
-  out.x_tilde.resize(n);
-  IntervalVector x(n);
+  IsmcInputs in;
+  in.x.resize(n);
+  in.x_tilde.resize(n);
+  in.xd_dot.resize(n);
   for (Eigen::Index i = 0; i < n; ++i) {
-    x(i) = Interval(pr.x_hat(i)) + Interval(-pr.delta_xc(i), pr.delta_xc(i));
-    out.x_tilde(i) = x(i) - pr.xd(i);
+    in.x(i) = Interval(pr.x_hat(i)) + Interval(-pr.delta_xc(i), pr.delta_xc(i));
+    in.x_tilde(i) = in.x(i) - pr.xd(i);
+    in.xd_dot(i) = Interval(pr.xd_dot(i));
   }
-  // Drift enclosure 𝔸[x] + 𝔹 (u_FF − kᵀx̂) + [d] − ẋ_d. kᵀx̂ is the applied feedback (a double
-  // sum, enclosed as an interval of its rounding).
+  // kᵀx̂ is the applied feedback (a double sum, enclosed as an interval of its rounding). The matched
+  // disturbance enters with the input, so 𝔹 occurs once per component.
   Interval kx(0.0);
   for (Eigen::Index i = 0; i < n; ++i) kx += Interval(pr.k(i)) * pr.x_hat(i);
-  // The matched disturbance enters with the input, so 𝔹 occurs once per component.
-  const Interval input = Interval(pr.u_ff) - kx + pr.matched_disturbance;
+  in.input = Interval(pr.u_ff) - kx + pr.matched_disturbance;
+  return in;
+}
+
+IsmcAmplitudes ismc_amplitudes(const IsmcProblem& pr) {
+  UpwardRounding up;
+  return ismc_amplitudes(pr, ismc_inputs(pr));
+}
+
+IsmcAmplitudes ismc_amplitudes(const IsmcProblem& pr, const IsmcInputs& in) {
+  UpwardRounding up;
+  const Eigen::Index n = in.x_tilde.size();
+  IsmcAmplitudes out;
+  out.x_tilde = in.x_tilde;
+  const IntervalVector& x = in.x;
+  // Drift enclosure 𝔸[x] + 𝔹 [input] + [d] − ẋ_d.
   IntervalVector f(n);
   for (Eigen::Index i = 0; i < n; ++i) {
-    Interval s = pr.B(i) * input - pr.xd_dot(i);
+    Interval s = pr.B(i) * in.input - in.xd_dot(i);
     if (pr.disturbance.size() == n) s += pr.disturbance(i);
     for (Eigen::Index j = 0; j < n; ++j) s += pr.A(i, j) * x(j);
     f(i) = s;
@@ -61,6 +76,7 @@ IsmcAmplitudes ismc_amplitudes(const IsmcProblem& pr) {
     out.m(j) = s;
   }
   out.eta = Eigen::VectorXd::Zero(n);
+  out.eta_range = IntervalVector::Constant(n, Interval(0.0));
   out.cases.assign(static_cast<std::size_t>(n), IsmcCase::none);
   out.sign_s.resize(n);
   for (Eigen::Index i = 0; i < n; ++i) out.sign_s(i) = definite_sign(out.x_tilde(i));
@@ -73,9 +89,11 @@ IsmcAmplitudes ismc_amplitudes(const IsmcProblem& pr) {
       const Interval prod = pinv(i) * out.c;
       if (out.m(i).upper() < 0) {
         out.eta(i) = prod.upper() + pr.epsilon;  // rounded up: only adds margin
+        out.eta_range(i) = prod + pr.epsilon;
         out.cases[static_cast<std::size_t>(i)] = IsmcCase::negative;
       } else if (out.m(i).lower() > 0) {
         out.eta(i) = -((-prod.lower()) + pr.epsilon);  // rounded down
+        out.eta_range(i) = prod - pr.epsilon;
         out.cases[static_cast<std::size_t>(i)] = IsmcCase::positive;
       }
     }
@@ -86,30 +104,33 @@ IsmcAmplitudes ismc_amplitudes(const IsmcProblem& pr) {
   return out;
 }
 
-IsmcLaw::IsmcLaw(MotorDesign design, IsmcParams params, LuenbergerObserver observer)
-    : design_(design), params_(params), observer_(std::move(observer)), A_(2, 2), B_(2) {
+IsmcProblem ismc_rig_problem(const MotorDesign& design, const IsmcParams& params) {
   UpwardRounding up;
-  A_(0, 0) = Interval(0.0);
-  A_(0, 1) = Interval(1.0);
-  A_(1, 0) = Interval(0.0);
-  A_(1, 1) = Interval(design_.alpha_lo, design_.alpha_hi);
-  B_(0) = Interval(0.0);
-  B_(1) = Interval(design_.beta_lo, design_.beta_hi);
-  trace_ = ito_trace_term(params_.G_p, params_.P);
+  IsmcProblem pr;
+  pr.A = IntervalMatrix(2, 2);
+  pr.A(0, 0) = Interval(0.0);
+  pr.A(0, 1) = Interval(1.0);
+  pr.A(1, 0) = Interval(0.0);
+  pr.A(1, 1) = Interval(design.alpha_lo, design.alpha_hi);
+  pr.B = IntervalVector(2);
+  pr.B(0) = Interval(0.0);
+  pr.B(1) = Interval(design.beta_lo, design.beta_hi);
+  pr.P = params.P;
+  pr.k = params.k;
+  pr.q = params.q;
+  pr.epsilon = params.epsilon;
+  pr.ito_trace = ito_trace_term(params.G_p, params.P);
+  pr.delta_xc = params.delta_xc;
+  return pr;
 }
+
+IsmcLaw::IsmcLaw(MotorDesign design, IsmcParams params, LuenbergerObserver observer)
+    : design_(design), params_(params), observer_(std::move(observer)), base_(ismc_rig_problem(design_, params_)) {}
 
 IsmcProblem IsmcLaw::problem_at(double t, const Eigen::Vector2d& x_hat) const {
   const auto ref = design_.reference(t);
-  IsmcProblem pr;
-  pr.A = A_;
-  pr.B = B_;
-  pr.P = params_.P;
-  pr.k = params_.k;
-  pr.q = params_.q;
-  pr.epsilon = params_.epsilon;
-  pr.ito_trace = trace_;
+  IsmcProblem pr = base_;
   pr.x_hat = x_hat;
-  pr.delta_xc = params_.delta_xc;
   pr.xd = ref.xd;
   pr.xd_dot = ref.xd_dot;
   pr.u_ff = params_.S.dot(ref.w);

@@ -43,6 +43,8 @@ enum class IsmcCase { negative, positive, none };
 
 struct IsmcAmplitudes {
   Eigen::VectorXd eta;            // η_i
+  IntervalVector eta_range;       // [M]⁺_i [c] ± ε (0 in the "else" case): η_i of every point problem inside
+                                  // an enclosure problem (below) lies in it
   std::vector<IsmcCase> cases;    // which of the three cases gave η_i
   Eigen::VectorXd sign_s;         // definite_sign([x̃_i])
   double u_switch = 0.0;          // ηᵀ sign([x̃])
@@ -54,6 +56,19 @@ struct IsmcAmplitudes {
 // Opens its own UpwardRounding scope.
 IsmcAmplitudes ismc_amplitudes(const IsmcProblem& problem);
 
+// The rule's inputs as intervals: [x̃], the true-state enclosure [x], the input without u_S
+// ([u_FF − kᵀx̂ + δ]) and ẋ_d. ismc_amplitudes(problem) builds them from the point problem and calls the
+// overload below; a certificate calls it with enclosures over a box of estimates and times. By inclusion
+// isotonicity every interval the point law computes (and so [M], [c] and η) lies in the one computed
+// from an enclosure that contains the point law's inputs.
+struct IsmcInputs {
+  IntervalVector x_tilde, x, xd_dot;
+  Interval input;
+};
+IsmcInputs ismc_inputs(const IsmcProblem& problem);  // caller holds an UpwardRounding scope
+// Uses A, B, disturbance, P, q, epsilon, ito_trace of `problem`; opens its own UpwardRounding scope.
+IsmcAmplitudes ismc_amplitudes(const IsmcProblem& problem, const IsmcInputs& inputs);
+
 struct IsmcParams {
   Eigen::Vector2d k;
   Eigen::Vector3d S;
@@ -63,6 +78,9 @@ struct IsmcParams {
   Eigen::Vector2d delta_xc{1e-3, 0.05};  // [Δx_c] = [−δ, δ]
   Eigen::Matrix2d G_p = Eigen::Matrix2d::Zero();
 };
+
+// The rig's constant part of the problem (𝔸, 𝔹, P, k, q, ε, [T]); the law fills in the rest each sample.
+IsmcProblem ismc_rig_problem(const MotorDesign& design, const IsmcParams& params);
 
 class IsmcLaw : public Controller {
  public:
@@ -80,6 +98,8 @@ class IsmcLaw : public Controller {
   double sliding_band() const override { return 1.0; }
   std::vector<double> state_estimate() const override;
   const IsmcAmplitudes& last() const { return last_; }
+  const MotorDesign& design() const { return design_; }
+  const IsmcParams& params() const { return params_; }
   // The interval problem the law solves at time t for estimate x̂ (exposed for tests and the bench).
   IsmcProblem problem_at(double t, const Eigen::Vector2d& x_hat) const;
 
@@ -87,9 +107,7 @@ class IsmcLaw : public Controller {
   MotorDesign design_;
   IsmcParams params_;
   LuenbergerObserver observer_;
-  IntervalMatrix A_;
-  IntervalVector B_;
-  Interval trace_;
+  IsmcProblem base_;
   IsmcAmplitudes last_;
   double reach_measure_ = 0;
 };

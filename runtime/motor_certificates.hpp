@@ -26,7 +26,8 @@ namespace sliver::runtime {
 struct MotorCertificateOptions {
   Eigen::Vector2d state_half_width{1.0, 10.0};    // regulation box (rad, rad/s)
   Eigen::Vector2d exclude_half_width{0.05, 0.5};  // excluded box around 0 (rad, rad/s)
-  Eigen::Vector2d error_half_width{0.5, 5.0};     // tracking-error box of the ISMC problem
+  Eigen::Vector2d error_half_width{0.5, 5.0};     // estimate's tracking-error box of the ISMC problem
+  Eigen::Vector2d ismc_exclude_half_width{0.1, 1.2};  // excluded box around x~ = 0 of the ISMC strip
   double min_width = 1e-3;
 };
 

@@ -11,6 +11,7 @@
 #include "runtime/adaptive_smc.hpp"
 #include "runtime/builtin_problems.hpp"
 #include "runtime/certificate.hpp"
+#include "runtime/ismc_region.hpp"
 #include "runtime/law_classical_smc.hpp"
 #include "runtime/linear_tools.hpp"
 #include "runtime/monte_carlo.hpp"
@@ -162,15 +163,53 @@ std::string state_feedback_region(const Scenario& sc) {
          "friction T_S in [0, 2 T_S,nom]";
 }
 
+// The ISMC certificate: the region paving (the three-case rule by construction, the strip handed to the
+// branch and bound, saturated boxes outside) and the branch and bound over the strip.
+void ismc_certificate_row(Context& ctx, const Scenario& sc) {
+  const auto& law = dynamic_cast<const IsmcLaw&>(*sc.controller);
+  const std::string file = "certificate_ismc.json";
+  const LoopProblem loop = sc.certificate();
+  write_file_atomic(ctx.path(file), certificate_file_text(loop));
+  ctx.file(file);
+  ctx.note("paving the ISMC region");
+  const IsmcRegionOptions ro;
+  const IsmcRegion region = pave_ismc_region(law.design(), law.params(), ro);
+  ctx.note("verifying " + file);
+  CertificateOptions o;
+  o.max_boxes = ctx.options.certify_boxes;
+  const Certificate c = certify_loop(loop, o);
+  json j = certificate_json(c);
+  j["region"] = {{"switching", region.switching}, {"strip", region.strip}, {"near_zero", region.near_zero},
+                 {"saturated", region.saturated}, {"undecided", region.undecided}, {"boxes", region.boxes}};
+  ctx.report.extra[file] = j;
+  const bool proved = c.result.status == verify::CertificateStatus::proved;
+  const std::string verdict =
+      (proved ? "proved on " + percent(region.certified()) + " of the ê × t box" : verdict_text(c)) +
+      " (rule by construction " + percent(region.switching) + ", strip by branch and bound " + percent(region.strip) +
+      ": " + verdict_text(c) + "; saturated " + percent(region.saturated) + ", undecided " + percent(region.undecided) +
+      ")";
+  const MotorCertificateOptions mo;
+  const auto& ip = law.params();
+  const std::string region_text =
+      "estimate's tracking error |ê1| ≤ " + format_double(ro.error_half_width(0)) + " rad, |ê2| ≤ " +
+      format_double(ro.error_half_width(1)) + " rad/s, t over one cycle, true state x ∈ x̂ + [Δx_c] (δ = " +
+      format_double(ip.delta_xc(0)) + ", " + format_double(ip.delta_xc(1)) +
+      "), all alpha, beta, friction T_S in [0, 2 T_S,nom]; certified: boxes where the commanded torque stays within ±3 "
+      "N·m (saturated and undecided boxes are outside); in the strip outside |x̃1| < " +
+      format_double(mo.ismc_exclude_half_width(0)) + ", |x̃2| < " + format_double(mo.ismc_exclude_half_width(1)) +
+      "; continuous-time law (the simulation samples it every Ts)";
+  ctx.report.rows.push_back({"certificate: ISMC as it runs (three-case rule, [Δx_c], friction mismatch, torque limit)",
+                             "— (the slides argue the design condition by construction)", verdict,
+                             "region: " + region_text + "; q = " + vector_text(loop.problem.rates) + "; file " + file});
+}
+
 void ismc_motor(Context& ctx) {
   const MotorGains g = motor_gains();
   const MotorDesign design;
   const double lambda = 10.0;
   const double eta_worst = ClassicalSmcLaw::worst_case_gain(design, lambda, 0.0);
-  json sf = motor_base(40.0), ismc = motor_base(40.0), smc = motor_base(40.0);
+  json sf = motor_base(40.0), ismc = ismc_motor_scenario(), smc = motor_base(40.0);
   sf["law"] = {{"name", "state-feedback"}, {"k", vec_json(g.k)}, {"q", g.q}};
-  ismc["law"] = {{"name", "ismc"},  {"k", vec_json(g.k)}, {"q", g.q}, {"Q", g.Q},
-                 {"epsilon", 0.01}, {"delta_xc", json::array({1e-3, 0.05})}};
   smc["law"] = {{"name", "classical-smc"}, {"lambda", lambda}, {"eta", eta_worst}};
   Run r_sf = run(ctx, "state_feedback", sf);
   Run r_ismc = run(ctx, "ismc", ismc);
@@ -199,10 +238,7 @@ void ismc_motor(Context& ctx) {
                   "ISMC's η ∝ 1/[M] grows without bound at the boundary layer edge; the torque is saturated at ±3"});
   certificate_row(ctx, "certificate_state_feedback.json", "certificate: state feedback u = −kᵀx with the robust P",
                   r_sf.scenario.certificate(), state_feedback_region(r_sf.scenario));
-  certificate_row(ctx, "certificate_ismc.json", "certificate: ISMC, point form of the switching law (Δx_c = 0)",
-                  r_ismc.scenario.certificate(),
-                  "tracking error |e1| ≤ 0.5 rad, |e2| ≤ 5 rad/s, t over one cycle, outside the boundary layer "
-                  "|(P e)_2| < |p21|δ1 + |p22|δ2; no friction mismatch, saturation ignored (not the law as it runs)");
+  ismc_certificate_row(ctx, r_ismc.scenario);
   ctx.report.extra["eta_classical"] = eta_worst;
   ctx.report.extra["k"] = vec_json(g.k);
 
@@ -234,6 +270,18 @@ void ismc_motor(Context& ctx) {
   input.panels[3].y_range = std::make_pair(-10.0, 10.0);
   figures(ctx, {angle, velocity, experiment, input});
 }
+
+}  // namespace
+
+json ismc_motor_scenario() {
+  const MotorGains g = motor_gains();
+  json ismc = motor_base(40.0);
+  ismc["law"] = {{"name", "ismc"},  {"k", vec_json(g.k)}, {"q", g.q}, {"Q", g.Q},
+                 {"epsilon", 0.01}, {"delta_xc", json::array({1e-3, 0.05})}};
+  return ismc;
+}
+
+namespace {
 
 // ---------------------------------------------------------------------------------------------
 // 000: ISMO against the least-squares baseline.

@@ -42,6 +42,8 @@ ReproduceReport reproduce(const std::string& name, const std::string& directory,
 
 // "quantity | paper | sliver | note" as a Markdown table.
 std::string format_table(const ReproduceReport& report);
+// The scenario of the ISMC loop that `reproduce ismc-motor` simulates and certifies.
+nlohmann::json ismc_motor_scenario();
 nlohmann::json report_json(const ReproduceReport& report);
 
 }  // namespace sliver::runtime

@@ -5,14 +5,17 @@
 //     kept. Target < 5 s.
 //  3. The interval η computation alone (µs per evaluation).
 //  4. The loop certificates of ismc-motor on one core (verifier in process): state feedback with the
-//     robust P (proved), and the ISMC point form with a 200000-box budget (seconds, verdict).
+//     robust P (proved), and the two halves of the ISMC certificate: the region paving (the three-case
+//     rule over boxes of ê × t) and the strip branch and bound (seconds, verdict, fractions).
 // Build: add_executable(bench_runtime bench_runtime.cpp), linked to sliver_all.
 #include <chrono>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "runtime/certificate.hpp"
+#include "runtime/ismc_region.hpp"
 #include "runtime/law_ismc.hpp"
+#include "runtime/reproduce.hpp"
 #include "runtime/scenario.hpp"
 
 using namespace sliver::runtime;
@@ -77,5 +80,14 @@ int main() {
     std::printf("certificate %s on one core: %.2f s, %s\n", s.law_name.c_str(), seconds_since(t1),
                 verdict_text(c).c_str());
   }
+  // The ISMC region paving of `reproduce ismc-motor` (the law's interval rule on every box).
+  const Scenario rs = build_scenario(ismc_motor_scenario());
+  const auto& rlaw = dynamic_cast<const IsmcLaw&>(*rs.controller);
+  const auto t2 = Clock::now();
+  const IsmcRegion region = pave_ismc_region(rlaw.design(), rlaw.params(), IsmcRegionOptions{});
+  std::printf("ISMC region paving on one core: %.2f s, %zu boxes (%.2f us per box); certified %.4f, saturated %.4f, "
+              "undecided %.4f\n",
+              seconds_since(t2), region.boxes, 1e6 * seconds_since(t2) / static_cast<double>(region.boxes),
+              region.certified(), region.saturated, region.undecided);
   return 0;
 }

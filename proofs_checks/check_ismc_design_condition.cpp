@@ -20,14 +20,13 @@ using namespace sliver::runtime;
 
 int main() {
   const Scenario sc = build_scenario(ismc_motor_scenario());
-  const auto& law = dynamic_cast<const IsmcLaw&>(*sc.controller);
-  const IsmcRegion region = pave_ismc_region(law.design(), law.params(), IsmcRegionOptions{});
-  std::printf("region: switching %.4f, strip %.4f, near zero %.6f, saturated %.4f, undecided %.6f (%zu boxes)\n",
-              region.switching, region.strip, region.near_zero, region.saturated, region.undecided, region.boxes);
   CertificateOptions o;
   o.max_boxes = 400000;
   o.threads = 1;
-  const Certificate c = certify_loop(sc.certificate(), o);
+  const Certificate c = certify_loop(sc.certificate(), o);  // the strip and the region paving
+  const IsmcRegion& region = c.region.value();
+  std::printf("region: switching %.4f, strip %.4f, near zero %.6f, saturated %.4f, undecided %.6f (%zu boxes)\n",
+              region.switching, region.strip, region.near_zero, region.saturated, region.undecided, region.boxes);
   std::printf("strip: %s\n", verdict_text(c).c_str());
   const bool ok = c.result.status == verify::CertificateStatus::proved && region.certified() >= 0.25;
   std::printf("%s\n", ok ? "reproduced" : "NOT reproduced");

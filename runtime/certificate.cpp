@@ -15,8 +15,13 @@ Certificate certify_loop(const LoopProblem& loop, const CertificateOptions& o) {
   options.max_boxes = o.max_boxes;
   options.threads = o.threads;
   options.quiet = true;
-  Certificate c{loop, verify::certify_ito_condition(loop.problem, condition, options), o.max_boxes};
+  Certificate c{loop, verify::certify_ito_condition(loop.problem, condition, options), o.max_boxes, {}};
+  if (loop.region) c.region = loop.region();
   return c;
+}
+
+bool Certificate::certified() const {
+  return result.status == verify::CertificateStatus::proved && (!region || region->certified() > 0);
 }
 
 nlohmann::json certificate_json(const Certificate& c) {
@@ -28,6 +33,10 @@ nlohmann::json certificate_json(const Certificate& c) {
                 {"discarded", r.boxes.discarded}};
   j["volume_fraction"] = {{"proved", r.volume_proved}, {"undecided", r.volume_undecided}};
   if (r.boxes.proved > 0) j["margin"] = r.margin;
+  if (c.region)
+    j["region"] = {{"switching", c.region->switching}, {"strip", c.region->strip},
+                   {"near_zero", c.region->near_zero}, {"saturated", c.region->saturated},
+                   {"undecided", c.region->undecided}, {"boxes", c.region->boxes}};
   if (r.witness) {
     nlohmann::json w;
     const auto names = c.loop.problem.variable_names();

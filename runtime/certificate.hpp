@@ -3,10 +3,11 @@
 // `sliver verify FILE` re-checks it with any budget. The result JSON has "status" (proved, refuted,
 // unknown), "max_boxes", "boxes" (proved, refuted, undecided, discarded), "volume_fraction" (proved,
 // undecided) and, when refuted, "witness" (one value per variable and "value", a lower bound of F
-// there, >= 0). Deterministic: the verifier's answer does not depend on the thread count.
+// there, >= 0), and for a loop with a region paving "region" (volume fractions). Deterministic: the verifier's answer does not depend on the thread count.
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -24,6 +25,9 @@ struct Certificate {
   LoopProblem loop;
   verify::CertifyResult result;
   std::size_t max_boxes = 0;
+  std::optional<IsmcRegion> region;  // the loop's region paving, when it has one
+  // Proved, and (with a region paving) certified on a part of the region of positive volume.
+  bool certified() const;
 };
 
 // Throws std::invalid_argument when the verifier rejects the problem.

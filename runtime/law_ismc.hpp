@@ -112,43 +112,4 @@ class IsmcLaw : public Controller {
   double reach_measure_ = 0;
 };
 
-// The point form of the three-case rule on the rig (Δx_c = 0, both x̃_i nonzero), in closed form, for
-// the verifier: with m = (P e)_2, Y = e2 + ω_d, N = −(P e)_1 e2 − qᵀ|e| − T, r = u_FF − kᵀx,
-//   m < 0: u_S = max(H⁺/β_lo, H⁺/β_hi) − r + 2ε,  H⁺ = N/m + dω_d/dt − min(α_lo Y, α_hi Y),
-//   m > 0: u_S = min(H⁻/β_lo, H⁻/β_hi) − r − 2ε,  H⁻ = N/m + dω_d/dt − max(α_lo Y, α_hi Y).
-// `layer` = |p21| δ1 + |p22| δ2: where |m| is below it [M] contains 0 and the runtime law sets u_S = 0.
-template <class S>
-struct IsmcPointSwitch {
-  S m;       // (P e)_2
-  S linear;  // r = u_FF − kᵀx in error coordinates
-  S u_s;
-  double layer = 0;
-};
-
-template <class S>
-IsmcPointSwitch<S> ismc_point_switch(plants::SymbolTable<S>& sym, const MotorDesign& d, const IsmcParams& ip,
-                                     double process_noise, const std::array<S, 2>& e,
-                                     const plants::CycleSample<S>& ref) {
-  using plants::integer;
-  const S k1 = sym("k1", ip.k(0)), k2 = sym("k2", ip.k(1));
-  const S p11 = sym("p11", ip.P(0, 0)), p12 = sym("p12", ip.P(0, 1)), p22 = sym("p22", ip.P(1, 1));
-  const S g = sym("g", process_noise), eps = sym("eps", ip.epsilon);
-  const S alo = sym("alo", d.alpha_lo), ahi = sym("ahi", d.alpha_hi);
-  const S blo = sym("blo", d.beta_lo), bhi = sym("bhi", d.beta_hi);
-  // r = S·w − kᵀ(e + x_d); the φ_d term (S_1 − k1) φ_d vanishes for the flat feedforward S_1 = k1.
-  S r = -(k1 * e[0]) - k2 * e[1] + (sym("S2", ip.S(1)) - k2) * ref.rate + sym("S3", ip.S(2)) * ref.acceleration;
-  if (ip.S(0) != ip.k(0)) r = r + (sym("S1", ip.S(0)) - k1) * ref.angle;
-  const S trace = p22 * (g * g) / integer<S>(2);
-  const S m = p12 * e[0] + p22 * e[1];
-  const S g1 = p11 * e[0] + p12 * e[1];
-  const S y = e[1] + ref.rate;
-  const S n = -(g1 * e[1]) - sym("q1", ip.q(0)) * abs(e[0]) - sym("q2", ip.q(1)) * abs(e[1]) - trace;
-  const S hp = n / m + ref.acceleration - min(alo * y, ahi * y);
-  const S hm = n / m + ref.acceleration - max(alo * y, ahi * y);
-  const S us_neg = max(hp / blo, hp / bhi) - r + integer<S>(2) * eps;
-  const S us_pos = min(hm / blo, hm / bhi) - r - integer<S>(2) * eps;
-  const S us = (integer<S>(1) - sign(m)) / integer<S>(2) * us_neg + (integer<S>(1) + sign(m)) / integer<S>(2) * us_pos;
-  return {m, r, us, std::abs(ip.P(1, 0)) * ip.delta_xc(0) + std::abs(ip.P(1, 1)) * ip.delta_xc(1)};
-}
-
 }  // namespace sliver::runtime

@@ -86,6 +86,7 @@ LoopProblem ismc_problem(const MotorDesign& d, const plants::MotorRigParams& pla
       "u_S = 0: u = u_FF - k^T x^ with x^ - x in [delta_xc], friction T_S in its box, every alpha, beta, |torque| <= "
       "limit, outside the excluded box around 0; elsewhere the three-case rule gives the condition by construction "
       "(checked by the region paving)";
+  out.region = [d, ip] { return pave_ismc_region(d, ip, IsmcRegionOptions{}); };
   return out;
 }
 

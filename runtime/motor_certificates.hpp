@@ -7,16 +7,21 @@
 //    T_S in [T_S]; V = ½ xᵀ P x with P common to the whole box; the region is the state box minus a
 //    box around the origin (where the Itô term and the friction dominate) intersected with
 //    |u| ≤ torque limit: the states where the commanded torque is not saturated.
-//  * ISMC (tracking-error coordinates e = x − x_d over one driving cycle, t in [0, period]): the drift
-//    with u = u_FF − kᵀx + u_S, u_S the point form (Δx_c = 0) of the three-case rule in closed form,
-//    restricted to |(P e)_2| ≥ w_m, the boundary layer the control-error box [Δx_c] gives (inside it
-//    the runtime law sets u_S = 0). Friction mismatch and input saturation are not in this problem.
+//  * ISMC, the strip half of its certificate (the other half is runtime/ismc_region.hpp): the true
+//    tracking error x̃ = x − x_d over one driving cycle (t in [0, period]) inside |(P x̃)_2| ≤ 2 w,
+//    w = |p21| δ1 + |p22| δ2, where the law may set u_S = 0; u = u_FF − kᵀx̂ with x̂ = x − o, o ∈ [Δx_c],
+//    and the friction mismatch δ = T_S,nom sign ω_d − T_S sign ω, T_S ∈ [T_S], both taken at their worst
+//    in closed form (m · sup_o, T_S(...) = β |m| (Σ|k_i| δ_i + max(−T_lo sign(m) sign ω, −T_hi sign(m) sign ω))
+//    with m = (P x̃)_2), restricted to |u_FF − kᵀx + T_S,nom sign ω_d| ≤ limit + Σ|k_i| δ_i (implied by the
+//    unsaturated torque at x̂), outside a box around x̃ = 0.
 #pragma once
 
 #include <Eigen/Dense>
+#include <functional>
 #include <string>
 
 #include "plants/motor_rig.hpp"
+#include "runtime/ismc_region.hpp"
 #include "runtime/law_ismc.hpp"
 #include "runtime/motor_design.hpp"
 #include "verify/ito_problem.hpp"
@@ -27,13 +32,16 @@ struct MotorCertificateOptions {
   Eigen::Vector2d state_half_width{1.0, 10.0};    // regulation box (rad, rad/s)
   Eigen::Vector2d exclude_half_width{0.05, 0.5};  // excluded box around 0 (rad, rad/s)
   Eigen::Vector2d error_half_width{0.5, 5.0};     // estimate's tracking-error box of the ISMC problem
-  Eigen::Vector2d ismc_exclude_half_width{0.1, 1.2};  // excluded box around x~ = 0 of the ISMC strip
+  Eigen::Vector2d ismc_exclude_half_width{0.08, 1.0};  // excluded box around x~ = 0 of the ISMC strip
   double min_width = 1e-3;
 };
 
 struct LoopProblem {
   verify::ItoProblem problem;
   std::string covers;  // one line: what a proof of `problem` says about the loop
+  // Set when `problem` is only one half of the certificate (ISMC: the strip); the other half is this
+  // paving, and the loop counts as certified on its certified region only when `problem` is proved.
+  std::function<IsmcRegion()> region;
 };
 
 LoopProblem state_feedback_problem(const MotorDesign& design, const plants::MotorRigParams& plant,

@@ -171,17 +171,13 @@ void ismc_certificate_row(Context& ctx, const Scenario& sc) {
   const LoopProblem loop = sc.certificate();
   write_file_atomic(ctx.path(file), certificate_file_text(loop));
   ctx.file(file);
-  ctx.note("paving the ISMC region");
-  const IsmcRegionOptions ro;
-  const IsmcRegion region = pave_ismc_region(law.design(), law.params(), ro);
-  ctx.note("verifying " + file);
+  ctx.note("verifying " + file + " and paving the region");
   CertificateOptions o;
   o.max_boxes = ctx.options.certify_boxes;
   const Certificate c = certify_loop(loop, o);
-  json j = certificate_json(c);
-  j["region"] = {{"switching", region.switching}, {"strip", region.strip}, {"near_zero", region.near_zero},
-                 {"saturated", region.saturated}, {"undecided", region.undecided}, {"boxes", region.boxes}};
-  ctx.report.extra[file] = j;
+  ctx.report.extra[file] = certificate_json(c);
+  const IsmcRegion& region = *c.region;
+  const IsmcRegionOptions ro;
   const bool proved = c.result.status == verify::CertificateStatus::proved;
   const std::string verdict =
       (proved ? "proved on " + percent(region.certified()) + " of the ê × t box" : verdict_text(c)) +

@@ -85,7 +85,7 @@ SimulateOutcome simulate_to_directory(const nlohmann::json& scenario_json, const
       summary["certify_spec"] = {{"file", "certify_spec.json"}, {"covers", loop.covers}};
       if (certify_boxes > 0) {
         const Certificate c = certify_loop(loop, {certify_boxes, 0});
-        summary["certified"] = c.result.status == verify::CertificateStatus::proved;
+        summary["certified"] = c.certified();
         summary["certification"] = certificate_json(c);
       }
     } catch (const std::invalid_argument& e) {

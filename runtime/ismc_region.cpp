@@ -42,8 +42,12 @@ class Classifier {
     const Interval s = sin(w * t);
     const Interval rate = widen(peak * sqr(s));
     const Interval accel = widen(peak * w * sin(Interval(2.0) * w * t));
-    // sign ω_d: ω_d > 0 inside the cycle, 0 at its ends.
-    const Interval sign_wd = t.lower() > 0 && t.upper() < d_.cycle.period ? Interval(1.0) : Interval(0.0, 1.0);
+    // sign ω_d: ω_d > 0 inside the cycle, 0 at its ends; the point law's double ω_d (at t, or t plus
+    // whole cycles) may round to 0 near the ends, so [0, 1] within 1 ms of them (there ω_d < 1e-5 rad/s).
+    const double end_margin = 1e-3;
+    const Interval sign_wd = t.lower() >= end_margin && t.upper() <= d_.cycle.period - end_margin
+                                 ? Interval(1.0)
+                                 : Interval(0.0, 1.0);
 
     IsmcInputs in;
     in.x_tilde.resize(2);

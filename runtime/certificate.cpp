@@ -16,13 +16,24 @@ Certificate certify_loop(const LoopProblem& loop, const CertificateOptions& o) {
   options.max_boxes = o.max_boxes;
   options.threads = o.threads;
   options.quiet = true;
-  Certificate c{loop, verify::certify_ito_condition(loop.problem, condition, options), o.max_boxes};
+  Certificate c{loop, verify::certify_ito_condition(loop.problem, condition, options), o.max_boxes, {}};
+  if (loop.region) c.region = loop.region();
   return c;
+}
+
+bool Certificate::certified() const {
+  // A Lyapunov certificate: the decrease proved and V proved positive definite (and, for a loop with
+  // a region paving, a certified part of the box).
+  return result.status == verify::CertificateStatus::proved && result.lyapunov && (!region || region->certified() > 0);
 }
 
 nlohmann::json certificate_json(const Certificate& c) {
   nlohmann::json j = nlohmann::json::parse(dump_json(verify::certify_result_json(c.loop.problem, c.result), -1));
   j["max_boxes"] = c.max_boxes;
+  if (c.region)
+    j["region"] = {{"switching", c.region->switching}, {"strip", c.region->strip},
+                   {"near_zero", c.region->near_zero}, {"saturated", c.region->saturated},
+                   {"undecided", c.region->undecided}, {"boxes", c.region->boxes}};
   return j;
 }
 

@@ -1,11 +1,13 @@
 // Runs the verifier in process on a loop's problem (runtime/motor_certificates.hpp) and reports the
 // verdict: the certificate file is the verify spec of the problem (verify/spec_json.hpp), so
 // `sliver verify FILE` re-checks it with any budget. The result JSON is the verifier's
-// (verify/result_json.hpp: status, lyapunov, boxes, volume fractions, witness) plus "max_boxes".
-// Deterministic: the verifier's answer does not depend on the thread count.
+// (verify/result_json.hpp: status, lyapunov, boxes, volume fractions, witness) plus "max_boxes" and,
+// for a loop with a region paving, "region" (volume fractions). Deterministic: the verifier's answer
+// does not depend on the thread count.
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -23,6 +25,9 @@ struct Certificate {
   LoopProblem loop;
   verify::CertifyResult result;
   std::size_t max_boxes = 0;
+  std::optional<IsmcRegion> region;  // the loop's region paving, when it has one
+  // Proved, and (with a region paving) certified on a part of the region of positive volume.
+  bool certified() const;
 };
 
 // Throws std::invalid_argument when the verifier rejects the problem.

@@ -43,6 +43,8 @@ enum class IsmcCase { negative, positive, none };
 
 struct IsmcAmplitudes {
   Eigen::VectorXd eta;            // η_i
+  IntervalVector eta_range;       // [M]⁺_i [c] ± ε (0 in the "else" case): η_i of every point problem inside
+                                  // an enclosure problem (below) lies in it
   std::vector<IsmcCase> cases;    // which of the three cases gave η_i
   Eigen::VectorXd sign_s;         // definite_sign([x̃_i])
   double u_switch = 0.0;          // ηᵀ sign([x̃])
@@ -54,6 +56,19 @@ struct IsmcAmplitudes {
 // Opens its own UpwardRounding scope.
 IsmcAmplitudes ismc_amplitudes(const IsmcProblem& problem);
 
+// The rule's inputs as intervals: [x̃], the true-state enclosure [x], the input without u_S
+// ([u_FF − kᵀx̂ + δ]) and ẋ_d. ismc_amplitudes(problem) builds them from the point problem and calls the
+// overload below; a certificate calls it with enclosures over a box of estimates and times. By inclusion
+// isotonicity every interval the point law computes (and so [M], [c] and η) lies in the one computed
+// from an enclosure that contains the point law's inputs.
+struct IsmcInputs {
+  IntervalVector x_tilde, x, xd_dot;
+  Interval input;
+};
+IsmcInputs ismc_inputs(const IsmcProblem& problem);  // caller holds an UpwardRounding scope
+// Uses A, B, disturbance, P, q, epsilon, ito_trace of `problem`; opens its own UpwardRounding scope.
+IsmcAmplitudes ismc_amplitudes(const IsmcProblem& problem, const IsmcInputs& inputs);
+
 struct IsmcParams {
   Eigen::Vector2d k;
   Eigen::Vector3d S;
@@ -63,6 +78,9 @@ struct IsmcParams {
   Eigen::Vector2d delta_xc{1e-3, 0.05};  // [Δx_c] = [−δ, δ]
   Eigen::Matrix2d G_p = Eigen::Matrix2d::Zero();
 };
+
+// The rig's constant part of the problem (𝔸, 𝔹, P, k, q, ε, [T]); the law fills in the rest each sample.
+IsmcProblem ismc_rig_problem(const MotorDesign& design, const IsmcParams& params);
 
 class IsmcLaw : public Controller {
  public:
@@ -80,6 +98,8 @@ class IsmcLaw : public Controller {
   double sliding_band() const override { return 1.0; }
   std::vector<double> state_estimate() const override;
   const IsmcAmplitudes& last() const { return last_; }
+  const MotorDesign& design() const { return design_; }
+  const IsmcParams& params() const { return params_; }
   // The interval problem the law solves at time t for estimate x̂ (exposed for tests and the bench).
   IsmcProblem problem_at(double t, const Eigen::Vector2d& x_hat) const;
 
@@ -87,50 +107,9 @@ class IsmcLaw : public Controller {
   MotorDesign design_;
   IsmcParams params_;
   LuenbergerObserver observer_;
-  IntervalMatrix A_;
-  IntervalVector B_;
-  Interval trace_;
+  IsmcProblem base_;
   IsmcAmplitudes last_;
   double reach_measure_ = 0;
 };
-
-// The point form of the three-case rule on the rig (Δx_c = 0, both x̃_i nonzero), in closed form, for
-// the verifier: with m = (P e)_2, Y = e2 + ω_d, N = −(P e)_1 e2 − qᵀ|e| − T, r = u_FF − kᵀx,
-//   m < 0: u_S = max(H⁺/β_lo, H⁺/β_hi) − r + 2ε,  H⁺ = N/m + dω_d/dt − min(α_lo Y, α_hi Y),
-//   m > 0: u_S = min(H⁻/β_lo, H⁻/β_hi) − r − 2ε,  H⁻ = N/m + dω_d/dt − max(α_lo Y, α_hi Y).
-// `layer` = |p21| δ1 + |p22| δ2: where |m| is below it [M] contains 0 and the runtime law sets u_S = 0.
-template <class S>
-struct IsmcPointSwitch {
-  S m;       // (P e)_2
-  S linear;  // r = u_FF − kᵀx in error coordinates
-  S u_s;
-  double layer = 0;
-};
-
-template <class S>
-IsmcPointSwitch<S> ismc_point_switch(plants::SymbolTable<S>& sym, const MotorDesign& d, const IsmcParams& ip,
-                                     double process_noise, const std::array<S, 2>& e,
-                                     const plants::CycleSample<S>& ref) {
-  using plants::integer;
-  const S k1 = sym("k1", ip.k(0)), k2 = sym("k2", ip.k(1));
-  const S p11 = sym("p11", ip.P(0, 0)), p12 = sym("p12", ip.P(0, 1)), p22 = sym("p22", ip.P(1, 1));
-  const S g = sym("g", process_noise), eps = sym("eps", ip.epsilon);
-  const S alo = sym("alo", d.alpha_lo), ahi = sym("ahi", d.alpha_hi);
-  const S blo = sym("blo", d.beta_lo), bhi = sym("bhi", d.beta_hi);
-  // r = S·w − kᵀ(e + x_d); the φ_d term (S_1 − k1) φ_d vanishes for the flat feedforward S_1 = k1.
-  S r = -(k1 * e[0]) - k2 * e[1] + (sym("S2", ip.S(1)) - k2) * ref.rate + sym("S3", ip.S(2)) * ref.acceleration;
-  if (ip.S(0) != ip.k(0)) r = r + (sym("S1", ip.S(0)) - k1) * ref.angle;
-  const S trace = p22 * (g * g) / integer<S>(2);
-  const S m = p12 * e[0] + p22 * e[1];
-  const S g1 = p11 * e[0] + p12 * e[1];
-  const S y = e[1] + ref.rate;
-  const S n = -(g1 * e[1]) - sym("q1", ip.q(0)) * abs(e[0]) - sym("q2", ip.q(1)) * abs(e[1]) - trace;
-  const S hp = n / m + ref.acceleration - min(alo * y, ahi * y);
-  const S hm = n / m + ref.acceleration - max(alo * y, ahi * y);
-  const S us_neg = max(hp / blo, hp / bhi) - r + integer<S>(2) * eps;
-  const S us_pos = min(hm / blo, hm / bhi) - r - integer<S>(2) * eps;
-  const S us = (integer<S>(1) - sign(m)) / integer<S>(2) * us_neg + (integer<S>(1) + sign(m)) / integer<S>(2) * us_pos;
-  return {m, r, us, std::abs(ip.P(1, 0)) * ip.delta_xc(0) + std::abs(ip.P(1, 1)) * ip.delta_xc(1)};
-}
 
 }  // namespace sliver::runtime

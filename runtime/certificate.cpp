@@ -22,9 +22,10 @@ Certificate certify_loop(const LoopProblem& loop, const CertificateOptions& o) {
 }
 
 bool Certificate::certified() const {
-  // A Lyapunov certificate: the decrease proved and V proved positive definite (and, for a loop with
-  // a region paving, a certified part of the box).
-  return result.status == verify::CertificateStatus::proved && result.lyapunov && (!region || region->certified() > 0);
+  // A Lyapunov certificate: the decrease proved and V proved positive definite; for a loop with a
+  // region paving, also no undecided box (saturated boxes are reported outside the certified region).
+  return result.status == verify::CertificateStatus::proved && result.lyapunov &&
+         (!region || (region->undecided == 0 && region->certified() > 0));
 }
 
 nlohmann::json certificate_json(const Certificate& c) {

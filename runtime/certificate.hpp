@@ -26,7 +26,8 @@ struct Certificate {
   verify::CertifyResult result;
   std::size_t max_boxes = 0;
   std::optional<IsmcRegion> region;  // the loop's region paving, when it has one
-  // Proved, and (with a region paving) certified on a part of the region of positive volume.
+  // Proved with V positive definite, and (with a region paving) no undecided box and a certified part of
+  // positive volume.
   bool certified() const;
 };
 

@@ -180,7 +180,10 @@ void ismc_certificate_row(Context& ctx, const Scenario& sc) {
   const IsmcRegionOptions ro;
   const bool proved = c.result.status == verify::CertificateStatus::proved;
   const std::string verdict =
-      (proved ? "proved on " + percent(region.certified()) + " of the ê × t box" : verdict_text(c)) +
+      // Undecided boxes leave the claim over the whole box open: the row then says unknown.
+      (!proved ? verdict_text(c)
+       : region.undecided > 0 ? "unknown: proved on " + percent(region.certified()) + " of the ê × t box"
+                              : "proved on " + percent(region.certified()) + " of the ê × t box") +
       " (rule by construction " + percent(region.switching) + ", strip by branch and bound " + percent(region.strip) +
       ": " + verdict_text(c) + "; saturated " + percent(region.saturated) + ", undecided " + percent(region.undecided) +
       ")";

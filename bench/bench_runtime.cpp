@@ -1,4 +1,4 @@
-// Runtime benchmarks (issue 5 §6, plain chrono timing, best of 3 runs):
+// Runtime benchmarks (plain chrono timing, best of 3 runs):
 //  1. ISMC on the motor rig: closed-loop samples per second, interval η every sample, including the
 //     plant integration (RK4, 4 substeps) and the observer. Target ≥ 1e5 steps/s.
 //  2. The 004 tutorial with Plestan Algorithm 2 at Te = 1e−4 over 300 s (3·10^6 samples), rows not

@@ -2,7 +2,7 @@
 //
 // Input: documents are parsed with parse_json_keeping_decimals (numerics/json_input.hpp), which keeps the
 // decimal text of every non-integer JSON number, so an entry 0.1 is enclosed outward as the two
-// doubles around 1/10 (CONTRACTS 1); integers are exact; strings such as "0.1", "0x1p-3", "-inf" are
+// doubles around 1/10; integers are exact; strings such as "0.1", "0x1p-3", "-inf" are
 // accepted wherever a number is (json_enclosure). The readers here add the matrix shapes:
 //   matrix  [[a, b], [c, d]]  (rows; all rows the same nonzero length), or a bare number (1 x 1);
 //   vector  [a, b, c]          (or a bare number, length 1).

@@ -2,7 +2,7 @@
 // evaluation (a cached constant's noise symbol could collide with the fresh symbols of a later
 // AffineNoiseScope), and the internal derivative ops select / jump / abs_pow, which keep the affine
 // form where the sign of the condition is known and otherwise fall back to a sound interval result
-// as a fresh noise symbol (CONTRACTS.md point 2).
+// as a fresh noise symbol.
 // Callers hold an UpwardRounding scope and, for deterministic symbols, an AffineNoiseScope that
 // starts above the noise indices of the input forms.
 #pragma once

@@ -1,4 +1,4 @@
-// Motor + brake test rig of paper 000 (Senkel, Rauh, Aschemann; DIGEST section 000).
+// Motor + brake test rig of paper 000 (Senkel, Rauh, Aschemann).
 //
 // Torque balance J·dω/dt = T_M − d·ω − T_S·sign(ω), sign(0) = 0.
 // State x = [φ, ω] (rad, rad/s); input the motor torque T_M (N·m); output y = φ (rad).

@@ -1,4 +1,4 @@
-// Adaptive-gain sliding mode control of paper 004 (DIGEST 004): v = −K(t)·sign(σ) with the gain
+// Adaptive-gain sliding mode control of paper 004 (Plestan et al. 2010): v = −K(t)·sign(σ) with the gain
 // dynamics of Huang et al. 2008, Lee & Utkin 2007, and Plestan et al. Algorithms 1 and 2, run at the
 // sample time Te (the gain and filter ODEs are stepped with explicit Euler at Te: u_k = −K_k sign σ_k,
 // then K_{k+1} = K_k + Te·K̇(σ_k, K_k)). ε(t) = c_ε·K(t)·Te (c_ε = 2 in the tutorial, 4 for the

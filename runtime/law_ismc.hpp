@@ -1,6 +1,6 @@
 // Interval-based sliding mode control (ISMC) of paper 000: u = u_FF + u_FB + u_S with
 // u_FF = S·w, u_FB = −kᵀx̂, u_S = ηᵀ sign([x̃]), the switching amplitudes η_i recomputed at every
-// sample in interval arithmetic (inside an UpwardRounding scope) by the three-case rule (DIGEST 000):
+// sample in interval arithmetic (inside an UpwardRounding scope) by the three-case rule of paper 000:
 //   [x] = x̂ + [Δx_c] (true-state enclosure), [x̃] = [x] − x_d, V = ½ x̃ᵀ P x̃,
 //   [V̇_a] = [x̃]ᵀ P (𝔸[x] + 𝔹(u_FF − kᵀx̂ + [δ]) + [d] − ẋ_d)  (the slide's formula with x → [x], the
 //            applied u_FB = −kᵀx̂ and disturbance enclosures: matched [δ], unmatched [d]; docs/runtime.md),

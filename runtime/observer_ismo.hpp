@@ -3,7 +3,7 @@
 //
 // State stage (n = 2, y = φ + noise):
 //   dx̂/dt = Â x̂ + B̂ u + H_p e_m + P⁻¹ Cᵀ h_s sign([e_m]),  Â = A(α̂), B̂ = B(β̂), e_m = y − C x̂,
-//   [e_m] = e_m + [Δy_m]. P solves ÃᵀP + PÃ + Q = 0 for Ã = A(α_nom) − H_p C (the DIGEST's choice).
+//   [e_m] = e_m + [Δy_m]. P solves ÃᵀP + PÃ + Q = 0 for Ã = A(α_nom) − H_p C (the form under which the sliding correction cancels in dV/dt; docs/runtime.md).
 //   h_s is recomputed every sample by the three-case interval rule of the ISMC, applied to
 //   L V < −q |[e_m]| with V = ½ eᵀPe, e = x − x̂ ∈ [e] = ([e_m], [Δx_e,2]) (the unmeasured velocity
 //   error is bounded by the design interval [Δx_e,2]), [x] = x̂ + [e]:

@@ -210,6 +210,8 @@ struct MotorLawInput {
   LuenbergerObserver obs;
 };
 
+// Lambdas below capture the design with an init-capture: clang 14 (the fuzz build) cannot capture a
+// structured binding directly.
 void build_state_feedback(Scenario& sc, MotorLawInput& in) {
   auto& [lp, law_json, m, d, obs] = in;
   const Eigen::Vector2d k = vec2(lp.vector("k", 2, {}, true));
@@ -222,7 +224,7 @@ void build_state_feedback(Scenario& sc, MotorLawInput& in) {
   // Without one (a gain that does not stabilise every vertex) the loop runs uncertified.
   const Eigen::Matrix2d given = read_matrix2(law_json, "P", Eigen::Matrix2d::Zero());
   sc.controller = std::make_unique<StateFeedbackLaw>(d, k, S, std::move(obs));
-  sc.certificate_builder = [d, plant = m.params, k, q, given] {
+  sc.certificate_builder = [d = d, plant = m.params, k, q, given] {
     const Eigen::Matrix2d P =
         given.isZero() ? motor_robust_lyapunov(k, d.alpha_lo, d.alpha_hi, d.beta_lo, d.beta_hi) : given;
     return state_feedback_problem(d, plant, k, P, q, MotorCertificateOptions{});
@@ -270,7 +272,7 @@ void build_ismc(Scenario& sc, MotorLawInput& in) {
   ip.P = P;
   ip.G_p = Eigen::Matrix2d::Zero();
   ip.G_p(1, 0) = m.params.process_noise;
-  sc.certificate_builder = [d, plant = m.params, ip] { return ismc_problem(d, plant, ip, MotorCertificateOptions{}); };
+  sc.certificate_builder = [d = d, plant = m.params, ip] { return ismc_problem(d, plant, ip, MotorCertificateOptions{}); };
   sc.controller = std::make_unique<IsmcLaw>(d, ip, std::move(obs));
 }
 

@@ -73,15 +73,11 @@ struct Candidate {
   std::string failure;  // set when no candidate could be formed
 };
 
-// min s:  s I - P >= 0,  P >= 0,  -(A_v^T P + P A_v + Qd) >= 0.
-Candidate solve_plain(const std::vector<MatrixXd>& a, const MatrixXd& qd, const RobustLyapunovOptions& o) {
+// What the plain and observer SDPs share: P enters `bound` as -P and the top-left n x n corner of
+// `upper_left` as +P, and one new block per vertex holds -(A_v^T P + P A_v + Qd). Returns those blocks.
+std::vector<int> add_vertex_lyapunov_blocks(LmiProblem& lmi, const SymmetricVariable& P, int bound, int upper_left,
+                                            const std::vector<MatrixXd>& a, const MatrixXd& qd) {
   const int n = static_cast<int>(qd.rows());
-  SymmetricVariable P{1, n};
-  const int s = P.first + P.count();
-  LmiProblem lmi(s);
-  lmi.set_objective(s, -1.0);
-  const int bound = lmi.add_block(n), pos = lmi.add_block(n);
-  for (int i = 0; i < n; ++i) lmi.add(bound, s, i, i, 1.0);
   std::vector<int> vblocks;
   for (std::size_t v = 0; v < a.size(); ++v) {
     vblocks.push_back(lmi.add_block(n));
@@ -92,10 +88,23 @@ Candidate solve_plain(const std::vector<MatrixXd>& a, const MatrixXd& qd, const 
       const MatrixXd e = P.basis(i, j);
       const int var = P.index(i, j);
       lmi.add_symmetric(bound, var, 0, -e);
-      lmi.add_symmetric(pos, var, 0, e);
+      lmi.add_symmetric(upper_left, var, 0, e);
       for (std::size_t v = 0; v < a.size(); ++v)
         lmi.add_symmetric(vblocks[v], var, 0, -(a[v].transpose() * e + e * a[v]));
     }
+  return vblocks;
+}
+
+// min s:  s I - P >= 0,  P >= 0,  -(A_v^T P + P A_v + Qd) >= 0.
+Candidate solve_plain(const std::vector<MatrixXd>& a, const MatrixXd& qd, const RobustLyapunovOptions& o) {
+  const int n = static_cast<int>(qd.rows());
+  SymmetricVariable P{1, n};
+  const int s = P.first + P.count();
+  LmiProblem lmi(s);
+  lmi.set_objective(s, -1.0);
+  const int bound = lmi.add_block(n), pos = lmi.add_block(n);
+  for (int i = 0; i < n; ++i) lmi.add(bound, s, i, i, 1.0);
+  add_vertex_lyapunov_blocks(lmi, P, bound, pos, a, qd);
   Candidate c;
   c.solution = lmi.solve(LmiSolverOptions{o.max_iterations, o.gap_tolerance});
   if (c.solution.usable) c.p = P.value(c.solution.y);
@@ -117,20 +126,7 @@ Candidate solve_observer(const std::vector<MatrixXd>& a, const std::vector<Matri
   const int bound = lmi.add_block(n), gain = lmi.add_block(n + p);
   for (int i = 0; i < n; ++i) lmi.add(bound, s, i, i, 1.0);
   for (int i = 0; i < p; ++i) lmi.add(gain, mu, n + i, n + i, 1.0);
-  std::vector<int> vblocks;
-  for (std::size_t v = 0; v < a.size(); ++v) {
-    vblocks.push_back(lmi.add_block(n));
-    lmi.add_symmetric(vblocks.back(), 0, 0, -qd);
-  }
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j <= i; ++j) {
-      const MatrixXd e = P.basis(i, j);
-      const int var = P.index(i, j);
-      lmi.add_symmetric(bound, var, 0, -e);
-      lmi.add_symmetric(gain, var, 0, e);
-      for (std::size_t v = 0; v < a.size(); ++v)
-        lmi.add_symmetric(vblocks[v], var, 0, -(a[v].transpose() * e + e * a[v]));
-    }
+  const std::vector<int> vblocks = add_vertex_lyapunov_blocks(lmi, P, bound, gain, a, qd);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < p; ++j) {
       const MatrixXd e = Y.basis(i, j);

@@ -3,7 +3,6 @@
 // budget ends in unknown; the result JSON and exit codes.
 #include <catch2/catch.hpp>
 
-#include "app/builtin_specs.hpp"
 #include "numerics/interrupt.hpp"
 #include <cmath>
 #include <random>
@@ -123,7 +122,10 @@ TEST_CASE("pave: parameter boxes whose region is empty are vacuous, not certifie
 TEST_CASE("memory budget: a search that outgrows it ends unknown with the reason") {
   CertifyOptions o;
   o.min_width = 1e-3;
-  const std::string vanderpol = app::builtin_spec_text("vanderpol");
+  // Van der Pol on the level set {V <= 2} minus a box around the origin.
+  const std::string vanderpol = R"json({"states": {"x1": [-3, 3], "x2": [-3, 3]},
+    "exclude": {"x1": [-0.05, 0.05], "x2": [-0.05, 0.05]}, "drift": ["-x2", "x1 - (1 - x1^2)*x2"],
+    "V": "1.5*x1^2 - x1*x2 + x2^2", "constraints": ["1.5*x1^2 - x1*x2 + x2^2 - 2"]})json";
   CHECK(certify(vanderpol, o).status == CertificateStatus::proved);
   // The same proof needs waves of more boxes than 8 KiB hold.
   o.max_memory = 8 * 1024;

@@ -28,13 +28,11 @@ struct Parameters {
 };
 
 void check_name(const std::string& name, const std::string& where, std::set<std::string>& seen) {
-  const bool identifier = !name.empty() &&
-                          (std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_') &&
-                          std::all_of(name.begin(), name.end(), [](char c) {
-                            return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
-                          });
-  if (!identifier) throw std::invalid_argument(where + ": '" + name + "' is not a valid name");
-  if (!seen.insert(name).second) throw std::invalid_argument(where + ": '" + name + "' is defined twice");
+  try {
+    verify::check_variable_name(name, seen);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(where + ": " + e.what());
+  }
 }
 
 Parameters read_parameters(const Json& spec) {

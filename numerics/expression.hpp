@@ -197,6 +197,10 @@ inline bool Expr::depends_on(int i) const {
 Expr parse_expression(std::string_view text, const std::vector<std::string>& variables,
                       const std::map<std::string, std::string>& constants = {});
 
+// True for the names the grammar itself defines (its functions and `pi`): a variable, parameter or
+// constant of that name could never be referred to, so readers of specs refuse it.
+bool is_reserved_name(std::string_view name);
+
 // ---- builders (light, exact simplification) ---------------------------------------------------
 
 // A decimal or hex-float literal ("0.1", "-2.5e-3", "0x1.8p+1"); throws ExpressionError if malformed.

@@ -497,6 +497,8 @@ Expr parse_expression(std::string_view text, const std::vector<std::string>& var
   return Parser(text, variables, constants).parse();
 }
 
+bool is_reserved_name(std::string_view name) { return name == "pi" || find_function(name) != nullptr; }
+
 Expr constant(std::string_view decimal_text) { return constant_from_text(decimal_text); }
 Expr constant(const char* decimal_text) { return constant_from_text(decimal_text); }
 Expr constant(const std::string& decimal_text) { return constant_from_text(decimal_text); }

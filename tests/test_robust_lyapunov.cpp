@@ -303,6 +303,8 @@ TEST_CASE("synth robust-lyap: bad input exits 2 with one line naming the field")
       {R"("A": [["-1", "x"], [0, -1]])", "A[0][1]"},
       {R"("B": [1])", "\"A\""},
       {R"("A": [[]])", "A: row 0 is empty"},
+      {R"("A": [["-pi"]], "params": {"pi": [0, 1]})", "params: 'pi' is a reserved name"},
+      {R"("A": [["-1"]], "constants": {"sin": 2})", "constants: 'sin' is a reserved name"},
   };
   for (const auto& c : cases) {
     const auto r = robust_lyap(c.body);

@@ -28,21 +28,6 @@ VariableRange read_range(const std::string& name, const json& value) {
 
 namespace {
 
-const std::set<std::string> kReservedNames = {
-    "pi", "sqr", "sqrt", "exp", "log", "sin", "cos", "tan", "atan", "tanh", "abs", "sign",
-    "min", "max", "pow", "spow", "sigmoid", "select", "jump", "abs_pow", "pow_int"};
-
-void check_name(const std::string& name, std::set<std::string>& seen) {
-  if (name.empty()) throw std::invalid_argument("empty variable name");
-  const bool identifier = (std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_') &&
-                          std::all_of(name.begin(), name.end(), [](char c) {
-                            return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
-                          });
-  if (!identifier) throw std::invalid_argument("'" + name + "' is not a valid name");
-  if (kReservedNames.count(name)) throw std::invalid_argument("'" + name + "' is a reserved name");
-  if (!seen.insert(name).second) throw std::invalid_argument("'" + name + "' is defined twice");
-}
-
 std::string expression_text(const json& value, const std::string& what) {
   if (value.is_string()) return json_decimal_string(value);
   if (value.is_number()) return decimal_text(value, what);
@@ -56,6 +41,17 @@ const json& require_array(const json& spec, const char* key) {
 }
 
 }  // namespace
+
+void check_variable_name(const std::string& name, std::set<std::string>& seen) {
+  if (name.empty()) throw std::invalid_argument("empty variable name");
+  const bool identifier = (std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_') &&
+                          std::all_of(name.begin(), name.end(), [](char c) {
+                            return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+                          });
+  if (!identifier) throw std::invalid_argument("'" + name + "' is not a valid name");
+  if (expr::is_reserved_name(name)) throw std::invalid_argument("'" + name + "' is a reserved name");
+  if (!seen.insert(name).second) throw std::invalid_argument("'" + name + "' is defined twice");
+}
 
 ItoProblem problem_from_json(const json& spec) {
   if (!spec.is_object()) throw std::invalid_argument("spec must be a JSON object");
@@ -72,14 +68,14 @@ ItoProblem problem_from_json(const json& spec) {
   const json& states = spec.at("states");
   if (!states.is_object() || states.empty()) throw std::invalid_argument("'states' must be a non-empty object");
   for (const auto& [name, value] : states.items()) {
-    check_name(name, names);
+    check_variable_name(name, names);
     p.states.push_back(read_range(name, value));
   }
   if (spec.contains("params")) {
     const json& params = spec.at("params");
     if (!params.is_object()) throw std::invalid_argument("'params' must be an object");
     for (const auto& [name, value] : params.items()) {
-      check_name(name, names);
+      check_variable_name(name, names);
       p.params.push_back(read_range(name, value));
     }
   }
@@ -87,7 +83,7 @@ ItoProblem problem_from_json(const json& spec) {
     const json& constants = spec.at("constants");
     if (!constants.is_object()) throw std::invalid_argument("'constants' must be an object");
     for (const auto& [name, value] : constants.items()) {
-      check_name(name, names);
+      check_variable_name(name, names);
       p.constants[name] = decimal_text(value, "constant '" + name + "'");
     }
   }

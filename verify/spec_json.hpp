@@ -1,11 +1,12 @@
 // The JSON spec of `sliver verify` / `sliver pave`, read into an ItoProblem and written from one.
 //
-// Spec keys (issue contract): states (required), exclude, params, constants, drift (required),
+// Spec keys: states (required), exclude, params, constants, drift (required),
 // diffusion, V or P (exactly one), q, constraints, min_width; also "name" and "description" (ignored).
 // Bounds and numbers: JSON numbers mean their decimal text (enclosed outward); strings may be decimal,
 // hex float, "inf", "-inf". Every problem is reported as std::invalid_argument with a one-line message.
 #pragma once
 
+#include <set>
 #include <string>
 
 #include "numerics/json_input.hpp"
@@ -14,6 +15,10 @@
 
 namespace sliver::verify {
 
+// A variable, parameter or constant name: an identifier ([A-Za-z_][A-Za-z0-9_]*), not a function or
+// constant of the expression language (pi, sin, ...), not already in `seen` (it is added there).
+// Throws std::invalid_argument naming the problem.
+void check_variable_name(const std::string& name, std::set<std::string>& seen);
 
 // [lo, hi] bounds: outer = enclosure of the written range, inner = doubles surely inside it.
 VariableRange read_range(const std::string& name, const Json& value);

@@ -9,7 +9,7 @@ target_include_directories(bench_numerics PRIVATE ${MPFI_INCLUDE_DIR})
 target_link_libraries(bench_numerics PRIVATE sliver_numerics benchmark::benchmark ${MPFI_LIBRARY}
                       PkgConfig::MPFR ${GMP_LIBRARY})
 
-# bench_verify: the verify issue's problems in-process (docs/benchmarks.md).
+# bench_verify: the verifier's reference problems in-process (docs/benchmarks.md).
 add_executable(bench_verify bench_verify.cpp)
 target_link_libraries(bench_verify PRIVATE sliver_all benchmark::benchmark)
 

@@ -262,7 +262,7 @@ TEST_CASE("synth robust-lyap: motor rig state feedback and observer are proved (
   CHECK_FALSE(o.contains("k"));
 }
 
-TEST_CASE("synth robust-lyap: the gains of the issue example, with constants and a text answer") {
+TEST_CASE("synth robust-lyap: the motor-rig gains example, with constants and a text answer") {
   const std::string spec = std::string(R"("A": [["0","1"],["-beta*k1","alpha-beta*k2"]], "constants": {"k1": 2, "k2": 0.5}, )") +
                            kMotorParams;
   CHECK(robust_lyap(spec).code == 0);

@@ -10,6 +10,7 @@
 #include "numerics/decimal.hpp"
 #include "numerics/json_input.hpp"
 #include "runtime/adaptive_smc.hpp"
+#include "runtime/cart_pendulum_plant.hpp"
 #include "runtime/law_classical_smc.hpp"
 #include "runtime/law_ismc.hpp"
 #include "runtime/law_state_feedback.hpp"
@@ -283,6 +284,45 @@ struct BuildContext {
   std::optional<MotorParts> motor;  // set by the motor-rig plant
 };
 
+void build_boundary_layer(BuildContext& c, const json& law_json) {
+  const auto* plant = dynamic_cast<const CartPendulumPlant*>(c.sc.plant.get());
+  if (!plant) throw ScenarioError("law \"boundary-layer-smc\" needs plant \"cart-pendulum\"");
+  Params lp(object_params(law_json), "law \"boundary-layer-smc\"");
+  BoundaryLayerGains g;
+  const std::string layer = lp.string("layer", "state-dependent");
+  if (layer != "state-dependent" && layer != "constant")
+    throw ScenarioError("law \"boundary-layer-smc\": \"layer\" must be \"state-dependent\" or \"constant\"");
+  g.state_dependent = layer == "state-dependent";
+  for (auto [key, value] : {std::pair<const char*, double*>{"gamma1", &g.gamma1}, {"gamma1_prime", &g.gamma1_prime},
+                            {"a", &g.a}, {"c", &g.c}, {"sigma", &g.sigma}, {"gamma", &g.gamma}, {"delta", &g.delta}})
+    *value = lp.positive(key, *value);
+  for (auto [key, value] : {std::pair<const char*, double*>{"delta1", &g.delta1}, {"delta2", &g.delta2},
+                            {"delta3", &g.delta3}, {"eta1", &g.eta1}, {"eta_y", &g.eta_y}, {"eta_theta", &g.eta_theta},
+                            {"eta_s", &g.eta_s}, {"eta0", &g.eta0}}) {
+    *value = lp.number(key, *value);
+    if (*value < 0) throw ScenarioError("law \"boundary-layer-smc\": \"" + std::string(key) + "\" must be ≥ 0");
+  }
+  if (!(g.delta3 * g.c > 0)) throw ScenarioError("law \"boundary-layer-smc\": \"delta3\" must be positive");
+  const auto sigma = lp.vector("Sigma", 2, {-0.6, -0.6});
+  if (!(sigma[0] < 0 && sigma[1] < 0)) throw ScenarioError("law \"boundary-layer-smc\": \"Sigma\" must be negative");
+  Eigen::Matrix2d omega_star_default;
+  omega_star_default << -3.4, -3.4, 4.0, -4.0;
+  lp.ignore("Omega_star");
+  const double gamma3 = lp.positive("gamma3", 0.1);
+  const double band = lp.positive("reach_band", 0.02);
+  lp.finish();
+  BoundaryLayerDesign d;
+  try {
+    d = make_boundary_layer_design(plant->params(), Eigen::Vector2d(sigma[0], sigma[1]).asDiagonal(),
+                                   read_matrix2(law_json, "Omega_star", omega_star_default), gamma3);
+  } catch (const std::invalid_argument& e) {
+    throw ScenarioError(std::string("law \"boundary-layer-smc\": ") + e.what());
+  } catch (const UndecidedAnswer& e) {
+    throw ScenarioError(std::string("law \"boundary-layer-smc\": ") + e.what());
+  }
+  c.sc.controller = std::make_unique<BoundaryLayerSmcLaw>(d, g, band, plant->second_input());
+}
+
 using PlantFactory = std::function<void(BuildContext&, Params&)>;
 using LawFactory = std::function<void(BuildContext&, const json&)>;
 using MonitorFactory = std::function<std::unique_ptr<Monitor>(Params&, const MotorDesign&, const MotorParts&)>;
@@ -319,6 +359,16 @@ const std::map<std::string, PlantFactory>& plant_registry() {
          tp.slow_period = pp.positive("slow_period", tp.slow_period);
          tp.fast_period = pp.positive("fast_period", tp.fast_period);
          c.sc.plant = std::make_unique<AdaptiveTutorialPlant>(tp);
+       }},
+      {"cart-pendulum",
+       [](BuildContext& c, Params& pp) {
+         plants::CartPendulumParams cp;
+         cp.cart_mass = pp.positive("M", cp.cart_mass);
+         cp.pendulum_mass = pp.positive("m", cp.pendulum_mass);
+         cp.length = pp.positive("l", cp.length);
+         cp.gravity = pp.number("g", cp.gravity);
+         cp.disturbance = pp.number("disturbance", cp.disturbance);
+         c.sc.plant = std::make_unique<CartPendulumPlant>(cp, pp.vector("x0", 4, {0.0, 0.3490658503988659, 0.0, 0.0}));
        }},
       {"electropneumatic",
        [](BuildContext& c, Params& pp) {
@@ -401,6 +451,7 @@ const std::map<std::string, LawFactory>& law_registry() {
                                                                                   lp.required_positive("Kbar"),
                                                                                   lp.required_positive("mu"));
                                  })},
+      {"boundary-layer-smc", build_boundary_layer},
       {"none",
        [](BuildContext& c, const json& law_json) {
          Params lp(object_params(law_json), "law \"none\"");

@@ -1,5 +1,6 @@
 #include "runtime/reproduce.hpp"
 
+#include "runtime/reproduce_boundary_layer_cart.hpp"
 #include "runtime/reproduce_context.hpp"
 
 #include <cmath>
@@ -555,7 +556,8 @@ const std::vector<std::pair<std::string, Experiment>>& experiments() {
                                                                     {"ismo-motor", ismo_motor},
                                                                     {"ito-scalar", ito_scalar},
                                                                     {"adaptive-tutorial", adaptive_tutorial},
-                                                                    {"adaptive-pneumatic", adaptive_pneumatic}};
+                                                                    {"adaptive-pneumatic", adaptive_pneumatic},
+                                                                    {"boundary-layer-cart", reproduce_boundary_layer_cart}};
   return e;
 }
 

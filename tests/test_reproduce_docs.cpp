@@ -86,3 +86,11 @@ TEST_CASE("docs/reproduce: adaptive-tutorial table matches the binary", "[reprod
 TEST_CASE("docs/reproduce: adaptive-pneumatic table matches the binary", "[reproduce-docs]") {
   check_experiment("adaptive-pneumatic");
 }
+
+TEST_CASE("docs/reproduce: boundary-layer-cart table matches the binary", "[reproduce-docs]") {
+  const auto s = check_experiment("boundary-layer-cart");
+  // State-dependent layer: a proved level and the refuted one below it; each constant setting: one row.
+  check_certificates(s, 5);
+  const double level = s["details"]["ultimate_bound_levels"]["state_dependent"]["level"].get<double>();
+  CHECK(level > 0);
+}

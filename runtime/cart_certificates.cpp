@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "numerics/decimal.hpp"
 #include "numerics/interval.hpp"
 #include "numerics/rounding.hpp"
 #include "runtime/model_problem.hpp"
@@ -39,7 +40,7 @@ LoopProblem ultimate_bound_problem(const plants::CartPendulumParams& plant, cons
   out.problem = mp.finish({v[0], v[1], acc[0] - sv[0], acc[1] - sv[1]}, {}, P, Eigen::Vector4d::Zero(), o.min_width);
   out.covers = std::string("cart pendulum with the ") + (g.state_dependent ? "state-dependent" : "constant") +
                " boundary layer: dQ2/dt < 0 for every disturbance phase w = sin 2t in [-1, 1] where Q2 = phi^T H2 "
-               "phi / 2 >= " + plants::exact_text(level) + " inside the state box";
+               "phi / 2 >= " + format_double(level) + " inside the state box";
   return out;
 }
 

@@ -21,6 +21,10 @@ target_link_libraries(bench_tuning PRIVATE sliver_all benchmark::benchmark)
 add_executable(bench_runtime bench_runtime.cpp)
 target_link_libraries(bench_runtime PRIVATE sliver_all)
 
+# bench_cart_pendulum: paper 003's boundary-layer law and its ultimate-bound certificate (docs/runtime.md).
+add_executable(bench_cart_pendulum bench_cart_pendulum.cpp)
+target_link_libraries(bench_cart_pendulum PRIVATE sliver_all)
+
 # bench_synthesis: Lyapunov float solve and enclosure against SLICOT's SB03MD (libslicot-dev, Fortran;
 # linked only here). Built when SLICOT is installed.
 find_library(SLICOT_LIBRARY slicot)

@@ -52,6 +52,7 @@ struct RunStats {
   double effort = 0;             // ∫ ‖u‖ dt
   double variation = 0;          // Σ ‖u_k − u_{k−1}‖
   double variation_late = 0;     // the same over t ≥ kTransient
+  double curvature = 0;          // Σ ‖u_k − 2u_{k−1} + u_{k−2}‖: sample-to-sample chattering, not slow swings
   double max_q2_late = 0;        // max Q2 over t ≥ kTransient
   double max_phi_late = 0;       // max ‖φ‖ over t ≥ kTransient
   double max_abs_y = 0, max_abs_theta = 0;  // over the whole run
@@ -80,6 +81,11 @@ RunStats stats_of(const SimResult& r, const Eigen::Matrix2d& H2) {
       const double dv = std::hypot(u1 - prev[iu1], u2 - prev[iu2]);
       s.variation += dv;
       if (t >= kTransient) s.variation_late += dv;
+    }
+    if (k > 1) {
+      const double* p1 = row - w;
+      const double* p2 = row - 2 * w;
+      s.curvature += std::hypot(u1 - 2 * p1[iu1] + p2[iu1], u2 - 2 * p1[iu2] + p2[iu2]);
     }
     if (t >= kTransient) {
       s.max_q2_late = std::max(s.max_q2_late, 0.5 * phi.dot(H2 * phi));
@@ -138,15 +144,21 @@ void reproduce_boundary_layer_cart(ReproduceContext& ctx) {
                     i == 1 ? "15–31 % below the constant layer" : "—",
                     below(sd.energy, c.energy) + " / " + below(sd.effort, c.effort),
                     "state-dependent " + fmt(sd.energy) + " / " + fmt(sd.effort) + ", constant " + fmt(c.energy) + " / " +
-                        fmt(c.effort)});
+                        fmt(c.effort) +
+                        (i == 1 ? "; larger saving than the paper's: the constant layers' gain near φ = 0 is small "
+                                  "against the disturbance B2·d, so θ swings wider (rows below) and u follows"
+                                : "")});
   }
   const char* chatter_paper[] = {"no chattering", "no chattering ([1.105, 0.241] is the comparison)", "chatters",
                                  "jitters initially"};
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const RunStats& c = stats[i];
-    rows.push_back({"chattering Σ‖Δu‖ (all / t ≥ 1 s), " + kSettings[i].label, chatter_paper[i],
-                    fmt(c.variation) + " / " + fmt(c.variation_late),
-                    "max |θ| = " + fmt(c.max_abs_theta) + " rad, max |y| = " + fmt(c.max_abs_y) + " m"});
+    rows.push_back({"chattering Σ‖Δu‖ (all / t ≥ 1 s) / Σ‖Δ²u‖, " + kSettings[i].label, chatter_paper[i],
+                    fmt(c.variation) + " / " + fmt(c.variation_late) + " / " + fmt(c.curvature),
+                    "max |θ| = " + fmt(c.max_abs_theta) + " rad, max |y| = " + fmt(c.max_abs_y) + " m" +
+                        (i == 0 ? "; Σ‖Δ²u‖ (second differences) measures sample-to-sample chattering, Σ‖Δu‖ "
+                                  "is dominated by the slow swing the disturbance drives"
+                                : "")});
   }
 
   // Ultimate bound of φ: the first level of the ladder where Q̇2 < 0 is proved; the level below it is

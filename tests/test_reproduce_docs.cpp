@@ -93,4 +93,12 @@ TEST_CASE("docs/reproduce: boundary-layer-cart table matches the binary", "[repr
   check_certificates(s, 5);
   const double level = s["details"]["ultimate_bound_levels"]["state_dependent"]["level"].get<double>();
   CHECK(level > 0);
+  // The simulated φ stays inside the certified level set after the transient.
+  bool compared = false;
+  for (const auto& row : s["rows"])
+    if (row["quantity"].get<std::string>().rfind("simulated max Q2", 0) == 0) {
+      compared = true;
+      CHECK(row["sliver"].get<std::string>().find(" ≤ ") != std::string::npos);
+    }
+  CHECK(compared);
 }

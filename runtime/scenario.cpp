@@ -16,6 +16,7 @@
 #include "runtime/linear_tools.hpp"
 #include "runtime/observer_ismo.hpp"
 #include "runtime/observer_least_squares.hpp"
+#include "runtime/pendulum_scenario.hpp"
 #include "runtime/plant_adapters.hpp"
 #include "synthesis/undecided.hpp"
 
@@ -82,6 +83,11 @@ class Params {
     return j_.at(key).get<std::string>();
   }
   void ignore(const std::string& key) { used_.insert(key); }
+  // The whole object, for a factory that checks its own keys.
+  json take_all() {
+    for (const auto& [key, value] : j_.items()) used_.insert(key);
+    return j_;
+  }
   void finish() const {
     try {
       require_known_keys(j_, used_, where_);
@@ -336,6 +342,7 @@ const std::map<std::string, PlantFactory>& plant_registry() {
          if (std::abs(amplitude) >= 0.5 * ep.stroke) throw ScenarioError("plant: reference leaves the stroke");
          c.sc.plant = std::make_unique<ElectropneumaticPlant>(ep, amplitude, period);
        }},
+      {"inverted-pendulum", [](BuildContext& c, Params& pp) { c.sc.plant = pendulum_plant_from_json(pp.take_all()); }},
   };
   return m;
 }
@@ -401,6 +408,9 @@ const std::map<std::string, LawFactory>& law_registry() {
                                                                                   lp.required_positive("Kbar"),
                                                                                   lp.required_positive("mu"));
                                  })},
+      {"tsm", [](BuildContext& c, const json& j) { c.sc.controller = pendulum_law_from_json("tsm", object_params(j), c.sc.plant.get()); }},
+      {"ftsm", [](BuildContext& c, const json& j) { c.sc.controller = pendulum_law_from_json("ftsm", object_params(j), c.sc.plant.get()); }},
+      {"smc-dd", [](BuildContext& c, const json& j) { c.sc.controller = pendulum_law_from_json("smc-dd", object_params(j), c.sc.plant.get()); }},
       {"none",
        [](BuildContext& c, const json& law_json) {
          Params lp(object_params(law_json), "law \"none\"");

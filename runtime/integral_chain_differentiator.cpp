@@ -33,6 +33,23 @@ void IntegralChainDifferentiator::advance(double y, double dt) {
   }
 }
 
+void IntegralChainDifferentiator::advance_ramp(double y0, double y1, double dt) {
+  const double h = dt / p_.substeps;
+  std::array<double, 3> k1, k2, k3, k4, tmp;
+  for (int s = 0; s < p_.substeps; ++s) {
+    const double ya = y0 + (y1 - y0) * s / p_.substeps, yb = y0 + (y1 - y0) * (s + 0.5) / p_.substeps,
+                 yc = y0 + (y1 - y0) * (s + 1.0) / p_.substeps;
+    derivative(x_, ya, k1);
+    for (int i = 0; i < 3; ++i) tmp[i] = x_[i] + 0.5 * h * k1[i];
+    derivative(tmp, yb, k2);
+    for (int i = 0; i < 3; ++i) tmp[i] = x_[i] + 0.5 * h * k2[i];
+    derivative(tmp, yb, k3);
+    for (int i = 0; i < 3; ++i) tmp[i] = x_[i] + h * k3[i];
+    derivative(tmp, yc, k4);
+    for (int i = 0; i < 3; ++i) x_[i] += h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+  }
+}
+
 std::array<std::complex<double>, 3> IntegralChainDifferentiator::poles(const IcdParams& p) {
   const double w = p.omega;
   Eigen::Matrix3d companion;

@@ -24,6 +24,9 @@ class IntegralChainDifferentiator {
   explicit IntegralChainDifferentiator(IcdParams params = {}, std::array<double, 3> x0 = {0, 0, 0});
   // Integrates over one sample of length dt with y held.
   void advance(double y, double dt);
+  // Integrates over dt with y moving linearly from y0 to y1 (a first-order hold: no staircase, whose
+  // steps the chain would turn into a ripple of ÿ at the sampling frequency).
+  void advance_ramp(double y0, double y1, double dt);
   const std::array<double, 3>& estimate() const { return x_; }
   const IcdParams& params() const { return p_; }
   // The roots of s³ + (γ3/ω) s² + (γ2/ω²) s + γ1/ω³ (eigenvalues of the error dynamics), sorted by

@@ -21,6 +21,7 @@ PendulumSmcLaw::PendulumSmcLaw(PendulumSmcParams params)
     : params_(std::move(params)), c_(params_.constants()), icd_(params_.icd, params_.icd_x0) {}
 
 double PendulumSmcLaw::control(const StepInput& in) {
+  icd_at_sample_ = icd_.estimate();
   if (params_.use_differentiator) {
     x_hat_ = {icd_.estimate()[0], icd_.estimate()[1]};
   } else {
@@ -37,9 +38,10 @@ double PendulumSmcLaw::control(const StepInput& in) {
 void PendulumSmcLaw::hold(const StepInput& in, double) { icd_.advance(in.y[0], in.sample_time); }
 
 void PendulumSmcLaw::log_values(double* out) const {
-  out[0] = x_hat_[0];
-  out[1] = x_hat_[1];
-  out[2] = icd_.estimate()[2];
+  // The differentiator's estimate at t_k (what the law used when it runs on the estimate).
+  out[0] = icd_at_sample_[0];
+  out[1] = icd_at_sample_[1];
+  out[2] = icd_at_sample_[2];
   out[3] = sigma_;
   out[4] = f_hat_;
 }

@@ -1,7 +1,8 @@
 // The sliding-mode laws of paper 002 on the inverted pendulum (formulas in runtime/terminal_smc.hpp):
 // "tsm" (α = 0), "ftsm", "smc-dd" (linear surface, β = 0), each with the model f̂, ĝ of an estimate Θ̂
 // and the state estimate of the integral chain differentiator fed the measured angle y[0] (or, with
-// use_differentiator off, the measured state y[0], y[1] itself). At each sample t_k the law computes σ
+// use_differentiator off, the measured state y[0], y[1] itself; the differentiator still runs and is
+// logged, x1_hat, x2_hat, x3_hat). At each sample t_k the law computes σ
 // and u from the estimate at t_k; the differentiator then advances over [t_k, t_k+1] with y[0] held.
 #pragma once
 
@@ -51,6 +52,7 @@ class PendulumSmcLaw : public Controller {
   TerminalSmcConstants<double> c_;
   IntegralChainDifferentiator icd_;
   std::array<double, 2> x_hat_{0, 0};
+  std::array<double, 3> icd_at_sample_{0, 0, 0};
   double sigma_ = 0, f_hat_ = 0;
 };
 

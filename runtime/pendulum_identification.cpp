@@ -13,23 +13,29 @@ PendulumRegression pendulum_regression(const SimResult& run, double sample_time,
     if (it == run.columns.end()) throw std::invalid_argument("identification: the run has no column " + name);
     return static_cast<std::size_t>(it - run.columns.begin());
   };
-  const std::size_t ct = column("t"), cx = column("x1"), cu = column("u"), c1 = column("x1_hat"),
-                    c2 = column("x2_hat"), c3 = column("x3_hat");
+  const std::size_t ct = column("t"), cx = column("x1"), cu = column("u");
   const std::size_t width = run.columns.size(), n = run.row_count();
   if (o.every < 1) throw std::invalid_argument("identification: 'every' must be >= 1");
-  IntegralChainDifferentiator filter(o.icd, {0, 0, 0});
-  std::vector<std::array<double, 4>> rows;
+  if (n < 2) throw std::invalid_argument("identification: the run has fewer than 2 rows");
+  // Both sides one sample late, so that both are known over [t_k, t_k+1]: the angle through a
+  // first-order hold from x1_{k−1} to x1_k, τ = u cos x1 held at τ_{k−1} (u is held by the plant).
+  const double x10 = run.rows[cx], tau0 = run.rows[cu] * std::cos(run.rows[cx]);
+  IntegralChainDifferentiator angle(o.icd, {x10, 0, 0}), filter(o.icd, {tau0, 0, 0});
+  double x_prev = x10, tau_prev = tau0;
+  std::vector<std::array<double, 3>> rows;
   std::vector<double> taus;
   for (std::size_t k = 0; k < n; ++k) {
     const double* r = &run.rows[k * width];
-    // The filtered τ at t_k (before advancing, as the law's estimates at t_k).
     if (r[ct] >= o.skip && k % static_cast<std::size_t>(o.every) == 0) {
-      const double x1 = r[c1], x2 = r[c2], x3 = r[c3];
-      const double s = std::sin(x1), c = std::cos(x1);
-      rows.push_back({x3, -s, x2 * x2 * s * c - x3 * c * c, 0});
+      const auto& x = angle.estimate();
+      const double s = std::sin(x[0]), c = std::cos(x[0]);
+      rows.push_back({x[2], -s, x[1] * x[1] * s * c - x[2] * c * c});
       taus.push_back(filter.estimate()[0]);
     }
-    filter.advance(r[cu] * std::cos(r[cx]), sample_time);
+    angle.advance_ramp(x_prev, r[cx], sample_time);
+    filter.advance(tau_prev, sample_time);
+    x_prev = r[cx];
+    tau_prev = r[cu] * std::cos(r[cx]);
   }
   if (rows.empty()) throw std::invalid_argument("identification: no rows after the skipped transient");
   PendulumRegression out;

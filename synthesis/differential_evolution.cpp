@@ -49,12 +49,15 @@ DifferentialEvolutionResult differential_evolution(const std::function<double(co
   // pagmo seeds are unsigned: the 64-bit seed folded to 32 bits.
   const auto seed = static_cast<unsigned>(o.seed ^ (o.seed >> 32));
   pagmo::population pop{prob, o.population, seed};
-  pagmo::de algorithm{o.generations, o.weight, o.crossover, 7u, 0.0, 0.0, seed};
-  algorithm.set_verbosity(1);
+  // One generation per evolve call (the algorithm keeps its engine between calls), so the best value
+  // of each generation is recorded without pagmo's verbose log, which prints to stdout.
+  pagmo::de algorithm{1u, o.weight, o.crossover, 7u, 0.0, 0.0, seed};
   DifferentialEvolutionResult out;
   out.convergence.push_back(pop.champion_f()[0]);
-  pop = algorithm.evolve(pop);
-  for (const auto& line : algorithm.get_log()) out.convergence.push_back(std::get<2>(line));
+  for (unsigned g = 0; g < o.generations; ++g) {
+    pop = algorithm.evolve(pop);
+    out.convergence.push_back(pop.champion_f()[0]);
+  }
   const auto x = pop.champion_x();
   out.best = Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size()));
   out.best_objective = pop.champion_f()[0];

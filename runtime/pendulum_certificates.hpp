@@ -1,0 +1,42 @@
+// The reaching condition of the paper-002 laws on the pendulum, as a verify problem built from the same
+// templated model (plants/inverted_pendulum.hpp) and law (runtime/terminal_smc.hpp) the simulator
+// runs. States (e1, σ) (e2 = σ − α e1 − β⌈e1⌋^r), V = ½ σ² (P = diag(0, 1)), rates q = (0, η), so the
+// verified condition F = σ σ̇ + η |σ| < 0 is the reaching condition σ σ̇ ≤ −η |σ| (strictly), for
+//   every t in [0, 2π/w] (y_d = A sin w t), every disturbance |d| ≤ L_d, every true Θ in the box
+//   [Θ̂_i (1 − ρ), Θ̂_i (1 + ρ)] while the law uses Θ̂, the law fed the exact state,
+// over |e1| ≤ E, σ_min ≤ |σ| ≤ S, outside the strip |e1| < ε (the law's singularity floor, where the
+// law's derivative factor differs from the surface's true one). From it: every trajectory that stays in
+// the region reaches |σ| ≤ σ_min within (|σ(0)| − σ_min) / η.
+#pragma once
+
+#include <string>
+
+#include "runtime/law_pendulum_smc.hpp"
+#include "runtime/motor_certificates.hpp"
+#include "verify/branch_and_bound.hpp"
+
+namespace sliver::runtime {
+
+struct ReachingCertificateOptions {
+  double eta = 1.0;               // η of the reaching condition
+  double theta_spread = 0.02;     // ρ: relative half-width of the true-Θ box around Θ̂
+  double e1_half_width = 0.6;     // E (rad)
+  double sigma_half_width = 2.0;  // S
+  double sigma_min = 0.01;        // σ_min
+  double min_width = 1e-3;
+};
+
+LoopProblem pendulum_reaching_problem(const PendulumSmcParams& law, const ReachingCertificateOptions& options);
+
+struct ReachingCertificate {
+  LoopProblem loop;
+  verify::CertifyResult result;
+};
+
+// Runs the verifier (V's positive definiteness is not asked: V = ½σ² is only a reaching function).
+ReachingCertificate certify_reaching(const LoopProblem& loop, std::size_t max_boxes, int threads = 0);
+
+// "proved (sup F = ..., N boxes)", "refuted (witness e1 = ..., ...)" or "unknown (P % of the volume proved, N boxes)".
+std::string reaching_verdict(const ReachingCertificate& certificate);
+
+}  // namespace sliver::runtime

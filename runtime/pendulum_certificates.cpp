@@ -5,10 +5,12 @@
 #include <numbers>
 
 #include "numerics/decimal.hpp"
+#include "numerics/json_decimal.hpp"
 #include "numerics/rounding.hpp"
 #include "plants/inverted_pendulum.hpp"
 #include "runtime/model_problem.hpp"
 #include "runtime/terminal_smc.hpp"
+#include "verify/result_json.hpp"
 
 namespace sliver::runtime {
 
@@ -44,7 +46,8 @@ LoopProblem pendulum_reaching_problem(const PendulumSmcParams& law, const Reachi
   }
   const Expr t = mp.param("t", 0.0, period);
   auto& sym = mp.symbols();
-  const TerminalSmcConstants<Expr> ce{sym("alpha", c.alpha), sym("beta", c.beta), sym("r", c.ratio),
+  // The exponent r enters as an exact literal: the grammar wants constant exponents.
+  const TerminalSmcConstants<Expr> ce{sym("alpha", c.alpha), sym("beta", c.beta), plants::exact_constant(c.ratio),
                                       sym("eps", c.floor), sym("K", c.gain)};
   const Expr A = sym("A", law.reference.amplitude), w = sym("w", law.reference.frequency);
   const Expr yd = A * sin(w * t), yd_dot = A * w * cos(w * t), yd_ddot = -(A * w * w * sin(w * t));
@@ -80,6 +83,10 @@ ReachingCertificate certify_reaching(const LoopProblem& loop, std::size_t max_bo
   options.quiet = true;
   options.prove_positive_definite = false;
   return {loop, verify::certify_ito_condition(loop.problem, condition, options)};
+}
+
+nlohmann::json verify_result_json(const ReachingCertificate& c) {
+  return nlohmann::json::parse(dump_json(verify::certify_result_json(c.loop.problem, c.result), -1));
 }
 
 std::string reaching_verdict(const ReachingCertificate& c) {

@@ -9,6 +9,7 @@
 // the region reaches |σ| ≤ σ_min within (|σ(0)| − σ_min) / η.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "runtime/law_pendulum_smc.hpp"
@@ -38,5 +39,7 @@ ReachingCertificate certify_reaching(const LoopProblem& loop, std::size_t max_bo
 
 // "proved (sup F = ..., N boxes)", "refuted (witness e1 = ..., ...)" or "unknown (P % of the volume proved, N boxes)".
 std::string reaching_verdict(const ReachingCertificate& certificate);
+// The verifier's result JSON (verify/result_json.hpp).
+nlohmann::json verify_result_json(const ReachingCertificate& certificate);
 
 }  // namespace sliver::runtime

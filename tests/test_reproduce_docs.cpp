@@ -2,6 +2,7 @@
 // writes them): each test reruns one experiment and compares its table with the committed one.
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
+#include <cmath>
 #include <sstream>
 
 #include "cli_run.hpp"
@@ -85,4 +86,13 @@ TEST_CASE("docs/reproduce: adaptive-tutorial table matches the binary", "[reprod
 
 TEST_CASE("docs/reproduce: adaptive-pneumatic table matches the binary", "[reproduce-docs]") {
   check_experiment("adaptive-pneumatic");
+}
+
+TEST_CASE("docs/reproduce: ftsmc-pendulum table matches the binary", "[reproduce-docs]") {
+  const auto s = check_experiment("ftsmc-pendulum");
+  check_certificates(s, 2);
+  // Θ̂ within 2 % of the true (1.52, 18.62, 0.24).
+  const auto theta = s["details"]["theta_de"];
+  const double truth[3] = {1.52, 18.62, 0.24};
+  for (int i = 0; i < 3; ++i) CHECK(std::abs(theta[i].get<double>() / truth[i] - 1) < 0.02);
 }

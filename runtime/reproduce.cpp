@@ -22,6 +22,7 @@
 #include "runtime/observer_least_squares.hpp"
 #include "runtime/output.hpp"
 #include "runtime/plant_adapters.hpp"
+#include "runtime/reproduce_ftsmc_pendulum.hpp"
 #include "runtime/scenario.hpp"
 #include "verify/paver.hpp"
 
@@ -552,12 +553,15 @@ using Experiment = void (*)(Context&);
 
 // In the order `reproduce all` runs them.
 const std::vector<std::pair<std::string, Experiment>>& experiments() {
-  static const std::vector<std::pair<std::string, Experiment>> e = {{"ismc-motor", ismc_motor},
-                                                                    {"ismo-motor", ismo_motor},
-                                                                    {"ito-scalar", ito_scalar},
-                                                                    {"adaptive-tutorial", adaptive_tutorial},
-                                                                    {"adaptive-pneumatic", adaptive_pneumatic},
-                                                                    {"boundary-layer-cart", reproduce_boundary_layer_cart}};
+  static const std::vector<std::pair<std::string, Experiment>> e = {
+      {"ismc-motor", ismc_motor},
+      {"ismo-motor", ismo_motor},
+      {"ito-scalar", ito_scalar},
+      {"adaptive-tutorial", adaptive_tutorial},
+      {"adaptive-pneumatic", adaptive_pneumatic},
+      {"boundary-layer-cart", reproduce_boundary_layer_cart},
+      {"ftsmc-pendulum", reproduce_ftsmc_pendulum},
+  };
   return e;
 }
 

@@ -12,11 +12,14 @@
 #include "runtime/adaptive_smc.hpp"
 #include "runtime/law_classical_smc.hpp"
 #include "runtime/law_ismc.hpp"
+#include "runtime/law_levant.hpp"
+#include "runtime/law_super_twisting.hpp"
 #include "runtime/law_state_feedback.hpp"
 #include "runtime/linear_tools.hpp"
 #include "runtime/observer_ismo.hpp"
 #include "runtime/observer_least_squares.hpp"
 #include "runtime/plant_adapters.hpp"
+#include "runtime/plant_integrator_chain.hpp"
 #include "synthesis/undecided.hpp"
 
 namespace sliver::runtime {
@@ -276,6 +279,57 @@ void build_ismc(Scenario& sc, MotorLawInput& in) {
   sc.controller = std::make_unique<IsmcLaw>(d, ip, std::move(obs));
 }
 
+// ---- higher-order sliding modes: the integrator chain, super-twisting, Levant's controllers ----
+
+void build_integrator_chain(Scenario& sc, Params& pp) {
+  plants::IntegratorChainParams ip;
+  const double order = pp.number("order", ip.order);
+  if (order < 1 || order > 4 || order != std::floor(order))
+    throw ScenarioError("plant \"integrator-chain\": \"order\" must be an integer in 1..4");
+  ip.order = static_cast<int>(order);
+  ip.amplitude = pp.number("amplitude", ip.amplitude);
+  ip.frequency = pp.number("frequency", ip.frequency);
+  ip.bias = pp.number("bias", ip.bias);
+  std::vector<double> fallback(ip.x0.begin(), ip.x0.begin() + ip.order);
+  const auto x0 = pp.vector("x0", static_cast<std::size_t>(ip.order), fallback);
+  std::copy(x0.begin(), x0.end(), ip.x0.begin());
+  sc.plant = std::make_unique<IntegratorChainPlant>(ip);
+}
+
+void build_super_twisting(Scenario& sc, const json& law_json) {
+  Params lp(object_params(law_json), "law \"super-twisting\"");
+  SuperTwistingParams p;
+  const std::string form = lp.string("form", "reduced");
+  if (form != "reduced" && form != "full")
+    throw ScenarioError("law \"super-twisting\": \"form\" must be \"reduced\" or \"full\"");
+  p.reduced = form == "reduced";
+  p.W = lp.required_positive("W");
+  p.lambda = lp.required_positive("lambda");
+  p.s0 = lp.positive("s0", p.s0);
+  p.reach_band = lp.positive("reach_band", p.reach_band);
+  lp.finish();
+  sc.controller = std::make_unique<SuperTwistingLaw>(p);
+}
+
+void build_levant(Scenario& sc, const json& law_json) {
+  Params lp(object_params(law_json), "law \"levant\"");
+  LevantParams p;
+  const auto* chain = dynamic_cast<const IntegratorChainPlant*>(sc.plant.get());
+  const double r = lp.number("r", chain ? chain->params().order : 0);
+  if (r < 1 || r > 4 || r != std::floor(r)) throw ScenarioError("law \"levant\": \"r\" must be an integer in 1..4");
+  p.r = static_cast<int>(r);
+  p.alpha = lp.required_positive("alpha");
+  p.lipschitz = lp.positive("L", p.alpha + (chain ? chain->params().perturbation_bound() : 0.0));
+  try {
+    p.scheme = differentiator_scheme(lp.string("differentiator", "euler"));
+  } catch (const std::invalid_argument& e) {
+    throw ScenarioError(std::string("law \"levant\": \"differentiator\": ") + e.what());
+  }
+  p.reach_band = lp.positive("reach_band", p.reach_band);
+  lp.finish();
+  sc.controller = std::make_unique<LevantLaw>(p);
+}
+
 // ---- registries ------------------------------------------------------------------------------
 
 struct BuildContext {
@@ -320,6 +374,7 @@ const std::map<std::string, PlantFactory>& plant_registry() {
          tp.fast_period = pp.positive("fast_period", tp.fast_period);
          c.sc.plant = std::make_unique<AdaptiveTutorialPlant>(tp);
        }},
+      {"integrator-chain", [](BuildContext& c, Params& pp) { build_integrator_chain(c.sc, pp); }},
       {"electropneumatic",
        [](BuildContext& c, Params& pp) {
          plants::ElectropneumaticParams ep;
@@ -401,6 +456,8 @@ const std::map<std::string, LawFactory>& law_registry() {
                                                                                   lp.required_positive("Kbar"),
                                                                                   lp.required_positive("mu"));
                                  })},
+      {"super-twisting", [](BuildContext& c, const json& j) { build_super_twisting(c.sc, j); }},
+      {"levant", [](BuildContext& c, const json& j) { build_levant(c.sc, j); }},
       {"none",
        [](BuildContext& c, const json& law_json) {
          Params lp(object_params(law_json), "law \"none\"");

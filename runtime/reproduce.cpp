@@ -21,6 +21,7 @@
 #include "runtime/observer_least_squares.hpp"
 #include "runtime/output.hpp"
 #include "runtime/plant_adapters.hpp"
+#include "runtime/reproduce_hosm.hpp"
 #include "runtime/scenario.hpp"
 #include "verify/paver.hpp"
 
@@ -555,7 +556,9 @@ const std::vector<std::pair<std::string, Experiment>>& experiments() {
                                                                     {"ismo-motor", ismo_motor},
                                                                     {"ito-scalar", ito_scalar},
                                                                     {"adaptive-tutorial", adaptive_tutorial},
-                                                                    {"adaptive-pneumatic", adaptive_pneumatic}};
+                                                                    {"adaptive-pneumatic", adaptive_pneumatic},
+                                                                    {"hosm-differentiator", reproduce_hosm_differentiator},
+                                                                    {"hosm-controllers", reproduce_hosm_controllers}};
   return e;
 }
 

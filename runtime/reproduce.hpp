@@ -1,11 +1,12 @@
-// `sliver reproduce NAME|all`: the experiments of papers 000 and 004, each run from documented
+// `sliver reproduce NAME|all`: the experiments of papers 000, 001 and 004, each run from documented
 // scenarios (written next to the results), with a table "quantity | paper | sliver | note", CSV
 // trajectories, PNG plots that mirror the papers' figures, and summary.json
 // ({"experiment", "rows": [{"quantity", "paper", "sliver", "note"}], "runs", "files", ...}).
 // For each loop with a certificate the verifier runs in process: the row's quantity starts with
 // "certificate:" and its sliver value with "proved", "refuted" or "unknown"; the certificate file
 // (a verify spec) is written next to the results.
-// Names: ismc-motor, ismo-motor, ito-scalar, adaptive-tutorial, adaptive-pneumatic.
+// Names: ismc-motor, ismo-motor, ito-scalar, adaptive-tutorial, adaptive-pneumatic, hosm-differentiator,
+// hosm-controllers.
 #pragma once
 
 #include <functional>

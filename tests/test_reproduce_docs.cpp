@@ -86,3 +86,19 @@ TEST_CASE("docs/reproduce: adaptive-tutorial table matches the binary", "[reprod
 TEST_CASE("docs/reproduce: adaptive-pneumatic table matches the binary", "[reproduce-docs]") {
   check_experiment("adaptive-pneumatic");
 }
+
+TEST_CASE("docs/reproduce: hosm-differentiator table matches the binary", "[reproduce-docs]") {
+  const auto s = check_experiment("hosm-differentiator");
+  // Every Taylor-discretisation slope is within 0.15 of Levant's order (the Euler rows are allowed off).
+  for (const auto& [n, slopes] : s["details"]["tau_slopes"]["taylor"].items())
+    for (std::size_t i = 0; i < slopes.size(); ++i)
+      CHECK(std::abs(slopes[i].get<double>() - static_cast<double>(std::stoi(n) - static_cast<int>(i) + 1)) <= 0.15);
+}
+
+TEST_CASE("docs/reproduce: hosm-controllers table matches the binary", "[reproduce-docs]") {
+  const auto s = check_experiment("hosm-controllers");
+  check_certificates(s, 3);
+  // The pair with k2 < L is never proved; the certified pair is.
+  CHECK(s["details"]["certificate_st_unstable.json"]["status"] != "proved");
+  CHECK(s["details"]["certificate_st_certified.json"]["status"] == "proved");
+}

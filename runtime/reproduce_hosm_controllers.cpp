@@ -1,0 +1,220 @@
+// hosm-controllers: Levant's r-th order controllers (r = 1..4) on S^(r) = d(t) + u fed by the
+// differentiator of order r − 1 (both discretisations), and super-twisting on Ṡ = u + d(t): finite-time
+// convergence and the accuracy |S^(i)| ∝ τ^{r−i} (fitted slopes beside the theory), then the verified
+// super-twisting certificates for Levant's setting, a certified pair and an unstable pair, and where
+// the quadratic certificate's reach ends.
+#include <array>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "numerics/decimal.hpp"
+#include "runtime/certificate.hpp"
+#include "runtime/law_levant.hpp"
+#include "runtime/law_super_twisting.hpp"
+#include "runtime/plant_integrator_chain.hpp"
+#include "runtime/output_set.hpp"
+#include "runtime/reproduce_hosm.hpp"
+#include "runtime/super_twisting_certificate.hpp"
+
+namespace sliver::runtime {
+namespace {
+
+using namespace repro;
+using nlohmann::json;
+
+constexpr double kHorizon = 20.0, kFrom = 15.0;  // accuracy measured over [15, 20] s
+// α for r = 1..4 (|d| ≤ 0.5): large enough that the r-sliding mode is reached from S(0) = 1 and
+// kept (α = 4 at r = 3 settles on a slow oscillation instead), and the largest sampling step of each
+// sweep, below which the errors follow their asymptotic orders.
+constexpr std::array<double, 4> kAlpha = {1.0, 2.0, 20.0, 20.0};
+constexpr std::array<double, 4> kTauMax = {0.01, 0.01, 0.004, 0.002};
+constexpr double kTauMaxSt = 0.004;
+std::vector<double> tau_grid(double tau_max) {
+  return {tau_max, tau_max / 2, tau_max / 4, tau_max / 8};
+}
+std::string grid_text(const std::vector<double>& t) { return "tau = " + format_double(t.front()) + " … " + format_double(t.back()) + " s"; }
+
+json chain_scenario(int r, const json& law, double ts, double amplitude) {
+  json x0 = json::array();
+  for (int i = 0; i < r; ++i) x0.push_back(i == 0 ? 1.0 : 0.0);
+  return {{"plant", {{"name", "integrator-chain"}, {"order", r}, {"amplitude", amplitude}, {"frequency", 1.0}, {"x0", x0}}},
+          {"law", law},
+          {"Ts", ts},
+          {"horizon", kHorizon},
+          {"substeps", 4},
+          {"record_interval", 0.01}};
+}
+
+json levant_law(int r, const std::string& scheme) {
+  return {{"name", "levant"}, {"alpha", kAlpha[static_cast<std::size_t>(r - 1)]}, {"differentiator", scheme}};
+}
+
+json st_law(double k1, double k2) { return {{"name", "super-twisting"}, {"W", k2}, {"lambda", k1}, {"reach_band", 1e-3}}; }
+
+struct Accuracy {
+  std::array<double, 5> sup{};  // sup |S^(i)| over [kFrom, kHorizon], i = 0..r (i = r: Ṡ for r = 1 only)
+  double reaching = std::nan("");
+  bool diverged = false;
+};
+
+// Runs a scenario and measures the true S^(i) (plant states; for r = 1 also Ṡ = d + u).
+Accuracy measure(const json& scenario, int r, double band) {
+  Scenario sc = build_scenario(scenario);
+  const auto& plant = dynamic_cast<const IntegratorChainPlant&>(*sc.plant);
+  Accuracy a;
+  sc.options.keep_rows = false;
+  sc.options.on_sample = [&a, &plant, r, band](double t, const double* x, double applied) {
+    if (std::isnan(a.reaching) && std::abs(x[0]) <= band) a.reaching = t;
+    if (t < kFrom) return;
+    for (int i = 0; i < r; ++i) a.sup[static_cast<std::size_t>(i)] = std::max(a.sup[static_cast<std::size_t>(i)], std::abs(x[i]));
+    if (r == 1) a.sup[1] = std::max(a.sup[1], std::abs(plant.perturbation(t) + applied));
+  };
+  const SimResult res = simulate(*sc.plant, *sc.controller, {}, sc.options);
+  a.diverged = res.diverged;
+  return a;
+}
+
+double slope(const std::vector<double>& x, const std::vector<double>& y) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double m = static_cast<double>(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double a = std::log(x[i]), b = std::log(y[i]);
+    sx += a, sy += b, sxx += a * a, sxy += a * b;
+  }
+  return (m * sxy - sx * sy) / (m * sxx - sx * sx);
+}
+
+std::string deviation_note(double fitted, double theory) {
+  return std::abs(fitted - theory) <= 0.15 ? "" : "; off by more than 0.15";
+}
+
+// The smallest k1 on a 0.05 grid where the sampled quadratic-form search succeeds (a float estimate of
+// the set the quadratic certificate can reach).
+double quadratic_k1(double k2, double L) {
+  for (double k1 = 0.05; k1 <= 10.0; k1 += 0.05)
+    if (super_twisting_form({k1, k2, L}).sampled_worst < 0) return k1;
+  return std::numeric_limits<double>::infinity();
+}
+
+void st_certificate_row(ReproduceContext& ctx, const std::string& file, const std::string& quantity,
+                        const std::string& paper, const SuperTwistingGains& g, const std::string& note) {
+  const SuperTwistingForm form = super_twisting_form(g);
+  const Eigen::Vector2d q = super_twisting_rates(form);
+  const LoopProblem loop = super_twisting_problem(g, form.P, q);
+  write_file_atomic(ctx.path(file), certificate_file_text(loop));
+  ctx.file(file);
+  ctx.note("verifying " + file);
+  CertificateOptions o;
+  o.max_boxes = ctx.options.certify_boxes;
+  const Certificate c = certify_loop(loop, o);
+  json details = certificate_json(c);
+  std::string verdict = verdict_text(c);
+  if (c.certified()) {
+    const double factor = super_twisting_time_factor(form.P, q);
+    details["reaching_time_factor"] = factor;
+    verdict += "; reaching time T ≤ " + format_double(factor) + "·V(0)^(1/2)";
+  } else if (c.result.status == verify::CertificateStatus::refuted) {
+    verdict += " (refutes this V only)";
+  }
+  ctx.report.extra[file] = details;
+  const std::string pv = "P = [[" + format_double(form.P(0, 0)) + ", " + format_double(form.P(0, 1)) + "], [" +
+                         format_double(form.P(1, 0)) + ", 1]], q = " + format_double(q(0));
+  ctx.report.rows.push_back({quantity, paper, verdict,
+                             "k1 = " + format_double(g.k1) + ", k2 = " + format_double(g.k2) + ", L = " + format_double(g.L) +
+                                 "; V = zeta^T P zeta / 2 on 1/2 ≤ |zeta|_inf ≤ 1, " + pv + "; " + note + "; file " + file});
+}
+
+}  // namespace
+
+void reproduce_hosm_controllers(ReproduceContext& ctx) {
+  auto& rows = ctx.report.rows;
+  const std::string plant_text = "S^(r) = d + u, d = 0.5 sin t, S(0) = 1, alpha = 1, 2, 20, 20 for r = 1..4, L = alpha + 0.5, "
+                                 "sup over [15, 20] s";
+  for (int r = 1; r <= 4; ++r) {
+    const std::vector<double> taus = tau_grid(kTauMax[static_cast<std::size_t>(r - 1)]);
+    for (const std::string scheme : {"taylor", "euler"}) {
+      if (r == 1 && scheme == "euler") continue;  // no differentiator for r = 1
+      ctx.note("r = " + std::to_string(r) + ", " + scheme);
+      std::vector<std::array<double, 5>> sup;
+      double reaching = 0;
+      bool diverged = false;
+      for (double ts : taus) {
+        const Accuracy a = measure(chain_scenario(r, levant_law(r, scheme), ts, 0.5), r, 1e-2);
+        sup.push_back(a.sup);
+        ctx.report.extra["sup"][std::to_string(r) + scheme].push_back(a.sup);
+        diverged = diverged || a.diverged || std::isnan(a.reaching);
+        reaching = std::max(reaching, a.reaching);
+      }
+      const std::string tag = " r=" + std::to_string(r) + (r == 1 ? "" : " (" + scheme + ")");
+      rows.push_back({"finite-time convergence |S| ≤ 0.01," + tag + " (s)", "finite time",
+                      diverged ? "not reached" : "reached by " + fmt(reaching), r == 1 && scheme == "taylor" ? plant_text : ""});
+      for (int i = 0; i < r; ++i) {
+        std::vector<double> y;
+        for (const auto& s : sup) y.push_back(s[static_cast<std::size_t>(i)]);
+        const double fitted = slope(taus, y);
+        ctx.report.extra["slopes"][tag].push_back(fitted);
+        rows.push_back({"exponent tau S^(" + std::to_string(i) + ")" + tag, std::to_string(r - i), fmt(fitted, 3),
+                        grid_text(taus) + deviation_note(fitted, r - i)});
+      }
+    }
+  }
+  // Super-twisting on Ṡ = u + d, d = sin t (|ḋ| ≤ L = 1), Levant's setting λ = 1.5√L, W = 1.1 L.
+  {
+    ctx.note("super-twisting");
+    const std::vector<double> taus = tau_grid(kTauMaxSt);
+    std::vector<double> s0, s1, reach;
+    for (double ts : taus) {
+      const Accuracy a = measure(chain_scenario(1, st_law(1.5, 1.1), ts, 1.0), 1, 1e-3);
+      ctx.report.extra["sup"]["st"].push_back(a.sup);
+      s0.push_back(a.sup[0]);
+      s1.push_back(a.sup[1]);
+      reach.push_back(a.reaching);
+    }
+    std::string times;
+    for (double t : reach) times += (times.empty() ? "" : " / ") + fmt(t);
+    rows.push_back({"super-twisting convergence time |S| ≤ 1e-3, " + grid_text(taus) + ", each (s)", "finite time",
+                    times, "S' = u + sin t, S(0) = 1, lambda = 1.5, W = 1.1 (L = 1), reduced form"});
+    const double a0 = slope(taus, s0), a1 = slope(taus, s1);
+    rows.push_back({"exponent tau S super-twisting", "2", fmt(a0, 3), grid_text(taus) + deviation_note(a0, 2)});
+    rows.push_back({"exponent tau S' super-twisting", "1", fmt(a1, 3), "S' = d + u at the samples" + deviation_note(a1, 1)});
+  }
+  // Trajectories for the figures.
+  for (int r = 1; r <= 4; ++r)
+    run(ctx, "levant_r" + std::to_string(r), chain_scenario(r, levant_law(r, "taylor"), 1e-3, 0.5));
+  run(ctx, "super_twisting", chain_scenario(1, st_law(1.5, 1.1), 1e-3, 1.0));
+
+  // Certificates of the super-twisting loop.
+  st_certificate_row(ctx, "certificate_st_levant.json",
+                     "certificate: super-twisting, Levant's setting k1 = 1.5 √L, k2 = 1.1 L (L = 1)",
+                     "stable (Seeber & Horn 2017)", {1.5, 1.1, 1.0},
+                     "no quadratic form in zeta with a negative sampled margin was found for this setting");
+  st_certificate_row(ctx, "certificate_st_certified.json", "certificate: super-twisting, k1 = 2, k2 = 1.5 (L = 1)",
+                     "stable (inside the Seeber & Horn region)", {2.0, 1.5, 1.0}, "");
+  st_certificate_row(ctx, "certificate_st_unstable.json", "certificate: super-twisting, k2 < L: k1 = 1.5, k2 = 0.9 (L = 1)",
+                     "unstable (k2 < L: rho = L sign x1 defeats the integral term)", {1.5, 0.9, 1.0}, "");
+  for (double k2 : {1.1, 1.5, 2.0, 3.0}) {
+    ctx.note("stability boundary at k2 = " + format_double(k2));
+    const double quad = quadratic_k1(k2, 1.0);
+    ctx.report.extra["boundary"].push_back({{"k2", k2}, {"k1_quadratic", quad}});
+    rows.push_back({"smallest k1 a quadratic V in zeta reaches at k2 = " + format_double(k2) + ", L = 1",
+                    "— (Seeber & Horn's necessary and sufficient boundary cannot be larger; not evaluated here)", fmt(quad),
+                    "smallest k1 on a 0.05 grid with a negative sampled margin (float search, not verified); Levant's "
+                    "k1 = 1.5 at k2 = 1.1 lies below it, so the quadratic certificate cannot reach that setting"});
+  }
+
+  const auto fig = [](const std::string& png, const std::string& csv, int r) {
+    Figure f{png, {}, 2, 1, 1000, 700};
+    PlotPanel s = panel("sliding variable", "", {line(csv, "t", "s", "S")});
+    for (int i = 1; i < r; ++i) s.series.push_back(line(csv, "t", "s" + std::to_string(i), "S^(" + std::to_string(i) + ")"));
+    f.panels = {s, panel("control", "u", {line(csv, "t", "u", "u")})};
+    return f;
+  };
+  figures(ctx, {fig("fig_levant_r1.png", "levant_r1.csv", 1), fig("fig_levant_r2.png", "levant_r2.csv", 2),
+                fig("fig_levant_r3.png", "levant_r3.csv", 3), fig("fig_levant_r4.png", "levant_r4.csv", 4),
+                fig("fig_super_twisting.png", "super_twisting.csv", 1)});
+}
+
+}  // namespace sliver::runtime

@@ -1,0 +1,44 @@
+// A verified finite-time stability certificate for the super-twisting closed loop
+//   ẋ1 = −k1 ⌈x1⌋^{1/2} + x2,   ẋ2 = −k2 sign(x1) + ρ(t),   |ρ| ≤ L,
+// with a quadratic form in ζ = (⌈x1⌋^{1/2}, x2) (Moreno & Osorio 2012). Away from x1 = 0,
+// ζ̇ = g(ζ, ρ)/|ζ1| with g = (−k1/2 ζ1 + ζ2/2, −k2 ζ1 + |ζ1| ρ), continuous and homogeneous of degree 1
+// (g(κζ, ρ) = κ g(ζ, ρ)). With V = ½ ζᵀPζ the verifier proves ∇V·g + qᵀ|ζ| < 0 on the ∞-norm annulus
+// {r ≤ ‖ζ‖∞ ≤ 1}, every ρ ∈ [−L, L]. ∇V·g is homogeneous of degree 2, so the bound on the unit ∞-sphere
+// extends to every ζ ≠ 0: ∇V·g ≤ −γ V with γ = min(q)/λmax(P) (‖ζ‖₁ ≥ 1 and V ≤ λmax there), and
+// V̇ = ∇V·g/|ζ1| ≤ −γ √(λmin(P)/2) V^{1/2} (|ζ1| ≤ ‖ζ‖₂ ≤ √(2V/λmin)): every trajectory reaches 0 before
+// T = 2√2 V(0)^{1/2} / (γ √λmin(P)), for every perturbation with |ρ| ≤ L.
+// The form P is found by a sampled search (floating point, P = [[p11, p12], [p12, 1]]); only the
+// verifier's answer is a proof. A refutation refutes this V, not the stability of the loop.
+#pragma once
+
+#include <Eigen/Dense>
+
+#include "runtime/motor_certificates.hpp"
+
+namespace sliver::runtime {
+
+struct SuperTwistingGains {
+  double k1 = 1.5, k2 = 1.1, L = 1.0;
+};
+
+struct SuperTwistingForm {
+  Eigen::Matrix2d P;
+  double sampled_worst = 0;  // max of ∇V·g over the sampled unit circle and ρ = ±L (< 0 is promising)
+};
+
+// The quadratic form with the smallest sampled worst case over a grid of (p11, p12), then refined.
+SuperTwistingForm super_twisting_form(const SuperTwistingGains& gains);
+
+// The inner radius r of the annulus the verifier covers (the outer one is 1).
+constexpr double kSuperTwistingInnerRadius = 0.5;
+
+// The verifier's problem for V = ½ ζᵀPζ and rates q (the annulus above, ρ a parameter in [−L, L]).
+LoopProblem super_twisting_problem(const SuperTwistingGains& gains, const Eigen::Matrix2d& P, const Eigen::Vector2d& q);
+
+// Rates that leave half the sampled margin: q_i = r²·|worst|/4 (0 when the sampled worst is ≥ 0).
+Eigen::Vector2d super_twisting_rates(const SuperTwistingForm& form);
+
+// Upper bound (outward rounded) of the reaching time T / V(0)^{1/2} the proof gives, for P and q.
+double super_twisting_time_factor(const Eigen::Matrix2d& P, const Eigen::Vector2d& q);
+
+}  // namespace sliver::runtime

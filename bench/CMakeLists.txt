@@ -28,3 +28,7 @@ if(SLICOT_LIBRARY)
   add_executable(bench_synthesis bench_synthesis.cpp)
   target_link_libraries(bench_synthesis PRIVATE sliver_synthesis benchmark::benchmark ${SLICOT_LIBRARY})
 endif()
+
+# bench_hosm: super-twisting with a 5th-order differentiator, steps per second (docs/runtime.md).
+add_executable(bench_hosm bench_hosm.cpp)
+target_link_libraries(bench_hosm PRIVATE sliver_all)

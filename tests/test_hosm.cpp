@@ -5,10 +5,12 @@
 
 #include <cmath>
 
+#include "runtime/certificate.hpp"
 #include "runtime/hosm_differentiator.hpp"
 #include "runtime/law_levant.hpp"
 #include "runtime/law_super_twisting.hpp"
 #include "runtime/scenario.hpp"
+#include "runtime/super_twisting_certificate.hpp"
 
 using namespace sliver::runtime;
 using nlohmann::json;
@@ -154,4 +156,28 @@ TEST_CASE("scenario: Levant r = 2 and super-twisting settle the integrator chain
   bad = levant;
   bad["plant"]["order"] = 5;
   CHECK_THROWS_AS(build_scenario(bad), ScenarioError);
+}
+
+TEST_CASE("super-twisting certificate: proved for k1 = 2, k2 = 1.5; refuted with k2 < L", "[hosm]") {
+  CertificateOptions o;
+  o.max_boxes = 20000;
+  {
+    const SuperTwistingGains g{2.0, 1.5, 1.0};
+    const SuperTwistingForm f = super_twisting_form(g);
+    REQUIRE(f.sampled_worst < 0);
+    const Certificate c = certify_loop(super_twisting_problem(g, f.P, super_twisting_rates(f)), o);
+    CHECK(c.certified());
+    const double t = super_twisting_time_factor(f.P, super_twisting_rates(f));
+    CHECK(std::isfinite(t));
+    CHECK(t > 0);
+  }
+  {
+    // k2 < L: ρ = L sign x1 outweighs the integral term, the loop is unstable, no V can be proved.
+    const SuperTwistingGains g{1.5, 0.9, 1.0};
+    const SuperTwistingForm f = super_twisting_form(g);
+    CHECK(f.sampled_worst > 0);
+    const Certificate c = certify_loop(super_twisting_problem(g, f.P, Eigen::Vector2d(0.01, 0.01)), o);
+    CHECK(c.result.status == sliver::verify::CertificateStatus::refuted);
+    REQUIRE(c.result.witness);
+  }
 }

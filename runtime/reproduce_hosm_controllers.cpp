@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "numerics/decimal.hpp"
+#include "numerics/json_decimal.hpp"
 #include "runtime/certificate.hpp"
 #include "runtime/law_levant.hpp"
 #include "runtime/law_super_twisting.hpp"
@@ -18,6 +19,8 @@
 #include "runtime/output_set.hpp"
 #include "runtime/reproduce_hosm.hpp"
 #include "runtime/super_twisting_certificate.hpp"
+#include "verify/paver.hpp"
+#include "verify/spec_json.hpp"
 
 namespace sliver::runtime {
 namespace {
@@ -127,6 +130,42 @@ void st_certificate_row(ReproduceContext& ctx, const std::string& file, const st
                                  "; V = zeta^T P zeta / 2 on 1/2 ≤ |zeta|_inf ≤ 1, " + pv + "; " + note + "; file " + file});
 }
 
+// Paves (k1, k2) ∈ [0.25, 4]² for L = 1 with the Moreno–Osorio form: the certified gain region.
+void st_gain_paving(ReproduceContext& ctx) {
+  const std::string file = "certificate_st_gain_paving.json";
+  const verify::ItoProblem problem = super_twisting_gain_problem(1.0, 0.25, 4.0, 0.25, 4.0);
+  write_file_atomic(ctx.path(file), dump_json(verify::problem_to_json(problem), 2) + "\n");
+  ctx.file(file);
+  ctx.note("paving the super-twisting gains");
+  const verify::CompiledCondition condition = verify::compile_condition(problem);
+  verify::PaveOptions o;
+  o.paved = {2, 3};  // k1, k2 (after the two states)
+  o.tolerance = 0.06;
+  o.min_width = problem.min_width;
+  o.threads = 1;  // the box counts do not depend on scheduling
+  o.quiet = true;
+  const verify::PaveResult r = verify::pave_parameters(problem, condition, o);
+  auto class_at = [&r](double k1, double k2) {
+    for (const auto& b : r.boxes)
+      if (contains(b.box[0], k1) && contains(b.box[1], k2)) return verify::to_string(b.cls);
+    return std::string("outside");
+  };
+  const std::string levant = class_at(1.5, 1.1), certified = class_at(2.0, 1.5);
+  ctx.report.extra["gain_paving"] = {{"certified", r.volume_certified}, {"refuted", r.volume_refuted},
+                                     {"undecided", r.volume_undecided}, {"boxes", r.boxes.size()},
+                                     {"levant_setting", levant}, {"k1_2_k2_1.5", certified}};
+  const std::string fractions = percent(r.volume_certified) + " of the gain box (" +
+                                std::to_string(r.certified) + " boxes), refuted " + percent(r.volume_refuted) +
+                                ", undecided " + percent(r.volume_undecided);
+  ctx.report.rows.push_back(
+      {"certificate: super-twisting gain region, (k1, k2) in [0.25, 4]², L = 1, Moreno–Osorio V",
+       "Levant's (1.5, 1.1) stable (Seeber & Horn 2017)",
+       (r.undecided > 0 ? "unknown: proved on " : "proved on ") + fractions + "; box of (1.5, 1.1): " + levant +
+           ", of (2, 1.5): " + certified,
+       "V = ((4 k2 + k1²) zeta1² − 2 k1 zeta1 zeta2 + 2 zeta2²)/2, q = 0, sides down to 0.06; a refuted box refutes this V "
+       "only; `sliver pave " + file + " --over k1,k2` draws the region; file " + file});
+}
+
 }  // namespace
 
 void reproduce_hosm_controllers(ReproduceContext& ctx) {
@@ -195,6 +234,7 @@ void reproduce_hosm_controllers(ReproduceContext& ctx) {
                      "stable (inside the Seeber & Horn region)", {2.0, 1.5, 1.0}, "");
   st_certificate_row(ctx, "certificate_st_unstable.json", "certificate: super-twisting, k2 < L: k1 = 1.5, k2 = 0.9 (L = 1)",
                      "unstable (k2 < L: rho = L sign x1 defeats the integral term)", {1.5, 0.9, 1.0}, "");
+  st_gain_paving(ctx);
   for (double k2 : {1.1, 1.5, 2.0, 3.0}) {
     ctx.note("stability boundary at k2 = " + format_double(k2));
     const double quad = quadratic_k1(k2, 1.0);

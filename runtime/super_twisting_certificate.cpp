@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <utility>
 
 #include "numerics/interval.hpp"
 #include "runtime/model_problem.hpp"
@@ -46,7 +47,8 @@ SuperTwistingForm super_twisting_form(const SuperTwistingGains& k) {
   best = sampled_worst(k, b11, b12, 720) / (b11 + 1.0);
   for (int it = 0; it < 60; ++it) {
     bool moved = false;
-    for (auto [d11, d12] : {std::pair{step, 0.0}, {-step, 0.0}, {0.0, step}, {0.0, -step}}) {
+    const std::pair<double, double> moves[] = {{step, 0.0}, {-step, 0.0}, {0.0, step}, {0.0, -step}};
+    for (const auto& [d11, d12] : moves) {
       const double a = b11 + d11, b = b12 + d12;
       if (a - b * b <= 0) continue;
       const double w = sampled_worst(k, a, b, 720) / (a + 1.0);
@@ -85,6 +87,28 @@ LoopProblem super_twisting_problem(const SuperTwistingGains& k, const Eigen::Mat
       "(|x1|^(1/2) sign x1, x2) after the time change dt' = dt/|zeta1|: V = zeta^T P zeta / 2 decreases at the "
       "rate q on the annulus 1/2 <= |zeta|_inf <= 1, hence (homogeneity) everywhere, in finite time";
   return out;
+}
+
+verify::ItoProblem super_twisting_gain_problem(double L, double k1_lo, double k1_hi, double k2_lo, double k2_hi) {
+  if (!(k2_lo > 0) || !(k1_lo >= 0) || !(k1_lo < k1_hi) || !(k2_lo < k2_hi) || !(L >= 0))
+    throw std::invalid_argument("super-twisting gain paving: 0 <= k1_lo < k1_hi, 0 < k2_lo < k2_hi, L >= 0");
+  ModelProblem mp;
+  const Expr z1 = mp.state("z1", -1.0, 1.0);
+  const Expr z2 = mp.state("z2", -1.0, 1.0);
+  const double r = kSuperTwistingInnerRadius;
+  mp.exclude({{-r, r}, {-r, r}});
+  const Expr k1 = mp.param("k1", k1_lo, k1_hi);
+  const Expr k2 = mp.param("k2", k2_lo, k2_hi);
+  const Expr rho = mp.param("rho", -L, L);
+  const Expr half = plants::exact_constant(0.5);
+  const Expr g1 = -(half * k1 * z1) + half * z2;
+  const Expr g2 = -(k2 * z1) + abs(z1) * rho;
+  verify::ItoProblem p = mp.finish({g1, g2}, {}, Eigen::Matrix2d::Identity(), Eigen::Vector2d::Zero(), 1e-3);
+  const Expr four = plants::integer<Expr>(4), two = plants::integer<Expr>(2);
+  const Expr v = half * ((four * k2 + k1 * k1) * z1 * z1 - two * k1 * z1 * z2 + two * z2 * z2);
+  p.lyapunov_matrix.clear();
+  p.lyapunov = expr::to_string(v);
+  return p;
 }
 
 double super_twisting_time_factor(const Eigen::Matrix2d& Pm, const Eigen::Vector2d& q) {

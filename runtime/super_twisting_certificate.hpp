@@ -38,6 +38,12 @@ LoopProblem super_twisting_problem(const SuperTwistingGains& gains, const Eigen:
 // Rates that leave half the sampled margin: q_i = r²·|worst|/4 (0 when the sampled worst is ≥ 0).
 Eigen::Vector2d super_twisting_rates(const SuperTwistingForm& form);
 
+// The gain paving's problem: k1 ∈ [k1_lo, k1_hi], k2 ∈ [k2_lo, k2_hi] (k2_lo > 0) as parameters beside ρ,
+// with the form of Moreno & Osorio that depends on the gains, V = ½((4k2 + k1²)ζ1² − 2k1ζ1ζ2 + 2ζ2²)
+// (positive definite for k2 > 0: its determinant is 8k2 + k1²), q = 0: a certified parameter box has
+// sup F < 0 on the compact annulus, a strict margin, which is all the homogeneity argument needs.
+verify::ItoProblem super_twisting_gain_problem(double L, double k1_lo, double k1_hi, double k2_lo, double k2_hi);
+
 // Upper bound (outward rounded) of the reaching time T / V(0)^{1/2} the proof gives, for P and q.
 double super_twisting_time_factor(const Eigen::Matrix2d& P, const Eigen::Vector2d& q);
 

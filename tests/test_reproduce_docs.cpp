@@ -97,8 +97,9 @@ TEST_CASE("docs/reproduce: hosm-differentiator table matches the binary", "[repr
 
 TEST_CASE("docs/reproduce: hosm-controllers table matches the binary", "[reproduce-docs]") {
   const auto s = check_experiment("hosm-controllers");
-  check_certificates(s, 3);
-  // The pair with k2 < L is never proved; the certified pair is.
+  check_certificates(s, 4);
+  // The pair with k2 < L is never proved; the certified pair is; the gain paving certifies part of the box.
   CHECK(s["details"]["certificate_st_unstable.json"]["status"] != "proved");
   CHECK(s["details"]["certificate_st_certified.json"]["status"] == "proved");
+  CHECK(s["details"]["gain_paving"]["certified"].get<double>() > 0.3);
 }

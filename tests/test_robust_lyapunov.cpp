@@ -262,7 +262,7 @@ TEST_CASE("synth robust-lyap: motor rig state feedback and observer are proved (
   CHECK_FALSE(o.contains("k"));
 }
 
-TEST_CASE("synth robust-lyap: the gains of the issue example, with constants and a text answer") {
+TEST_CASE("synth robust-lyap: the motor-rig gains example, with constants and a text answer") {
   const std::string spec = std::string(R"("A": [["0","1"],["-beta*k1","alpha-beta*k2"]], "constants": {"k1": 2, "k2": 0.5}, )") +
                            kMotorParams;
   CHECK(robust_lyap(spec).code == 0);
@@ -303,6 +303,8 @@ TEST_CASE("synth robust-lyap: bad input exits 2 with one line naming the field")
       {R"("A": [["-1", "x"], [0, -1]])", "A[0][1]"},
       {R"("B": [1])", "\"A\""},
       {R"("A": [[]])", "A: row 0 is empty"},
+      {R"("A": [["-pi"]], "params": {"pi": [0, 1]})", "params: 'pi' is a reserved name"},
+      {R"("A": [["-1"]], "constants": {"sin": 2})", "constants: 'sin' is a reserved name"},
   };
   for (const auto& c : cases) {
     const auto r = robust_lyap(c.body);

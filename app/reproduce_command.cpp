@@ -1,5 +1,5 @@
-// `sliver reproduce NAME|all --out DIR [--json] [--quiet]`: runs the experiments of papers 000 and 004
-// (ismc-motor, ismo-motor, ito-scalar, adaptive-tutorial, adaptive-pneumatic, boundary-layer-cart, ftsmc-pendulum), prints the table
+// `sliver reproduce NAME|all --out DIR [--json] [--quiet]`: runs the experiments of the papers
+// (runtime::reproduce_names(), listed in docs/reproduce/README.md), prints the table
 // "quantity | paper | sliver | note" (or JSON with --json), and writes CSV, plots and summary.json
 // into DIR (DIR/NAME/ for `all`). Exit codes: 0 ok, 2 unknown NAME, 1 output could not be written.
 #include <iostream>
@@ -64,9 +64,9 @@ int run_reproduce(const ReproduceCliOptions& o) {
 void add_reproduce_command(CLI::App& cli, Action& action) {
   auto options = std::make_shared<ReproduceCliOptions>();
   CLI::App* cmd = cli.add_subcommand("reproduce", "Reproduce a paper experiment and compare with the paper");
-  cmd->add_option("name", options->name,
-                  "ismc-motor, ismo-motor, ito-scalar, adaptive-tutorial, adaptive-pneumatic, boundary-layer-cart, ftsmc-pendulum or all")
-      ->required();
+  std::string names;
+  for (const auto& n : runtime::reproduce_names()) names += n + ", ";
+  cmd->add_option("name", options->name, names + "or all")->required();
   cmd->add_option("--out", options->out, "Output directory")->required();
   cmd->add_flag("--json", options->json, "Print the summary JSON instead of the table");
   cmd->add_flag("--quiet", options->quiet, "No progress on stderr");

@@ -23,6 +23,7 @@
 #include "runtime/output.hpp"
 #include "runtime/plant_adapters.hpp"
 #include "runtime/reproduce_ftsmc_pendulum.hpp"
+#include "runtime/reproduce_hosm.hpp"
 #include "runtime/scenario.hpp"
 #include "verify/paver.hpp"
 
@@ -561,6 +562,8 @@ const std::vector<std::pair<std::string, Experiment>>& experiments() {
       {"adaptive-pneumatic", adaptive_pneumatic},
       {"boundary-layer-cart", reproduce_boundary_layer_cart},
       {"ftsmc-pendulum", reproduce_ftsmc_pendulum},
+      {"hosm-differentiator", reproduce_hosm_differentiator},
+      {"hosm-controllers", reproduce_hosm_controllers},
   };
   return e;
 }

@@ -111,4 +111,19 @@ TEST_CASE("docs/reproduce: ftsmc-pendulum table matches the binary", "[reproduce
   const auto theta = s["details"]["theta_de"];
   const double truth[3] = {1.52, 18.62, 0.24};
   for (int i = 0; i < 3; ++i) CHECK(std::abs(theta[i].get<double>() / truth[i] - 1) < 0.02);
+TEST_CASE("docs/reproduce: hosm-differentiator table matches the binary", "[reproduce-docs]") {
+  const auto s = check_experiment("hosm-differentiator");
+  // Every Taylor-discretisation slope is within 0.15 of Levant's order (the Euler rows are allowed off).
+  for (const auto& [n, slopes] : s["details"]["tau_slopes"]["taylor"].items())
+    for (std::size_t i = 0; i < slopes.size(); ++i)
+      CHECK(std::abs(slopes[i].get<double>() - static_cast<double>(std::stoi(n) - static_cast<int>(i) + 1)) <= 0.15);
+}
+
+TEST_CASE("docs/reproduce: hosm-controllers table matches the binary", "[reproduce-docs]") {
+  const auto s = check_experiment("hosm-controllers");
+  check_certificates(s, 4);
+  // The pair with k2 < L is never proved; the certified pair is; the gain paving certifies part of the box.
+  CHECK(s["details"]["certificate_st_unstable.json"]["status"] != "proved");
+  CHECK(s["details"]["certificate_st_certified.json"]["status"] == "proved");
+  CHECK(s["details"]["gain_paving"]["certified"].get<double>() > 0.3);
 }

@@ -10,6 +10,7 @@
 #include "numerics/decimal.hpp"
 #include "numerics/json_input.hpp"
 #include "runtime/adaptive_smc.hpp"
+#include "runtime/dnn_experiments.hpp"
 #include "runtime/law_classical_smc.hpp"
 #include "runtime/law_ismc.hpp"
 #include "runtime/law_state_feedback.hpp"
@@ -320,6 +321,8 @@ const std::map<std::string, PlantFactory>& plant_registry() {
          tp.fast_period = pp.positive("fast_period", tp.fast_period);
          c.sc.plant = std::make_unique<AdaptiveTutorialPlant>(tp);
        }},
+      {"furuta", [](BuildContext& c, Params&) { c.sc.plant = furuta_experiment(c.sc.options.horizon).plant; }},
+      {"ozonation", [](BuildContext& c, Params&) { c.sc.plant = ozonation_experiment(c.sc.options.horizon).plant; }},
       {"electropneumatic",
        [](BuildContext& c, Params& pp) {
          plants::ElectropneumaticParams ep;
@@ -401,6 +404,8 @@ const std::map<std::string, LawFactory>& law_registry() {
                                                                                   lp.required_positive("Kbar"),
                                                                                   lp.required_positive("mu"));
                                  })},
+      {"hosm-neuro",
+       [](BuildContext& c, const json& j) { c.sc.controller = build_hosm_neuro_law(c.sc.plant_name, c.sc.options.horizon, j); }},
       {"none",
        [](BuildContext& c, const json& law_json) {
          Params lp(object_params(law_json), "law \"none\"");

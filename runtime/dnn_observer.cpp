@@ -28,8 +28,10 @@ DnnObserver::DnnObserver(DnnObserverParams p) : p_(std::move(p)) {
   M2_ = (CtC / p_.lambda_xi2 + p_.Lambda2) * N_ * p_.P1;
   K2_ = p_.k * p_.P1.ldlt().solve(p_.C.transpose());
   x_ = p_.x0;
-  W1_ = m.W1;
-  W2_ = m.W2;
+  W1_ = p_.W1_initial.size() ? p_.W1_initial : m.W1;
+  W2_ = p_.W2_initial.size() ? p_.W2_initial : m.W2;
+  if (W1_.rows() != m.W1.rows() || W1_.cols() != m.W1.cols() || W2_.rows() != m.W2.rows() || W2_.cols() != m.W2.cols())
+    throw std::invalid_argument("DNN observer: initial weights differ in size from the nominal ones");
   k1_ = p_.k1;
   k2_ = p_.k2;
 }

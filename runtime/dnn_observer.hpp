@@ -50,6 +50,7 @@ struct DnnObserverParams {
   double k1_min = 0.0, k2_min = 0.0; // k_{j,min} of (22)
   double c = 1.0, eps0 = 1e-6;       // c and ε0 of (22)
   Eigen::VectorXd x0;                // x̂(0)
+  Eigen::MatrixXd W1_initial, W2_initial;  // W_j(0); empty: the nominal weights
   int substeps = 4;
 };
 

@@ -11,6 +11,7 @@
 #include "numerics/json_input.hpp"
 #include "runtime/adaptive_smc.hpp"
 #include "runtime/cart_pendulum_plant.hpp"
+#include "runtime/dnn_experiments.hpp"
 #include "runtime/law_classical_smc.hpp"
 #include "runtime/law_ismc.hpp"
 #include "runtime/law_levant.hpp"
@@ -431,6 +432,8 @@ const std::map<std::string, PlantFactory>& plant_registry() {
          c.sc.plant = std::make_unique<CartPendulumPlant>(cp, pp.vector("x0", 4, {0.0, 0.3490658503988659, 0.0, 0.0}));
        }},
       {"integrator-chain", [](BuildContext& c, Params& pp) { build_integrator_chain(c.sc, pp); }},
+      {"furuta", [](BuildContext& c, Params&) { c.sc.plant = furuta_experiment(c.sc.options.horizon).plant; }},
+      {"ozonation", [](BuildContext& c, Params&) { c.sc.plant = ozonation_experiment(c.sc.options.horizon).plant; }},
       {"electropneumatic",
        [](BuildContext& c, Params& pp) {
          plants::ElectropneumaticParams ep;
@@ -519,6 +522,8 @@ const std::map<std::string, LawFactory>& law_registry() {
       {"smc-dd", [](BuildContext& c, const json& j) { c.sc.controller = pendulum_law_from_json("smc-dd", object_params(j), c.sc.plant.get()); }},
       {"super-twisting", [](BuildContext& c, const json& j) { build_super_twisting(c.sc, j); }},
       {"levant", [](BuildContext& c, const json& j) { build_levant(c.sc, j); }},
+      {"hosm-neuro",
+       [](BuildContext& c, const json& j) { c.sc.controller = build_hosm_neuro_law(c.sc.plant_name, c.sc.options.horizon, j); }},
       {"none",
        [](BuildContext& c, const json& law_json) {
          Params lp(object_params(law_json), "law \"none\"");

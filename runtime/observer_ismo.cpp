@@ -2,21 +2,86 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "numerics/eigen_interval.hpp"
 #include "numerics/rounding.hpp"
 #include "runtime/linear_tools.hpp"
+#include "synthesis/robust_lyapunov.hpp"
 
 namespace sliver::runtime {
 
-IsmoMonitor::IsmoMonitor(MotorDesign design, IsmoParams params)
-    : design_(design), params_(params), x_(params.x0), alpha_(params.alpha0), beta_(params.beta0) {
-  Hp_ = place_motor_observer(design_.alpha_nominal, params_.pole, params_.pole);
-  Eigen::Matrix2d a_tilde = motor_A(design_.alpha_nominal);
-  a_tilde.col(0) -= Hp_;  // Â − H_p C with C = [1, 0]
-  P_ = lyapunov_AtP_PA(a_tilde, params_.Q);
-  pinv_ct_ = P_.inverse().col(0);  // P⁻¹ Cᵀ
+IsmoGains ismo_robust_gains(const MotorDesign& d, const Eigen::Matrix2d& Q) {
+  RobustLyapunovProblem problem;
+  const Eigen::MatrixXd C = (Eigen::MatrixXd(1, 2) << 1.0, 0.0).finished();
+  problem.a = point_vertices({motor_A(d.alpha_lo), motor_A(d.alpha_hi)});
+  problem.c = point_vertices({C, C});
+  problem.q = point_vertices({Eigen::MatrixXd(Q)})[0];
+  const RobustLyapunovResult r = robust_lyapunov(problem);
+  if (!r.proved) throw std::invalid_argument("ISMO: no robust observer gain proved over [alpha] (" + r.reason + ")");
+  IsmoGains g;
+  g.P = r.p;
+  g.Hp = r.gain.col(0);
+  g.margin = r.margin;
+  return g;
 }
+
+IsmoRule::IsmoRule(const MotorDesign& design, const IsmoParams& params, const IsmoGains& gains)
+    : design_(design), params_(params), gains_(gains) {
+  if (gains.P(0, 1) != gains.P(1, 0)) throw std::invalid_argument("ISMO: P must be exactly symmetric");
+  kappa_ = gains_.P.inverse().col(0);  // P⁻¹ Cᵀ
+  UpwardRounding up;
+  // The injection κ h sign enters eᵀPė as −(eᵀPκ) h sign: with κ computed in double, Pκ is only near
+  // Cᵀ, so it is enclosed instead of assumed.
+  r0_ = Interval(gains_.P(0, 0)) * kappa_(0) + Interval(gains_.P(0, 1)) * kappa_(1);
+  r1_ = Interval(gains_.P(1, 0)) * kappa_(0) + Interval(gains_.P(1, 1)) * kappa_(1);
+}
+
+Eigen::Matrix2d IsmoRule::diffusion(double ts) const {
+  // The sampled sensor noise of standard deviation G_m acts like white noise of intensity G_m² Ts.
+  const double gm = params_.measurement_noise * std::sqrt(ts);
+  Eigen::Matrix2d G;
+  G << 0.0, -gains_.Hp(0) * gm, params_.process_noise, -gains_.Hp(1) * gm;
+  return G;
+}
+
+IsmoRuleOutput IsmoRule::operator()(const IsmoRuleInputs& in, double ts) const {
+  IsmoRuleOutput out;
+  const Interval em = in.e_m + Interval(-params_.delta_y, params_.delta_y);
+  out.em = em;
+  out.sign = definite_sign(em);
+  const Interval e0 = em, e1(-params_.delta_e2, params_.delta_e2);
+  const Interval x1 = in.omega_hat + e1;
+  // (Â − H_p C)[e] + (𝔸 − Â)[x] + (𝔹 − B̂)u + [d]
+  const Interval alpha_err = Interval(design_.alpha_lo, design_.alpha_hi) - in.alpha_hat;
+  const Interval beta_box(design_.beta_lo, design_.beta_hi);
+  const Interval beta_err = beta_box - in.beta_hat;
+  const Interval friction(design_.friction_lo, design_.friction_hi);
+  const Interval d2 = beta_box * (Interval(design_.friction_compensation) * in.sign_wd - friction * sign(x1));
+  const Interval f0 = -Interval(gains_.Hp(0)) * e0 + e1;
+  const Interval f1 = -Interval(gains_.Hp(1)) * e0 + in.alpha_hat * e1 + alpha_err * x1 + beta_err * in.u + d2;
+  const Interval pe0 = Interval(gains_.P(0, 0)) * e0 + Interval(gains_.P(0, 1)) * e1;
+  const Interval pe1 = Interval(gains_.P(1, 0)) * e0 + Interval(gains_.P(1, 1)) * e1;
+  const Interval vdot = pe0 * f0 + pe1 * f1;
+  const Interval trace = ito_trace_term(diffusion(ts), gains_.P);
+  out.m = -((r0_ * e0 + r1_ * e1) * static_cast<double>(out.sign));
+  out.c = -vdot - Interval(params_.q) * abs(em) - trace;
+  if (out.m.upper() < 0) out.h = (out.c / out.m).upper() + params_.epsilon;  // [M]⁺ = 1/[M] for one output
+  return out;
+}
+
+double IsmoRule::clip(double e_m, double ts) const {
+  return std::min(params_.h_max, std::abs(e_m) / (std::abs(kappa_(0)) * ts));
+}
+
+IsmoMonitor::IsmoMonitor(MotorDesign design, IsmoParams params)
+    : design_(design),
+      params_(params),
+      gains_(ismo_robust_gains(design_, params_.Q)),
+      rule_(design_, params_, gains_),
+      x_(params.x0),
+      alpha_(params.alpha0),
+      beta_(params.beta0) {}
 
 void IsmoMonitor::log_values(double* out) const {
   out[0] = x_(0);
@@ -31,47 +96,18 @@ void IsmoMonitor::advance(const StepInput& in, double u) {
   const double ts = in.sample_time;
   e_m_ = in.y[0] - x_(0);
   const auto ref = design_.reference(in.t);
-  double sgn = 0.0;
+  IsmoRuleOutput r;
   {
     UpwardRounding up;
-    const Interval em = Interval(e_m_) + Interval(-params_.delta_y, params_.delta_y);
-    sgn = definite_sign(em);
-    IntervalVector e(2), x(2);
-    e(0) = em;
-    e(1) = Interval(-params_.delta_e2, params_.delta_e2);
-    x(0) = Interval(x_(0)) + e(0);
-    x(1) = Interval(x_(1)) + e(1);
-    // (Â − H_p C)[e] + (𝔸 − Â)[x] + (𝔹 − B̂)u + [d]
-    const Interval alpha_err = Interval(design_.alpha_lo, design_.alpha_hi) - alpha_;
-    const Interval beta_box(design_.beta_lo, design_.beta_hi);
-    const Interval beta_err = beta_box - beta_;
-    const Interval friction(design_.friction_lo, design_.friction_hi);
-    const Interval d2 =
-        beta_box * (Interval(design_.friction_compensation) * plants::sign_of(ref.xd(1)) - friction * sign(x(1)));
-    Interval f0 = -Interval(Hp_(0)) * e(0) + e(1);
-    Interval f1 = -Interval(Hp_(1)) * e(0) + Interval(alpha_) * e(1) + alpha_err * x(1) + beta_err * u + d2;
-    const Interval pe0 = Interval(P_(0, 0)) * e(0) + Interval(P_(0, 1)) * e(1);
-    const Interval pe1 = Interval(P_(1, 0)) * e(0) + Interval(P_(1, 1)) * e(1);
-    const Interval vdot = pe0 * f0 + pe1 * f1;
-    // T = ½ tr(GᵀPG), G = [G_p, −H_p G_m √Ts]: the sampled sensor noise of standard deviation G_m
-    // acts like white noise of intensity G_m² Ts.
-    Eigen::MatrixXd G(2, 2);
-    const double gm = params_.measurement_noise * std::sqrt(ts);
-    G << 0.0, -Hp_(0) * gm, params_.process_noise, -Hp_(1) * gm;
-    const Interval trace = ito_trace_term(G, P_);
-    const Interval m = -(em * static_cast<double>(sgn));
-    const Interval c = -vdot - Interval(params_.q) * abs(em) - trace;
-    h_s_ = 0.0;
-    if (m.upper() < 0) {
-      const Interval prod = c / m;  // [M]⁺ = 1/[M] for one output
-      h_s_ = prod.upper() + params_.epsilon;
-    }
+    r = rule_({Interval(e_m_), Interval(x_(1)), Interval(alpha_), Interval(beta_), Interval(u),
+               Interval(plants::sign_of(ref.xd(1)))},
+              ts);
   }
   // Implementability: no negative injection, at most h_max, and no overshoot of e_m in one sample.
-  const double one_step = std::abs(e_m_) / (std::abs(pinv_ct_(0)) * ts);
-  h_s_ = std::clamp(h_s_, 0.0, std::min(params_.h_max, one_step));
+  h_s_ = std::clamp(r.h, 0.0, rule_.clip(e_m_, ts));
+  const double sgn = static_cast<double>(r.sign);
 
-  const Eigen::Vector2d injection = Hp_ * e_m_ + pinv_ct_ * (h_s_ * sgn);
+  const Eigen::Vector2d injection = gains_.Hp * e_m_ + rule_.kappa() * (h_s_ * sgn);
   const Eigen::Matrix2d a_hat = motor_A(alpha_);
   const Eigen::Vector2d b_hat = motor_B(beta_);
   auto f = [&](const Eigen::Vector2d& z) -> Eigen::Vector2d { return a_hat * z + b_hat * u + injection; };

@@ -416,8 +416,6 @@ const std::map<std::string, MonitorFactory>& monitor_registry() {
       {"ismo",
        [](Params& mp, const MotorDesign& d, const MotorParts& motor) -> std::unique_ptr<Monitor> {
          IsmoParams ip;
-         ip.pole = mp.number("pole", ip.pole);
-         if (!(ip.pole < 0)) throw ScenarioError("monitor \"ismo\": \"pole\" must be negative");
          ip.q = mp.positive("q", ip.q);
          ip.epsilon = mp.number("epsilon", ip.epsilon);
          ip.delta_y = mp.number("delta_y", 3.0 * motor.params.measurement_noise);

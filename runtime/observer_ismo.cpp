@@ -11,13 +11,15 @@
 
 namespace sliver::runtime {
 
-IsmoGains ismo_robust_gains(const MotorDesign& d, const Eigen::Matrix2d& Q) {
+IsmoGains ismo_robust_gains(const MotorDesign& d, const Eigen::Matrix2d& Q, double gain_weight) {
   RobustLyapunovProblem problem;
   const Eigen::MatrixXd C = (Eigen::MatrixXd(1, 2) << 1.0, 0.0).finished();
   problem.a = point_vertices({motor_A(d.alpha_lo), motor_A(d.alpha_hi)});
   problem.c = point_vertices({C, C});
   problem.q = point_vertices({Eigen::MatrixXd(Q)})[0];
-  const RobustLyapunovResult r = robust_lyapunov(problem);
+  RobustLyapunovOptions options;
+  options.gain_weight = gain_weight;
+  const RobustLyapunovResult r = robust_lyapunov(problem, options);
   if (!r.proved) throw std::invalid_argument("ISMO: no robust observer gain proved over [alpha] (" + r.reason + ")");
   IsmoGains g;
   g.P = r.p;
@@ -77,7 +79,7 @@ double IsmoRule::clip(double e_m, double ts) const {
 IsmoMonitor::IsmoMonitor(MotorDesign design, IsmoParams params)
     : design_(design),
       params_(params),
-      gains_(ismo_robust_gains(design_, params_.Q)),
+      gains_(ismo_robust_gains(design_, params_.Q, params_.gain_weight)),
       rule_(design_, params_, gains_),
       x_(params.x0),
       alpha_(params.alpha0),

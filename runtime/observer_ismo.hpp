@@ -32,13 +32,14 @@ namespace sliver::runtime {
 
 struct IsmoParams {
   Eigen::Matrix2d Q = Eigen::Matrix2d::Identity();  // Q of the robust observer synthesis
+  double gain_weight = 1e-3;    // weight of the gain size in the synthesis (RobustLyapunovOptions)
   double q = 0.1;               // rate in L V < −q |e1|
   double epsilon = 1e-3;
   double delta_y = 1.5e-3;      // [Δy_m] = [−δ, δ] (3 σ of the angle noise)
   double delta_e2 = 0.5;        // [Δx_e,2] (rad/s)
   double process_noise = 0.05;  // G_p(2,2)
   double measurement_noise = 5e-4;  // G_m per sample (rad)
-  double h_max = 50.0;
+  double h_max = 1000.0;       // large: the one-step bound is the binding limit of h_s
   double gamma = 1.0;           // adaptation rate γ (1/s)
   double filter_time = 0.05;    // τ of the ν low-pass (s)
   double nu0 = 1.0;             // ν_0 of the normalisation (rad/s²)
@@ -54,7 +55,7 @@ struct IsmoGains {
 
 // The robust observer design over [α] of `design` (the family A(α) − H_p C is affine in α: the two
 // vertices cover the box). Throws std::invalid_argument when the synthesis does not prove a P.
-IsmoGains ismo_robust_gains(const MotorDesign& design, const Eigen::Matrix2d& Q);
+IsmoGains ismo_robust_gains(const MotorDesign& design, const Eigen::Matrix2d& Q, double gain_weight);
 
 // The rule's inputs: the point law passes its doubles as degenerate intervals; the certificate's
 // paving passes boxes (inclusion isotone: a box's result contains every point's).
@@ -78,6 +79,9 @@ class IsmoRule {
   // The clipping bound of the applied h_s as the law computes it: min(h_max, |e_m| / (|κ_1| ts)).
   double clip(double e_m, double ts) const;
   const Eigen::Vector2d& kappa() const { return kappa_; }
+  const IsmoGains& gains() const { return gains_; }
+  Interval p_kappa(int i) const { return i == 0 ? r0_ : r1_; }
+  const MotorDesign& design() const { return design_; }
   // The diffusion G = [G_p, −H_p G_m √Ts] (rows: e1, e2) of the error.
   Eigen::Matrix2d diffusion(double ts) const;
 

@@ -12,6 +12,7 @@
 #include "runtime/builtin_problems.hpp"
 #include "runtime/certificate.hpp"
 #include "runtime/ismc_region.hpp"
+#include "runtime/ismo_certificate.hpp"
 #include "runtime/law_classical_smc.hpp"
 #include "runtime/linear_tools.hpp"
 #include "runtime/monte_carlo.hpp"
@@ -285,6 +286,55 @@ namespace {
 // ---------------------------------------------------------------------------------------------
 // 000: ISMO against the least-squares baseline.
 
+// The ISMO certificate: the region paving of the observer's variables (the three-case rule by
+// construction where h_s is unclipped, the strip where h_s = 0 handed to the branch and bound) and the
+// branch and bound over the strip; "proved" only when both halves cover the whole stated region.
+void ismo_certificate_row(Context& ctx, const Scenario& sc, const IsmoMonitor& ismo) {
+  const std::string file = "certificate_ismo.json";
+  const auto& plant = static_cast<const MotorRigPlant&>(*sc.plant).params();
+  const IsmoCertificateOptions io;
+  const double ts = sc.options.sample_time;
+  const LoopProblem loop = ismo_problem(ismo.design(), plant, ismo.params(), ismo.gains(), ts, io);
+  write_file_atomic(ctx.path(file), certificate_file_text(loop));
+  ctx.file(file);
+  ctx.note("verifying " + file + " and paving the region");
+  CertificateOptions o;
+  o.max_boxes = ctx.options.certify_boxes;
+  const Certificate c = certify_loop(loop, o);
+  nlohmann::json j = certificate_json(c);
+  j["H_p"] = vec_json(ismo.Hp());
+  j["observer_margin"] = ismo.gains().margin;
+  ctx.report.extra[file] = j;
+  const IsmcRegion& region = *c.region;
+  const auto status = c.result.status;
+  const std::string parts = "rule by construction " + percent(region.switching) + ", strip (h_s = 0) by branch and bound " +
+                            percent(region.strip) + ": " + verdict_text(c) + "; h_s clipped " +
+                            percent(region.saturated) + ", undecided " + percent(region.undecided);
+  std::string verdict;
+  if (status == verify::CertificateStatus::refuted)
+    verdict = "refuted: the condition fails in the strip where the rule sets h_s = 0 (" + parts + ")";
+  else if (status == verify::CertificateStatus::proved && c.result.lyapunov && region.undecided == 0 &&
+           region.saturated == 0)
+    verdict = "proved on the whole stated region (" + parts + ")";
+  else
+    verdict = "unknown: covered " + percent(region.certified()) + " of the observer box (" + parts + ")";
+  const auto& p = ismo.params();
+  const IsmoBox box = ismo_region_box(ismo.design(), plant, io);
+  const std::string region_text =
+      "observer variables |e_m| ≤ " + format_double(io.output_error_half_width) + " rad, ω̂ ∈ [" +
+      format_double(io.omega_hat_range(0)) + ", " + format_double(io.omega_hat_range(1)) + "] rad/s, α̂, β̂ in the box, u ∈ [" +
+      format_double(box[4].lower()) + ", " + format_double(box[4].upper()) +
+      "] N·m (the observer is fed the applied torque: saturation is inside), sign ω_d ∈ [0, 1]; true errors e1 ∈ e_m ± " +
+      format_double(p.delta_y) + ", |e2| ≤ " + format_double(p.delta_e2) +
+      "; all alpha, beta, friction T_S in [0, 2 T_S,nom]; robust H_p = [" + format_double(ismo.Hp()(0)) + ", " +
+      format_double(ismo.Hp()(1)) + "]; strip problem outside |e2| < " + format_double(io.strip_exclude_e2) +
+      "; continuous-time condition L V < −q|e1| (the simulation samples the law every Ts)";
+  ctx.report.rows.push_back({"certificate: ISMO as it runs (robust H_p, three-case rule for h_s with its clipping, "
+                             "[Δy_m], [Δx_e,2], friction mismatch, G = [G_p, −H_p G_m])",
+                             "— (the slides argue the design condition by construction)", verdict,
+                             "region: " + region_text + "; q = " + vector_text(loop.problem.rates) + "; file " + file});
+}
+
 void ismo_motor(Context& ctx) {
   const MotorGains g = motor_gains();
   json sc = motor_base(40.0);
@@ -329,6 +379,7 @@ void ismo_motor(Context& ctx) {
                   "h_s = 0 while [e_m] = e_m ± 3σ contains 0 (three-case rule)"});
   certificate_row(ctx, "certificate_state_feedback.json", "certificate: state feedback u = −kᵀx with the robust P",
                   r.scenario.certificate(), state_feedback_region(r.scenario));
+  ismo_certificate_row(ctx, r.scenario, *ismo);
   const std::string f = "ismo.csv";
   Figure states{"fig_state_estimation.png", {}, 2, 1, 1000, 700};
   states.panels = {

@@ -417,6 +417,7 @@ const std::map<std::string, MonitorFactory>& monitor_registry() {
        [](Params& mp, const MotorDesign& d, const MotorParts& motor) -> std::unique_ptr<Monitor> {
          IsmoParams ip;
          ip.q = mp.positive("q", ip.q);
+         ip.gain_weight = mp.positive("gain_weight", ip.gain_weight);
          ip.epsilon = mp.number("epsilon", ip.epsilon);
          ip.delta_y = mp.number("delta_y", 3.0 * motor.params.measurement_noise);
          ip.delta_e2 = mp.number("delta_e2", ip.delta_e2);

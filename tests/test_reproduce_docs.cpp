@@ -61,7 +61,7 @@ TEST_CASE("docs/reproduce: ismc-motor table matches the binary", "[reproduce-doc
 
 TEST_CASE("docs/reproduce: ismo-motor table matches the binary", "[reproduce-docs]") {
   const auto s = check_experiment("ismo-motor");
-  check_certificates(s, 1);
+  check_certificates(s, 2);  // state feedback and ISMO
 }
 
 TEST_CASE("docs/reproduce: ito-scalar table matches the binary", "[reproduce-docs]") {

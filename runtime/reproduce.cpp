@@ -310,8 +310,16 @@ void ismo_certificate_row(Context& ctx, const Scenario& sc, const IsmoMonitor& i
   const std::string parts = "rule by construction " + percent(region.switching) + ", strip (h_s = 0) by branch and bound " +
                             percent(region.strip) + ": " + verdict_text(c) + "; h_s clipped " +
                             percent(region.saturated) + ", undecided " + percent(region.undecided);
+  // sign ω_d is a parameter in [0, 1] of the strip problem (a superset of {0, 1}): a witness is a
+  // counterexample of the observer only where it takes one of the two values the law can see.
+  bool genuine = false;
+  if (status == verify::CertificateStatus::refuted && c.result.witness) {
+    const auto names = loop.problem.variable_names();
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (names[i] == "sign_wd") genuine = c.result.witness->point[i] == 0.0 || c.result.witness->point[i] == 1.0;
+  }
   std::string verdict;
-  if (status == verify::CertificateStatus::refuted)
+  if (genuine)
     verdict = "refuted: the condition fails in the strip where the rule sets h_s = 0 (" + parts + ")";
   else if (status == verify::CertificateStatus::proved && c.result.lyapunov && region.undecided == 0 &&
            region.saturated == 0)

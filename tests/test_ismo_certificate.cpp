@@ -151,3 +151,33 @@ TEST_CASE("ISMO certificate: a wrong H_p or a q too large is not proved", "[ismo
   const Certificate cq = certify_loop(ismo_problem(s.d, s.plant, greedy, s.g, 1e-3, o), co);
   CHECK_FALSE(cq.certified());
 }
+
+TEST_CASE("ISMO certificate: the strip's witness is a true counterexample of the error dynamics", "[ismo]") {
+  Setup s;
+  const double ts = 1e-3;
+  CertificateOptions co;
+  co.max_boxes = 2000;
+  co.threads = 1;
+  LoopProblem loop = ismo_problem(s.d, s.plant, s.p, s.g, ts, small_budget());
+  loop.region = nullptr;
+  const Certificate c = certify_loop(loop, co);
+  REQUIRE(c.result.status == verify::CertificateStatus::refuted);
+  REQUIRE(c.result.witness);
+  // Variables: e1, e2, alpha, beta, alpha_hat, beta_hat, omega_hat, u, T_S, sign_wd.
+  const auto& w = c.result.witness->point;
+  REQUIRE(w.size() == 10);
+  const double e1 = w[0], e2 = w[1], al = w[2], be = w[3], ah = w[4], bh = w[5], wh = w[6], u = w[7], fr = w[8],
+               sd = w[9];
+  CHECK(std::abs(e1) <= 2.0 * s.p.delta_y * (1 + 1e-9));
+  CHECK((sd == 0.0 || sd == 1.0));  // a value the law can see
+  CHECK(std::abs(u + s.d.friction_compensation * sd) <= s.plant.torque_limit);
+  // The error dynamics written out by hand (h_s = 0), independently of the model code.
+  const double x2 = wh + e2;
+  Eigen::Vector2d edot(e2, al * x2 - ah * wh + (be - bh) * u + be * (s.d.friction_compensation * sd - fr * plants::sign(x2)));
+  edot -= s.g.Hp * e1;
+  const IsmoRule rule(s.d, s.p, s.g);
+  const Eigen::Matrix2d G = rule.diffusion(ts);
+  const Eigen::Vector2d e(e1, e2);
+  const double lv = e.dot(s.g.P * edot) + 0.5 * (G.transpose() * s.g.P * G).trace();
+  CHECK(lv >= -s.p.q * std::abs(e1));
+}

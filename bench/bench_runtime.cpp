@@ -85,9 +85,8 @@ int main() {
   const auto& rlaw = dynamic_cast<const IsmcLaw&>(*rs.controller);
   const auto t2 = Clock::now();
   const IsmcRegion region = pave_ismc_region(rlaw.design(), rlaw.params(), IsmcRegionOptions{});
-  std::printf("ISMC region paving on one core: %.2f s, %zu boxes (%.2f us per box); certified %.4f, saturated %.4f, "
-              "undecided %.4f\n",
+  std::printf("ISMC region paving on one core: %.2f s, %zu boxes (%.2f us per box); R in [%.4f, %.4f], saturated %.4f\n",
               seconds_since(t2), region.boxes, 1e6 * seconds_since(t2) / static_cast<double>(region.boxes),
-              region.certified(), region.saturated, region.undecided);
+              region.in_region_lower(), region.in_region_upper(), region.saturated);
   return 0;
 }

@@ -22,10 +22,12 @@ Certificate certify_loop(const LoopProblem& loop, const CertificateOptions& o) {
 }
 
 bool Certificate::certified() const {
-  // A Lyapunov certificate: the decrease proved and V proved positive definite; for a loop with a
-  // region paving, also no undecided box (saturated boxes are reported outside the certified region).
+  // A Lyapunov certificate: the decrease proved and V proved positive definite. For a loop with a
+  // region paving (ISMC) the claim is on the region R where the commanded torque is unsaturated, which
+  // the three cases cover at every point (no point is undecided, ismc_region.hpp); the paving only
+  // measures R, which must be shown non-empty.
   return result.status == verify::CertificateStatus::proved && result.lyapunov &&
-         (!region || (region->undecided == 0 && region->certified() > 0));
+         (!region || region->in_region_lower() > 0);
 }
 
 nlohmann::json certificate_json(const Certificate& c) {
@@ -34,7 +36,8 @@ nlohmann::json certificate_json(const Certificate& c) {
   if (c.region)
     j["region"] = {{"switching", c.region->switching}, {"strip", c.region->strip},
                    {"near_zero", c.region->near_zero}, {"saturated", c.region->saturated},
-                   {"undecided", c.region->undecided}, {"boxes", c.region->boxes}};
+                   {"undetermined", c.region->undetermined}, {"in_region_lower", c.region->in_region_lower()},
+                   {"in_region_upper", c.region->in_region_upper()}, {"boxes", c.region->boxes}};
   return j;
 }
 

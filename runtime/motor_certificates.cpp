@@ -42,9 +42,12 @@ LoopProblem ismc_problem(const MotorDesign& d, const plants::MotorRigParams& pla
                          const MotorCertificateOptions& o) {
   if (ip.P(0, 1) != ip.P(1, 0)) throw std::invalid_argument("ISMC certificate: P must be exactly symmetric");
   if (ip.S(0) != ip.k(0)) throw std::invalid_argument("ISMC certificate: S_1 must equal k1 (flat feedforward)");
+  if (!(ip.epsilon > 0)) throw std::invalid_argument("ISMC certificate: epsilon must be positive (strict decrease)");
+  // The bounds that make the three cases of the region argument cover every point (ismc_region.hpp).
+  const IsmcStripBounds sb = ismc_strip_bounds(ip);
   for (int i = 0; i < 2; ++i)
-    if (!(o.ismc_exclude_half_width(i) >= 2 * ip.delta_xc(i)))
-      throw std::invalid_argument("ISMC certificate: the excluded box must contain |x̃_i| < 2 δ_i");
+    if (!(o.ismc_exclude_half_width(i) > sb.near[static_cast<std::size_t>(i)]))
+      throw std::invalid_argument("ISMC certificate: the excluded box must contain |x̃_i| ≤ 2 δ_i (with rounding)");
   ModelProblem mp;
   // The true tracking error x̃ = ê + o, o ∈ [Δx_c], over the estimate's error box enlarged by [Δx_c].
   const Expr e1 = mp.state("e1", -(o.error_half_width(0) + 2 * ip.delta_xc(0)), o.error_half_width(0) + 2 * ip.delta_xc(0));
@@ -56,13 +59,8 @@ LoopProblem ismc_problem(const MotorDesign& d, const plants::MotorRigParams& pla
   const Expr t = mp.param("t", 0.0, d.cycle.period);
   auto& sym = mp.symbols();
   const auto ref = d.cycle.at(sym, t);
-  // Bounds rounded up (exact doubles then enter as exact constants).
-  double layer = 0, offset = 0;
-  {
-    UpwardRounding up;
-    layer = 2 * (std::abs(ip.P(1, 0)) * ip.delta_xc(0) + std::abs(ip.P(1, 1)) * ip.delta_xc(1));
-    offset = std::abs(ip.k(0)) * ip.delta_xc(0) + std::abs(ip.k(1)) * ip.delta_xc(1);
-  }
+  // Bounds rounded up (exact doubles then enter as exact constants), with the point law's rounding.
+  const double layer = sb.layer, offset = sb.offset;
   const Expr k1 = sym("k1", ip.k(0)), k2 = sym("k2", ip.k(1));
   const Expr m = sym("p12", ip.P(0, 1)) * e1 + sym("p22", ip.P(1, 1)) * e2;
   // r = u_FF − kᵀx at the true state (S_1 = k1 cancels φ_d); the law applies u_FF − kᵀx̂ = r + kᵀo.

@@ -7,13 +7,13 @@
 //    T_S in [T_S]; V = ½ xᵀ P x with P common to the whole box; the region is the state box minus a
 //    box around the origin (where the Itô term and the friction dominate) intersected with
 //    |u| ≤ torque limit: the states where the commanded torque is not saturated.
-//  * ISMC, the strip half of its certificate (the other half is runtime/ismc_region.hpp): the true
-//    tracking error x̃ = x − x_d over one driving cycle (t in [0, period]) inside |(P x̃)_2| ≤ 2 w,
-//    w = |p21| δ1 + |p22| δ2, where the law may set u_S = 0; u = u_FF − kᵀx̂ with x̂ = x − o, o ∈ [Δx_c],
+//  * ISMC, the strip case of its certificate (the other cases are runtime/ismc_region.hpp): the true
+//    tracking error x̃ = x − x_d over one driving cycle (t in [0, period]) inside |(P x̃)_2| ≤ layer
+//    (2 w plus the point law's rounding, ismc_strip_bounds), where the law may set u_S = 0; u = u_FF − kᵀx̂ with x̂ = x − o, o ∈ [Δx_c],
 //    and the friction mismatch δ = T_S,nom sign ω_d − T_S sign ω, T_S ∈ [T_S], both taken at their worst
-//    in closed form (m · sup_o, T_S(...) = β |m| (Σ|k_i| δ_i + max(−T_lo sign(m) sign ω, −T_hi sign(m) sign ω))
-//    with m = (P x̃)_2), restricted to |u_FF − kᵀx + T_S,nom sign ω_d| ≤ limit + Σ|k_i| δ_i (implied by the
-//    unsaturated torque at x̂), outside a box around x̃ = 0.
+//    in closed form (m · sup_o, T_S(...) = β |m| (K_o + max(−T_lo sign(m) sign ω, −T_hi sign(m) sign ω))
+//    with m = (P x̃)_2, K_o = Σ|k_i| δ_i + 1e-9), restricted to |u_FF − kᵀx + T_S,nom sign ω_d| ≤ limit + K_o
+//    (implied by the unsaturated torque at x̂), outside a box around x̃ = 0.
 #pragma once
 
 #include <Eigen/Dense>

@@ -178,23 +178,28 @@ void ismc_certificate_row(Context& ctx, const Scenario& sc) {
   ctx.report.extra[file] = certificate_json(c);
   const IsmcRegion& region = *c.region;
   const IsmcRegionOptions ro;
-  const bool proved = c.result.status == verify::CertificateStatus::proved;
+  // The claim is on R (the commanded torque within the limit), which the three cases cover at every
+  // point: proved once the strip is; the paving only measures R (an interval when boxes stay mixed).
+  const bool proved = c.result.status == verify::CertificateStatus::proved && c.result.lyapunov;
+  const std::string measure = "R = " + percent(region.in_region_lower()) +
+                              (region.undetermined > 0 ? " to " + percent(region.in_region_upper()) : std::string()) +
+                              " of the ê × t box (by construction " + percent(region.switching) + ", strip " +
+                              percent(region.strip) + ", near 0 " + percent(region.near_zero) + "; saturated " +
+                              percent(region.saturated) + ", membership undetermined " + percent(region.undetermined) +
+                              ")";
   const std::string verdict =
-      // Undecided boxes leave the claim over the whole box open: the row then says unknown.
-      (!proved ? verdict_text(c)
-       : region.undecided > 0 ? "unknown: proved on " + percent(region.certified()) + " of the ê × t box"
-                              : "proved on " + percent(region.certified()) + " of the ê × t box") +
-      " (rule by construction " + percent(region.switching) + ", strip by branch and bound " + percent(region.strip) +
-      ": " + verdict_text(c) + "; saturated " + percent(region.saturated) + ", undecided " + percent(region.undecided) +
-      ")";
+      proved ? "proved on R, the states where the commanded torque is within ±3 N·m: " + measure +
+                   "; strip by branch and bound: " + verdict_text(c)
+             : verdict_text(c) + " for the strip; " + measure;
   const MotorCertificateOptions mo;
   const auto& ip = law.params();
   const std::string region_text =
-      "estimate's tracking error |ê1| ≤ " + format_double(ro.error_half_width(0)) + " rad, |ê2| ≤ " +
-      format_double(ro.error_half_width(1)) + " rad/s, t over one cycle, true state x ∈ x̂ + [Δx_c] (δ = " +
-      format_double(ip.delta_xc(0)) + ", " + format_double(ip.delta_xc(1)) +
-      "), all alpha, beta, friction T_S in [0, 2 T_S,nom]; certified: boxes where the commanded torque stays within ±3 "
-      "N·m (saturated and undecided boxes are outside); in the strip outside |x̃1| < " +
+      "R: estimate's tracking error |ê1| ≤ " + format_double(ro.error_half_width(0)) + " rad, |ê2| ≤ " +
+      format_double(ro.error_half_width(1)) + " rad/s, t over one cycle, with |u_FF − kᵀx̂ + u_S + T_S,nom sign ω_d| ≤ 3 " +
+      "N·m (saturation: only states where the commanded torque is within the limit); every true state x ∈ x̂ + [Δx_c] " +
+      "(δ = " + format_double(ip.delta_xc(0)) + ", " + format_double(ip.delta_xc(1)) +
+      "), all alpha, beta, friction T_S in [0, 2 T_S,nom]; where the rule is active by construction (up to x̃ = 0), " +
+      "where it is off (u_S = 0, |(P x̃)_2| ≤ 2w) by branch and bound outside |x̃1| < " +
       format_double(mo.ismc_exclude_half_width(0)) + ", |x̃2| < " + format_double(mo.ismc_exclude_half_width(1)) +
       "; continuous-time law (the simulation samples it every Ts)";
   ctx.report.rows.push_back({"certificate: ISMC as it runs (three-case rule, [Δx_c], friction mismatch, torque limit)",

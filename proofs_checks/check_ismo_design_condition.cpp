@@ -36,9 +36,9 @@ int main() {
   std::printf("H_p = [%.17g, %.17g], P = [[%.17g, %.17g], [%.17g, %.17g]], margin %.6g\n", g.Hp(0), g.Hp(1), g.P(0, 0),
               g.P(0, 1), g.P(1, 0), g.P(1, 1), g.margin);
   const IsmoCertificateOptions o;
-  const IsmcRegion r = pave_ismo_region(d, plant, p, g, ts, o);
+  const IsmoRegion r = pave_ismo_region(d, plant, p, g, ts, o);
   std::printf("region: by construction %.4f, strip %.4f, clipped %.4f, undecided %.4f (%zu boxes)\n", r.switching,
-              r.strip, r.saturated, r.undecided, r.boxes);
+              r.strip, r.clipped, r.undecided, r.boxes);
 
   const IsmoRule rule(d, p, g);
   const IsmoBox box = ismo_region_box(d, plant, o);

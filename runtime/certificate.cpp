@@ -16,8 +16,9 @@ Certificate certify_loop(const LoopProblem& loop, const CertificateOptions& o) {
   options.max_boxes = o.max_boxes;
   options.threads = o.threads;
   options.quiet = true;
-  Certificate c{loop, verify::certify_ito_condition(loop.problem, condition, options), o.max_boxes, {}};
+  Certificate c{loop, verify::certify_ito_condition(loop.problem, condition, options), o.max_boxes, {}, {}};
   if (loop.region) c.region = loop.region();
+  if (loop.ismo_region) c.ismo_region = loop.ismo_region();
   return c;
 }
 
@@ -27,7 +28,7 @@ bool Certificate::certified() const {
   // the three cases cover at every point (no point is undecided, ismc_region.hpp); the paving only
   // measures R, which must be shown non-empty.
   return result.status == verify::CertificateStatus::proved && result.lyapunov &&
-         (!region || region->in_region_lower() > 0);
+         (!region || region->in_region_lower() > 0) && (!ismo_region || ismo_region->whole());
 }
 
 nlohmann::json certificate_json(const Certificate& c) {
@@ -38,6 +39,10 @@ nlohmann::json certificate_json(const Certificate& c) {
                    {"near_zero", c.region->near_zero}, {"saturated", c.region->saturated},
                    {"undetermined", c.region->undetermined}, {"in_region_lower", c.region->in_region_lower()},
                    {"in_region_upper", c.region->in_region_upper()}, {"boxes", c.region->boxes}};
+  if (c.ismo_region)
+    j["region"] = {{"switching", c.ismo_region->switching}, {"strip", c.ismo_region->strip},
+                   {"clipped", c.ismo_region->clipped}, {"undecided", c.ismo_region->undecided},
+                   {"boxes", c.ismo_region->boxes}};
   return j;
 }
 

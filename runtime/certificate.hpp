@@ -26,6 +26,7 @@ struct Certificate {
   verify::CertifyResult result;
   std::size_t max_boxes = 0;
   std::optional<IsmcRegion> region;  // the loop's region paving, when it has one
+  std::optional<IsmoRegion> ismo_region;  // the ISMO's paving (every box must be covered)
   // Proved with V positive definite, and (with a region paving) a region R of positive volume.
   bool certified() const;
 };

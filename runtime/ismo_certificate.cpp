@@ -68,7 +68,7 @@ IsmoBoxKind classify_ismo_box(const IsmoRule& rule, const IsmoParams& p, double 
   return h_lo > clip_hi ? IsmoBoxKind::clipped : IsmoBoxKind::split;
 }
 
-IsmcRegion pave_ismo_region(const MotorDesign& d, const plants::MotorRigParams& plant, const IsmoParams& p,
+IsmoRegion pave_ismo_region(const MotorDesign& d, const plants::MotorRigParams& plant, const IsmoParams& p,
                             const IsmoGains& gains, double ts, const IsmoCertificateOptions& o) {
   const IsmoRule rule(d, p, gains);
   struct Cell {
@@ -78,7 +78,7 @@ IsmcRegion pave_ismo_region(const MotorDesign& d, const plants::MotorRigParams& 
   const IsmoBox whole = ismo_region_box(d, plant, o);
   std::array<double, 5> full{};
   for (std::size_t i = 0; i < 5; ++i) full[i] = width(whole[i]);
-  IsmcRegion r;
+  IsmoRegion r;
   // Breadth first: when the budget runs out, the undecided part is a set of boxes of similar size.
   std::deque<Cell> queue{{whole, 0}};
   while (!queue.empty()) {
@@ -97,7 +97,7 @@ IsmcRegion pave_ismo_region(const MotorDesign& d, const plants::MotorRigParams& 
       continue;
     }
     if (k == IsmoBoxKind::clipped) {
-      r.saturated += volume;
+      r.clipped += volume;
       continue;
     }
     if (k == IsmoBoxKind::strip) {
@@ -177,7 +177,7 @@ LoopProblem ismo_problem(const MotorDesign& d, const plants::MotorRigParams& pla
       "alpha^, beta^, omega^ and applied torque within the limit, V = e^T P e / 2 with the robust observer P, "
       "G = [G_p, -H_p G_m sqrt(Ts)]; elsewhere the three-case rule gives L V < -q |e1| by construction (checked by "
       "the region paving)";
-  out.region = [d, plant, p, gains, ts, o] { return pave_ismo_region(d, plant, p, gains, ts, o); };
+  out.ismo_region = [d, plant, p, gains, ts, o] { return pave_ismo_region(d, plant, p, gains, ts, o); };
   return out;
 }
 

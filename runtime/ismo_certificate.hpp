@@ -32,6 +32,7 @@
 
 #include "plants/motor_rig.hpp"
 #include "runtime/ismc_region.hpp"
+#include "runtime/ismo_region.hpp"
 #include "runtime/motor_certificates.hpp"
 #include "runtime/observer_ismo.hpp"
 
@@ -55,9 +56,8 @@ IsmoBox ismo_region_box(const MotorDesign& design, const plants::MotorRigParams&
                         const IsmoCertificateOptions& options);
 IsmoBoxKind classify_ismo_box(const IsmoRule& rule, const IsmoParams& params, double ts, const IsmoBox& box);
 
-// Volume fractions of the observer box: switching (by construction), strip (branch and bound),
-// saturated (here: h_s clipped, not covered), undecided (not covered); near_zero stays 0.
-IsmcRegion pave_ismo_region(const MotorDesign& design, const plants::MotorRigParams& plant, const IsmoParams& params,
+// Volume fractions of the observer box by case (runtime/ismo_region.hpp).
+IsmoRegion pave_ismo_region(const MotorDesign& design, const plants::MotorRigParams& plant, const IsmoParams& params,
                             const IsmoGains& gains, double ts, const IsmoCertificateOptions& options);
 
 // The strip problem, with `region` set to the paving above.

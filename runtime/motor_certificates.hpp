@@ -22,6 +22,7 @@
 
 #include "plants/motor_rig.hpp"
 #include "runtime/ismc_region.hpp"
+#include "runtime/ismo_region.hpp"
 #include "runtime/law_ismc.hpp"
 #include "runtime/motor_design.hpp"
 #include "verify/ito_problem.hpp"
@@ -42,6 +43,8 @@ struct LoopProblem {
   // Set when `problem` is only one half of the certificate (ISMC: the strip); the other half is this
   // paving, and the loop counts as certified on its certified region only when `problem` is proved.
   std::function<IsmcRegion()> region;
+  // The ISMO's paving (runtime/ismo_region.hpp): certified only when it covers every box.
+  std::function<IsmoRegion()> ismo_region;
 };
 
 LoopProblem state_feedback_problem(const MotorDesign& design, const plants::MotorRigParams& plant,

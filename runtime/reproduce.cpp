@@ -235,11 +235,11 @@ void ismo_certificate_row(Context& ctx, const Scenario& sc, const IsmoMonitor& i
   j["H_p"] = vec_json(ismo.Hp());
   j["observer_margin"] = ismo.gains().margin;
   ctx.report.extra[file] = j;
-  const IsmcRegion& region = *c.region;
+  const IsmoRegion& region = *c.ismo_region;
   const auto status = c.result.status;
   const std::string parts = "rule by construction " + percent(region.switching) + ", strip (h_s = 0) by branch and bound " +
                             percent(region.strip) + ": " + verdict_text(c) + "; h_s clipped " +
-                            percent(region.saturated) + ", undecided " + percent(region.undecided);
+                            percent(region.clipped) + ", undecided " + percent(region.undecided);
   // sign ω_d is a parameter in [0, 1] of the strip problem (a superset of {0, 1}): a witness is a
   // counterexample of the observer only where it takes one of the two values the law can see.
   bool genuine = false;
@@ -251,11 +251,10 @@ void ismo_certificate_row(Context& ctx, const Scenario& sc, const IsmoMonitor& i
   std::string verdict;
   if (genuine)
     verdict = "refuted: the condition fails in the strip where the rule sets h_s = 0 (" + parts + ")";
-  else if (status == verify::CertificateStatus::proved && c.result.lyapunov && region.undecided == 0 &&
-           region.saturated == 0)
+  else if (status == verify::CertificateStatus::proved && c.result.lyapunov && region.whole())
     verdict = "proved on the whole stated region (" + parts + ")";
   else
-    verdict = "unknown: covered " + percent(region.certified()) + " of the observer box (" + parts + ")";
+    verdict = "unknown: covered " + percent(region.covered()) + " of the observer box (" + parts + ")";
   const auto& p = ismo.params();
   const IsmoBox box = ismo_region_box(ismo.design(), plant, io);
   const std::string region_text =

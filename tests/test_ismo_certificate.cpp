@@ -131,9 +131,9 @@ TEST_CASE("ISMO region: classified boxes agree with the point law at sample poin
 TEST_CASE("ISMO certificate: a wrong H_p or a q too large is not proved", "[ismo]") {
   Setup s;
   const auto o = small_budget();
-  const IsmcRegion good = pave_ismo_region(s.d, s.plant, s.p, s.g, 1e-3, o);
+  const IsmoRegion good = pave_ismo_region(s.d, s.plant, s.p, s.g, 1e-3, o);
   CHECK(good.switching > 0);
-  CHECK(std::abs(good.switching + good.strip + good.saturated + good.undecided - 1.0) < 1e-9);
+  CHECK(std::abs(good.switching + good.strip + good.clipped + good.undecided - 1.0) < 1e-9);
 
   IsmoGains wrong = s.g;
   wrong.Hp = Eigen::Vector2d(-40.0, 0.0);  // A − H_p C not Hurwitz
@@ -146,7 +146,7 @@ TEST_CASE("ISMO certificate: a wrong H_p or a q too large is not proved", "[ismo
 
   IsmoParams greedy = s.p;
   greedy.q = 1e4;
-  const IsmcRegion r = pave_ismo_region(s.d, s.plant, greedy, s.g, 1e-3, o);
+  const IsmoRegion r = pave_ismo_region(s.d, s.plant, greedy, s.g, 1e-3, o);
   CHECK(r.switching < good.switching);
   const Certificate cq = certify_loop(ismo_problem(s.d, s.plant, greedy, s.g, 1e-3, o), co);
   CHECK_FALSE(cq.certified());
@@ -159,7 +159,7 @@ TEST_CASE("ISMO certificate: the strip's witness is a true counterexample of the
   co.max_boxes = 2000;
   co.threads = 1;
   LoopProblem loop = ismo_problem(s.d, s.plant, s.p, s.g, ts, small_budget());
-  loop.region = nullptr;
+  loop.ismo_region = nullptr;
   const Certificate c = certify_loop(loop, co);
   REQUIRE(c.result.status == verify::CertificateStatus::refuted);
   REQUIRE(c.result.witness);

@@ -111,6 +111,8 @@ TEST_CASE("docs/reproduce: ftsmc-pendulum table matches the binary", "[reproduce
   const auto theta = s["details"]["theta_de"];
   const double truth[3] = {1.52, 18.62, 0.24};
   for (int i = 0; i < 3; ++i) CHECK(std::abs(theta[i].get<double>() / truth[i] - 1) < 0.02);
+}
+
 TEST_CASE("docs/reproduce: hosm-differentiator table matches the binary", "[reproduce-docs]") {
   const auto s = check_experiment("hosm-differentiator");
   // Every Taylor-discretisation slope is within 0.15 of Levant's order (the Euler rows are allowed off).

@@ -284,6 +284,18 @@ struct BuildContext {
   std::optional<MotorParts> motor;  // set by the motor-rig plant
 };
 
+// Paper 003: the two-input cart pendulum (x0 default [0, π/9, 0, 0]) and its boundary-layer laws
+// (defaults: the paper's example).
+void build_cart_pendulum(BuildContext& c, Params& pp) {
+  plants::CartPendulumParams cp;
+  cp.cart_mass = pp.positive("M", cp.cart_mass);
+  cp.pendulum_mass = pp.positive("m", cp.pendulum_mass);
+  cp.length = pp.positive("l", cp.length);
+  cp.gravity = pp.number("g", cp.gravity);
+  cp.disturbance = pp.number("disturbance", cp.disturbance);
+  c.sc.plant = std::make_unique<CartPendulumPlant>(cp, pp.vector("x0", 4, {0.0, 0.3490658503988659, 0.0, 0.0}));
+}
+
 void build_boundary_layer(BuildContext& c, const json& law_json) {
   const auto* plant = dynamic_cast<const CartPendulumPlant*>(c.sc.plant.get());
   if (!plant) throw ScenarioError("law \"boundary-layer-smc\" needs plant \"cart-pendulum\"");
@@ -360,16 +372,7 @@ const std::map<std::string, PlantFactory>& plant_registry() {
          tp.fast_period = pp.positive("fast_period", tp.fast_period);
          c.sc.plant = std::make_unique<AdaptiveTutorialPlant>(tp);
        }},
-      {"cart-pendulum",
-       [](BuildContext& c, Params& pp) {
-         plants::CartPendulumParams cp;
-         cp.cart_mass = pp.positive("M", cp.cart_mass);
-         cp.pendulum_mass = pp.positive("m", cp.pendulum_mass);
-         cp.length = pp.positive("l", cp.length);
-         cp.gravity = pp.number("g", cp.gravity);
-         cp.disturbance = pp.number("disturbance", cp.disturbance);
-         c.sc.plant = std::make_unique<CartPendulumPlant>(cp, pp.vector("x0", 4, {0.0, 0.3490658503988659, 0.0, 0.0}));
-       }},
+      {"cart-pendulum", build_cart_pendulum},
       {"electropneumatic",
        [](BuildContext& c, Params& pp) {
          plants::ElectropneumaticParams ep;

@@ -150,6 +150,10 @@ TEST_CASE("boundary-layer-smc scenario: the law drives both inputs", "[cart-pend
   CHECK_THROWS_AS(build_scenario(parse_scenario_text(
                       R"({"plant": "cart-pendulum", "law": {"name": "boundary-layer-smc", "Sigma": [0.6, -0.6]}, "Ts": 0.01, "horizon": 1})")),
                   ScenarioError);
+  // Ω* = I is not Hurwitz: H2 is not positive definite, the design is refused.
+  CHECK_THROWS_AS(build_scenario(parse_scenario_text(
+                      R"({"plant": "cart-pendulum", "law": {"name": "boundary-layer-smc", "Omega_star": [[1, 0], [0, 1]]}, "Ts": 0.01, "horizon": 1})")),
+                  ScenarioError);
 }
 
 TEST_CASE("ultimate bound: a level that is too small is refuted with a witness", "[cart-pendulum]") {

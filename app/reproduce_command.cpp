@@ -1,5 +1,6 @@
-// `sliver reproduce NAME|all --out DIR [--json] [--quiet]`: runs the experiments of papers 000 and 004
-// (ismc-motor, ismo-motor, ito-scalar, adaptive-tutorial, adaptive-pneumatic), prints the table
+// `sliver reproduce NAME|all --out DIR [--json] [--quiet]`: runs the experiments of papers 000, 001 and 004
+// (ismc-motor, ismo-motor, ito-scalar, adaptive-tutorial, adaptive-pneumatic, hosm-differentiator,
+// hosm-controllers), prints the table
 // "quantity | paper | sliver | note" (or JSON with --json), and writes CSV, plots and summary.json
 // into DIR (DIR/NAME/ for `all`). Exit codes: 0 ok, 2 unknown NAME, 1 output could not be written.
 #include <iostream>

@@ -32,7 +32,7 @@ class HosmDifferentiator {
   int order() const { return n_; }
   double lipschitz() const { return L_; }
   DifferentiatorScheme scheme() const { return scheme_; }
-  // Sets z_0 = f0 and the higher estimates to the given values (zero when omitted).
+  // Sets z_0 = f0 and z_k = higher[k] for 1 ≤ k ≤ n (higher[0] is ignored; all zero when omitted).
   void reset(double f0, const std::array<double, kMaxOrder + 1>& higher = {});
   // One sample: measurement f at t_k, step τ to t_{k+1}; returns nothing, z() holds the estimates at
   // t_{k+1}. The estimates used at t_k (before the step) are those z() held before the call.

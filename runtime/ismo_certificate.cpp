@@ -142,7 +142,9 @@ LoopProblem ismo_problem(const MotorDesign& d, const plants::MotorRigParams& pla
   ModelProblem mp;
   const Expr e1 = mp.state("e1", -e1_max, e1_max);
   const Expr e2 = mp.state("e2", -p.delta_e2, p.delta_e2);
-  mp.exclude({{-2 * e1_max, 2 * e1_max}, {-o.strip_exclude_e2, o.strip_exclude_e2}});
+  // A spec's excluded box lies strictly inside the state box: |e1| < e1_max (1 − 2⁻²⁰), |e2| < the band.
+  const double e1_ex = e1_max * (1.0 - 0x1p-20);
+  mp.exclude({{-e1_ex, e1_ex}, {-o.strip_exclude_e2, o.strip_exclude_e2}});
   const Expr alpha = mp.param("alpha", d.alpha_lo, d.alpha_hi);
   const Expr beta = mp.param("beta", d.beta_lo, d.beta_hi);
   const Expr alpha_hat = mp.param("alpha_hat", d.alpha_lo, d.alpha_hi);
@@ -152,9 +154,11 @@ LoopProblem ismo_problem(const MotorDesign& d, const plants::MotorRigParams& pla
   const Expr u = mp.param("u", box[4].lower(), box[4].upper());
   const Expr friction = d.friction_hi > d.friction_lo ? mp.param("T_S", d.friction_lo, d.friction_hi)
                                                       : mp.symbols()("T_S", d.friction_lo);
-  const Expr sign_wd = mp.param("sign_wd", 0.0, 1.0);
+  // sign ω_d ∈ {0, 1} (ω_d ≥ 0 on the rig's cycle) as max(sign z, 0), z ∈ [−1, 1]: exactly the two values.
+  const Expr z = mp.param("z_wd", -1.0, 1.0);
   auto& sym = mp.symbols();
   const Expr zero = plants::integer<Expr>(0);
+  const Expr sign_wd = max(sign(z), zero);
   // The true rig driven by the applied torque u + T_S,nom sign ω_d, minus the observer's model with the
   // correction H_p e1 (h_s = 0 in the strip); the measurement noise enters through G.
   const Expr applied = u + sym("T_nom", d.friction_compensation) * sign_wd;

@@ -21,7 +21,8 @@
 //                 argument does not apply there; not covered (reported in the `saturated` slot);
 //      undecided  the smallest box still mixed, or the budget exhausted: not covered.
 //  * ismo_problem: the branch and bound problem of the strip, h_s = 0, true errors |e1| ≤ 2 δ_y,
-//    |e2| ≤ δ_e2 outside |e2| < the excluded half width, every α, β, α̂, β̂, ω̂, u, T_S, sign ω_d, built
+//    |e2| ≤ δ_e2 outside the box |e1| < 2 δ_y (1 − 2⁻²⁰), |e2| < strip_exclude_e2, every α, β, α̂, β̂, ω̂,
+//    u, T_S and sign ω_d = max(sign z, 0) ∈ {0, 1} (z ∈ [−1, 1] a parameter), built
 //    from the one model (plants/motor_rig.hpp: the true rig's drift minus the observer's model).
 // The ISMO condition is proved on the stated region only when the strip is proved and no box is
 // undecided.

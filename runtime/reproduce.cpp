@@ -310,16 +310,8 @@ void ismo_certificate_row(Context& ctx, const Scenario& sc, const IsmoMonitor& i
   const std::string parts = "rule by construction " + percent(region.switching) + ", strip (h_s = 0) by branch and bound " +
                             percent(region.strip) + ": " + verdict_text(c) + "; h_s clipped " +
                             percent(region.saturated) + ", undecided " + percent(region.undecided);
-  // sign ω_d is a parameter in [0, 1] of the strip problem (a superset of {0, 1}): a witness is a
-  // counterexample of the observer only where it takes one of the two values the law can see.
-  bool genuine = false;
-  if (status == verify::CertificateStatus::refuted && c.result.witness) {
-    const auto names = loop.problem.variable_names();
-    for (std::size_t i = 0; i < names.size(); ++i)
-      if (names[i] == "sign_wd") genuine = c.result.witness->point[i] == 0.0 || c.result.witness->point[i] == 1.0;
-  }
   std::string verdict;
-  if (genuine)
+  if (status == verify::CertificateStatus::refuted)
     verdict = "refuted: the condition fails in the strip where the rule sets h_s = 0 (" + parts + ")";
   else if (status == verify::CertificateStatus::proved && c.result.lyapunov && region.undecided == 0 &&
            region.saturated == 0)
@@ -335,7 +327,7 @@ void ismo_certificate_row(Context& ctx, const Scenario& sc, const IsmoMonitor& i
       "] N·m (the observer is fed the applied torque: saturation is inside), sign ω_d ∈ [0, 1]; true errors e1 ∈ e_m ± " +
       format_double(p.delta_y) + ", |e2| ≤ " + format_double(p.delta_e2) +
       "; all alpha, beta, friction T_S in [0, 2 T_S,nom]; robust H_p = [" + format_double(ismo.Hp()(0)) + ", " +
-      format_double(ismo.Hp()(1)) + "]; strip problem outside |e2| < " + format_double(io.strip_exclude_e2) +
+      format_double(ismo.Hp()(1)) + "]; strip problem outside |e1| < 2 δ_y, |e2| < " + format_double(io.strip_exclude_e2) +
       "; continuous-time condition L V < −q|e1| (the simulation samples the law every Ts)";
   ctx.report.rows.push_back({"certificate: ISMO as it runs (robust H_p, three-case rule for h_s with its clipping, "
                              "[Δy_m], [Δx_e,2], friction mismatch, G = [G_p, −H_p G_m])",

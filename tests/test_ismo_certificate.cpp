@@ -163,13 +163,12 @@ TEST_CASE("ISMO certificate: the strip's witness is a true counterexample of the
   const Certificate c = certify_loop(loop, co);
   REQUIRE(c.result.status == verify::CertificateStatus::refuted);
   REQUIRE(c.result.witness);
-  // Variables: e1, e2, alpha, beta, alpha_hat, beta_hat, omega_hat, u, T_S, sign_wd.
+  // Variables: e1, e2, alpha, beta, alpha_hat, beta_hat, omega_hat, u, T_S, z (sign ω_d = max(sign z, 0)).
   const auto& w = c.result.witness->point;
   REQUIRE(w.size() == 10);
   const double e1 = w[0], e2 = w[1], al = w[2], be = w[3], ah = w[4], bh = w[5], wh = w[6], u = w[7], fr = w[8],
-               sd = w[9];
+               sd = std::max(plants::sign(w[9]), 0.0);
   CHECK(std::abs(e1) <= 2.0 * s.p.delta_y * (1 + 1e-9));
-  CHECK((sd == 0.0 || sd == 1.0));  // a value the law can see
   CHECK(std::abs(u + s.d.friction_compensation * sd) <= s.plant.torque_limit);
   // The error dynamics written out by hand (h_s = 0), independently of the model code.
   const double x2 = wh + e2;

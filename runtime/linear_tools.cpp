@@ -7,6 +7,7 @@
 #include "numerics/eigen_interval.hpp"
 
 #include "synthesis/lyapunov.hpp"
+#include "synthesis/robust_lyapunov.hpp"
 
 namespace sliver::runtime {
 
@@ -60,60 +61,15 @@ Interval ito_trace_term(const Eigen::MatrixXd& G, const Eigen::MatrixXd& P) {
 
 std::vector<double> to_std(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
-namespace {
-
-// min over the vertices of λ_min(−(AᵢᵀP + PAᵢ)), and λ_max(P), for P = [[a, b], [b, 1]].
-struct VertexMargin {
-  double decay;  // min_i λ_min(−(AᵢᵀP + PAᵢ)) / λ_max(P)
-  double worst;  // min_i λ_min(−(AᵢᵀP + PAᵢ))
-};
-
-VertexMargin vertex_margin(const std::vector<Eigen::Matrix2d>& vertices, const Eigen::Matrix2d& P) {
-  double worst = std::numeric_limits<double>::infinity();
-  for (const auto& A : vertices) {
-    const Eigen::Matrix2d M = -(A.transpose() * P + P * A);
-    worst = std::min(worst, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(M).eigenvalues()(0));
-  }
-  const double top = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(P).eigenvalues()(1);
-  return {worst / top, worst};
-}
-
-Eigen::Matrix2d from_search(double u, double v) {
-  const double a = std::exp(u), b = std::tanh(v) * std::sqrt(a);
-  Eigen::Matrix2d P;
-  P << a, b, b, 1.0;
-  return P;
-}
-
-}  // namespace
-
 Eigen::Matrix2d motor_robust_lyapunov(const Eigen::Vector2d& k, double alo, double ahi, double blo, double bhi) {
-  std::vector<Eigen::Matrix2d> vertices;
+  std::vector<Eigen::MatrixXd> vertices;
   for (double a : {alo, ahi})
     for (double b : {blo, bhi}) vertices.push_back(motor_A(a) - motor_B(b) * k.transpose());
-  // Coarse grid, then a shrinking pattern search from the best point.
-  double best_u = 0, best_v = 0, best = -std::numeric_limits<double>::infinity();
-  for (int i = -40; i <= 40; ++i)
-    for (int j = -20; j <= 20; ++j) {
-      const double u = 0.25 * i, v = 0.15 * j;
-      const double d = vertex_margin(vertices, from_search(u, v)).decay;
-      if (d > best) best = d, best_u = u, best_v = v;
-    }
-  for (double step = 0.1; step > 1e-9; step *= 0.5) {
-    bool moved = true;
-    while (moved) {
-      moved = false;
-      for (const auto& [du, dv] : {std::pair{step, 0.0}, {-step, 0.0}, {0.0, step}, {0.0, -step}}) {
-        const double d = vertex_margin(vertices, from_search(best_u + du, best_v + dv)).decay;
-        if (d > best) best = d, best_u += du, best_v += dv, moved = true;
-      }
-    }
-  }
-  if (!(best > 0)) throw std::invalid_argument("no common Lyapunov matrix found for the parameter box");
-  Eigen::Matrix2d P = from_search(best_u, best_v);
-  P /= vertex_margin(vertices, P).worst;
-  P(1, 0) = P(0, 1);
-  return P;
+  RobustLyapunovProblem problem;
+  problem.a = point_vertices(vertices);  // Q empty: the identity
+  const RobustLyapunovResult r = robust_lyapunov(problem);
+  if (!r.proved) throw std::invalid_argument("no common Lyapunov matrix proved for the parameter box: " + r.reason);
+  return r.p;  // exactly symmetric
 }
 
 }  // namespace sliver::runtime

@@ -1,6 +1,7 @@
 // Small linear-algebra tools of the runtime layer for the motor-rig designs of paper 000:
 // pole placement for the rig's structure A(α) = [[0, 1], [0, α]], B(β) = [0, β], C = [1, 0], a local
-// Lyapunov solve, and the Itô trace term T = ½ tr(Gᵀ P G) as an interval.
+// Lyapunov solve, the robust P of the state feedback over the parameter box, and the Itô trace term
+// T = ½ tr(Gᵀ P G) as an interval.
 #pragma once
 
 #include <Eigen/Dense>
@@ -30,11 +31,10 @@ Eigen::Vector3d place_motor_eso(double alpha, double beta, double pole);
 // until then a Kronecker-product solve (n ≤ 6 here), symmetrised.
 Eigen::MatrixXd lyapunov_AtP_PA(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q);
 
-// A P ≻ 0 common to the closed loops A(α) − B(β)kᵀ at the four vertices of [α] × [β] (the family
-// is affine in (α, β) and the condition convex in the matrix, so the vertices cover the box), scaled
-// so that AᵢᵀP + PAᵢ ⪯ −I at each vertex. Found numerically (the largest guaranteed decay rate
-// min_i λ_min(−(AᵢᵀP + PAᵢ)) / λ_max(P) over a 2-parameter search); the verifier proves whatever it
-// is used for. Throws std::invalid_argument when no common P is found.
+// The P ≻ 0 of synthesis' robust_lyapunov (DSDP, then proved in interval arithmetic) common to the
+// closed loops A(α) − B(β)kᵀ at the four vertices of [α] × [β], with AᵢᵀP + PAᵢ + I ⪯ 0 at each (the
+// family is affine in (α, β), so the vertices cover the box; the same P as `sliver synth robust-lyap`
+// for that family). Throws std::invalid_argument when no common P is proved.
 Eigen::Matrix2d motor_robust_lyapunov(const Eigen::Vector2d& k, double alpha_lo, double alpha_hi, double beta_lo,
                                       double beta_hi);
 

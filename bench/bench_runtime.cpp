@@ -5,12 +5,14 @@
 //     kept. Target < 5 s.
 //  3. The interval η computation alone (µs per evaluation).
 //  4. The loop certificates of ismc-motor on one core (verifier in process): state feedback with the
-//     robust P (proved), and the two halves of the ISMC certificate: the region paving (the three-case
-//     rule over boxes of ê × t) and the strip branch and bound (seconds, verdict, fractions).
+//     robust P (proved), and the ISMC certificate over the whole ê × t box, median of 3 runs: the strip
+//     branch and bound and the paving that measures the region R (seconds, verdict, fractions).
 // Build: add_executable(bench_runtime bench_runtime.cpp), linked to sliver_all.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "runtime/certificate.hpp"
 #include "runtime/ismc_region.hpp"
@@ -73,20 +75,34 @@ int main() {
 
   nlohmann::json sf = ismc;
   sf["law"] = {{"name", "state-feedback"}, {"k", ismc["law"]["k"]}, {"q", ismc["law"]["q"]}};
-  for (const nlohmann::json* loop : {static_cast<const nlohmann::json*>(&sf), &ismc}) {
-    const Scenario s = build_scenario(*loop);
+  {
+    const Scenario s = build_scenario(sf);
     const auto t1 = Clock::now();
     const Certificate c = certify_loop(s.certificate(), {200000, 1});
-    std::printf("certificate %s on one core: %.2f s, %s\n", s.law_name.c_str(), seconds_since(t1),
-                verdict_text(c).c_str());
+    std::printf("certificate state-feedback on one core: %.2f s, %s\n", seconds_since(t1), verdict_text(c).c_str());
   }
-  // The ISMC region paving of `reproduce ismc-motor` (the law's interval rule on every box).
+  // The ISMC certificate of `reproduce ismc-motor` over the whole ê × t box, median of 3 runs: the strip
+  // branch and bound, and the paving that measures the region R (the law's rule on endpoint enclosures).
   const Scenario rs = build_scenario(ismc_motor_scenario());
   const auto& rlaw = dynamic_cast<const IsmcLaw&>(*rs.controller);
-  const auto t2 = Clock::now();
-  const IsmcRegion region = pave_ismc_region(rlaw.design(), rlaw.params(), IsmcRegionOptions{});
-  std::printf("ISMC region paving on one core: %.2f s, %zu boxes (%.2f us per box); R in [%.4f, %.4f], saturated %.4f\n",
-              seconds_since(t2), region.boxes, 1e6 * seconds_since(t2) / static_cast<double>(region.boxes),
-              region.in_region_lower(), region.in_region_upper(), region.saturated);
+  std::vector<double> strip_s, paving_s;
+  for (int run = 0; run < 3; ++run) {
+    LoopProblem strip = rs.certificate();
+    strip.region = nullptr;
+    const auto t1 = Clock::now();
+    const Certificate c = certify_loop(strip, {200000, 1});
+    strip_s.push_back(seconds_since(t1));
+    const auto t2 = Clock::now();
+    const IsmcRegion region = pave_ismc_region(rlaw.design(), rlaw.params(), IsmcRegionOptions{});
+    paving_s.push_back(seconds_since(t2));
+    if (run == 0)
+      std::printf("ISMC strip: %s; paving: %zu boxes, R in [%.4f, %.4f], saturated %.4f\n", verdict_text(c).c_str(),
+                  region.boxes, region.in_region_lower(), region.in_region_upper(), region.saturated);
+  }
+  std::sort(strip_s.begin(), strip_s.end());
+  std::sort(paving_s.begin(), paving_s.end());
+  std::printf("ISMC certificate on one core (median of 3): %.2f s = strip branch and bound %.2f s + region paving %.2f s "
+              "(goal < 60 s)\n",
+              strip_s[1] + paving_s[1], strip_s[1], paving_s[1]);
   return 0;
 }

@@ -45,6 +45,10 @@ LoopProblem ismc_problem(const MotorDesign& d, const plants::MotorRigParams& pla
   if (!(ip.epsilon > 0)) throw std::invalid_argument("ISMC certificate: epsilon must be positive (strict decrease)");
   // The bounds that make the three cases of the region argument cover every point (ismc_region.hpp).
   const IsmcStripBounds sb = ismc_strip_bounds(ip);
+  const IsmcRegionOptions ro;  // the region's ê box: the strip's states must cover ê + [Δx_c]
+  for (int i = 0; i < 2; ++i)
+    if (!(o.error_half_width(i) >= ro.error_half_width(i)))
+      throw std::invalid_argument("ISMC certificate: the strip's error box must contain the region's");
   for (int i = 0; i < 2; ++i)
     if (!(o.ismc_exclude_half_width(i) > sb.near[static_cast<std::size_t>(i)]))
       throw std::invalid_argument("ISMC certificate: the excluded box must contain |x̃_i| ≤ 2 δ_i (with rounding)");
@@ -84,7 +88,7 @@ LoopProblem ismc_problem(const MotorDesign& d, const plants::MotorRigParams& pla
       "u_S = 0: u = u_FF - k^T x^ with x^ - x in [delta_xc], friction T_S in its box, every alpha, beta, |torque| <= "
       "limit, outside the excluded box around 0; elsewhere the three-case rule gives the condition by construction "
       "(checked by the region paving)";
-  out.region = [d, ip] { return pave_ismc_region(d, ip, IsmcRegionOptions{}); };
+  out.region = [d, ip, ro] { return pave_ismc_region(d, ip, ro); };
   return out;
 }
 

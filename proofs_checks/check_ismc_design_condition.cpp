@@ -7,9 +7,9 @@
 // by construction), the rule off in the strip (the branch and bound of runtime/motor_certificates.hpp,
 // whose layer and offset the premises fix), or near 0 (inside the excluded box). The program
 //  (1) proves the strip by branch and bound,
-//  (2) paves the whole ê × t box with the law's own interval rule evaluated on endpoint enclosures,
-//      and checks at sample points of every fifth classified box that the point law agrees with the
-//      class (active rule / u_S = 0 / torque within or beyond the limit),
+//  (2) paves the whole ê × t box with the law's own interval rule evaluated on endpoint enclosures
+//      (measuring R), and checks at 20000 random points that the point law agrees with the class of the
+//      degenerate box there (active rule / u_S = 0 / torque within or beyond the limit),
 //  (3) checks by brute force at random points of R that the rule's guarantee holds: for random true
 //      states in the enclosure and random α, β, T_S, L V ≤ −qᵀ|x̃| where the rule is active.
 // Exit 0 when (1) is proved with V positive definite, R has positive measure and (2), (3) find nothing.

@@ -18,7 +18,7 @@
 //                 branch and bound of the problem below;
 //      clipped    at every point the rule's h exceeds the clipping bound (a lower bound of every point's
 //                 h, from one true configuration of its enclosures, is above the bound's maximum): the
-//                 argument does not apply there; not covered (reported in the `saturated` slot);
+//                 argument does not apply there; not covered (the `clipped` fraction);
 //      undecided  the smallest box still mixed, or the budget exhausted: not covered.
 //  * ismo_problem: the branch and bound problem of the strip, h_s = 0, true errors |e1| ≤ 2 δ_y,
 //    |e2| ≤ δ_e2 outside the box |e1| < 2 δ_y (1 − 2⁻²⁰), |e2| < strip_exclude_e2, every α, β, α̂, β̂, ω̂,

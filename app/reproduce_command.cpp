@@ -1,5 +1,5 @@
 // `sliver reproduce NAME|all --out DIR [--json] [--quiet]`: runs the experiments of papers 000 and 004
-// (ismc-motor, ismo-motor, ito-scalar, adaptive-tutorial, adaptive-pneumatic), prints the table
+// (ismc-motor, ismo-motor, ito-scalar, adaptive-tutorial, adaptive-pneumatic, dnn-furuta, dnn-ozonation), prints the table
 // "quantity | paper | sliver | note" (or JSON with --json), and writes CSV, plots and summary.json
 // into DIR (DIR/NAME/ for `all`). Exit codes: 0 ok, 2 unknown NAME, 1 output could not be written.
 #include <iostream>
@@ -65,7 +65,7 @@ void add_reproduce_command(CLI::App& cli, Action& action) {
   auto options = std::make_shared<ReproduceCliOptions>();
   CLI::App* cmd = cli.add_subcommand("reproduce", "Reproduce a paper experiment and compare with the paper");
   cmd->add_option("name", options->name,
-                  "ismc-motor, ismo-motor, ito-scalar, adaptive-tutorial, adaptive-pneumatic or all")
+                  "ismc-motor, ismo-motor, ito-scalar, adaptive-tutorial, adaptive-pneumatic, dnn-furuta, dnn-ozonation or all")
       ->required();
   cmd->add_option("--out", options->out, "Output directory")->required();
   cmd->add_flag("--json", options->json, "Print the summary JSON instead of the table");

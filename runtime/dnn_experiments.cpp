@@ -128,7 +128,10 @@ DnnExperiment furuta_experiment(double horizon) {
   e.law.map = {0, 1, -1, 2};
   e.law.integrate_from = 2;
   common_weights(o);
-  o.q0 = 1e-3;
+  // The smallest Λf and largest Q0 of a coarse search (factors of 100) with both conditions proved:
+  // the bound χ/α_Q grows with Λf and shrinks with Q0.
+  o.lambda_f = 1e2;
+  o.q0 = 0.1;
   o.k = 0.05;
   o.delta = 0.01;
   e.law.c = e.c;

@@ -1,6 +1,7 @@
 #include "runtime/reproduce.hpp"
 
 #include "runtime/reproduce_context.hpp"
+#include "runtime/reproduce_dnn.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -555,7 +556,9 @@ const std::vector<std::pair<std::string, Experiment>>& experiments() {
                                                                     {"ismo-motor", ismo_motor},
                                                                     {"ito-scalar", ito_scalar},
                                                                     {"adaptive-tutorial", adaptive_tutorial},
-                                                                    {"adaptive-pneumatic", adaptive_pneumatic}};
+                                                                    {"adaptive-pneumatic", adaptive_pneumatic},
+                                                                    {"dnn-furuta", reproduce_dnn_furuta},
+                                                                    {"dnn-ozonation", reproduce_dnn_ozonation}};
   return e;
 }
 

@@ -5,7 +5,7 @@
 // For each loop with a certificate the verifier runs in process: the row's quantity starts with
 // "certificate:" and its sliver value with "proved", "refuted" or "unknown"; the certificate file
 // (a verify spec) is written next to the results.
-// Names: ismc-motor, ismo-motor, ito-scalar, adaptive-tutorial, adaptive-pneumatic.
+// Names: ismc-motor, ismo-motor, ito-scalar, adaptive-tutorial, adaptive-pneumatic, dnn-furuta, dnn-ozonation.
 #pragma once
 
 #include <functional>

@@ -9,7 +9,7 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 bin="${1:-$root/build/app/sliver}"
 shift || true
 names=("$@")
-[ ${#names[@]} -gt 0 ] || names=(ismc-motor ismo-motor ito-scalar adaptive-tutorial adaptive-pneumatic)
+[ ${#names[@]} -gt 0 ] || names=(ismc-motor ismo-motor ito-scalar adaptive-tutorial adaptive-pneumatic dnn-furuta dnn-ozonation)
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 readme="$root/docs/reproduce/README.md"

@@ -86,3 +86,15 @@ TEST_CASE("docs/reproduce: adaptive-tutorial table matches the binary", "[reprod
 TEST_CASE("docs/reproduce: adaptive-pneumatic table matches the binary", "[reproduce-docs]") {
   check_experiment("adaptive-pneumatic");
 }
+
+TEST_CASE("docs/reproduce: dnn-furuta table matches the binary", "[reproduce-docs]") {
+  const auto s = check_experiment("dnn-furuta");
+  check_certificates(s, 2);
+  // Both Riccati conditions proved: the Theorem-1 bound is computed and holds on the run.
+  CHECK(s["details"]["mean_error_sq_P1"].get<double>() <= s["details"]["bound_mean_sq"].get<double>());
+}
+
+TEST_CASE("docs/reproduce: dnn-ozonation table matches the binary", "[reproduce-docs]") {
+  const auto s = check_experiment("dnn-ozonation");
+  check_certificates(s, 2);
+}

@@ -1,0 +1,164 @@
+#include "runtime/reproduce_dnn.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "runtime/dnn_experiments.hpp"
+#include "synthesis/certainty.hpp"
+
+namespace sliver::runtime {
+namespace {
+
+using nlohmann::json;
+using namespace repro;
+
+struct DnnSetup {
+  std::string plant;
+  double Ts, horizon;
+  std::vector<int> observed;     // plant state of each observer coordinate
+  std::vector<std::string> names, units;
+  std::string paper_gains;
+};
+
+// What the run measures for Theorem 1 and the convergence rows (second half of the run: after the
+// transient).
+struct BoundStats {
+  double sum_sq = 0, sum_norm = 0, n = 0, f0 = 0, v0 = 0;
+  std::vector<double> sq;  // Σ (x_i − x̂_i)² per plant state, second half
+};
+
+std::string riccati_verdict(const DnnRiccatiResult& r) {
+  switch (r.feasible) {
+    case Certainty::proved: return "proved: P ≻ 0 enclosed (verified, stabilizing)";
+    case Certainty::refuted: return "refuted: " + r.reason;
+    default: return "unknown: " + r.reason;
+  }
+}
+
+void run_dnn(ReproduceContext& ctx, const DnnSetup& s) {
+  const DnnExperiment e = dnn_experiment(s.plant, s.horizon);
+  const Eigen::Index n = static_cast<Eigen::Index>(s.names.size());
+  json sc = {{"plant", s.plant}, {"law", {{"name", "hosm-neuro"}}}, {"Ts", s.Ts}, {"horizon", s.horizon},
+             {"substeps", 4}, {"record_interval", s.horizon / 2000}};
+  BoundStats b;
+  b.sq.assign(static_cast<std::size_t>(n), 0.0);
+  const HosmNeuroLaw* law = nullptr;
+  Run r = run(ctx, "hosm_neuro", sc, [&](Scenario& scen) {
+    law = dynamic_cast<const HosmNeuroLaw*>(scen.controller.get());
+    const Plant* plant = scen.plant.get();
+    scen.options.on_sample = [&, plant](double t, const double* x, double applied) {
+      const DnnDesign& d = *law->design();
+      const Eigen::VectorXd& z_hat = law->observer().estimate();
+      Eigen::VectorXd z(z_hat.size());
+      for (Eigen::Index i = 0; i < z.size(); ++i) z(i) = x[s.observed[static_cast<std::size_t>(i)]];
+      // Modelling error f − f0 of the observed coordinates at the true state, weighted by Λf.
+      std::vector<double> dx(static_cast<std::size_t>(n));
+      plant->drift(t, x, applied, dx.data());
+      Eigen::VectorXd f(z.size());
+      for (Eigen::Index i = 0; i < z.size(); ++i) f(i) = dx[static_cast<std::size_t>(s.observed[static_cast<std::size_t>(i)])];
+      b.f0 = std::max(b.f0, e.design.lambda_f * (f - d.nominal.rhs(z, applied)).squaredNorm());
+      b.v0 = std::max(b.v0, applied * applied);
+      if (t < s.horizon / 2) return;
+      const Eigen::VectorXd delta = z - z_hat;
+      const double q = delta.dot(d.P1 * delta);
+      b.sum_sq += q;
+      b.sum_norm += std::sqrt(q);
+      b.n += 1;
+      const Eigen::VectorXd xh = law->plant_estimate();
+      for (Eigen::Index i = 0; i < n; ++i) b.sq[static_cast<std::size_t>(i)] += (x[i] - xh(i)) * (x[i] - xh(i));
+    };
+  });
+  const DnnDesign& d = *law->design();
+  auto& rows = ctx.report.rows;
+  std::string residual;
+  for (Eigen::Index i = 0; i < d.residual_rms.size(); ++i) residual += (i ? ", " : "") + fmt(d.residual_rms(i));
+  rows.push_back({"nominal weights W1*, W2*: RMS of dx/dt − DNN model on the training record",
+                  "— (trained off line, values not given)", "[" + residual + "]",
+                  "least squares (23)–(24) over 0.05 s windows of an open-loop record with full state"});
+  {
+    // The integral-sliding-mode identifier (26)–(30) on the same record, for comparison.
+    DnnDesignOptions o = e.design;
+    o.training = DnnTraining::integral_sliding_mode;
+    DnnModel m = o.structure;
+    const double deriv = train_integral_sliding_mode(m, e.record, o.ism);
+    const Eigen::VectorXd res = model_residual_rms(m, e.record);
+    std::string rs;
+    for (Eigen::Index i = 0; i < res.size(); ++i) rs += (i ? ", " : "") + fmt(res(i));
+    rows.push_back({"ISM identifier: RMS of v_av − dx/dt; model residual with its weights", "— (τ ≈ 0.01 s)",
+                    fmt(deriv) + "; [" + rs + "]",
+                    "relay gain " + fmt(o.ism.gain) + ", τ = " + fmt(o.ism.tau) + " s; the run uses least squares"});
+  }
+  for (int j = 0; j < 2; ++j)
+    rows.push_back({"certificate: Riccati condition (17), j = " + std::to_string(j + 1) +
+                        (j == 0 ? " (A1 = A − K1 C)" : " (A2 = A)"),
+                    "assumed solvable (Theorem 1)", riccati_verdict(d.riccati[j]),
+                    "verified solver on the trained W*, every Λ = value·I (docs/runtime.md); Hamiltonian margin " +
+                        fmt(d.riccati[j].margin)});
+  const double mean_sq = b.n > 0 ? b.sum_sq / b.n : kNaN;
+  const double mean_norm = b.n > 0 ? b.sum_norm / b.n : kNaN;
+  ctx.report.extra["mean_error_sq_P1"] = mean_sq;
+  ctx.report.extra["f0"] = b.f0;
+  ctx.report.extra["v0"] = b.v0;
+  if (d.proved) {
+    DnnBoundInput in;
+    in.f0 = b.f0;
+    in.v0 = b.v0;
+    const DnnBound bound = theorem1_bound(d, e.design, in);
+    ctx.report.extra["bound_mean_sq"] = bound.mean_square;
+    rows.push_back({"Theorem 1: mean of ‖x − x̂‖²_P1 over the second half vs the bound χ/α_Q",
+                    "bound (18) holds", fmt(mean_sq) + " ≤ " + fmt(bound.mean_square) + " (" +
+                        (mean_sq <= bound.mean_square ? "holds, " + fmt(bound.mean_square / mean_sq, 3) + "× margin"
+                                                      : "VIOLATED") + ")",
+                    "χ = " + fmt(bound.chi) + " from f̃0 = max ‖f − f0‖²_Λf = " + fmt(b.f0) +
+                        " measured on the run, v0 = max u² = " + fmt(b.v0) + ", Υ1 = Υ2 = 0; α_Q = " + fmt(bound.alpha_q)});
+    rows.push_back({"Theorem 1: mean of ‖x − x̂‖_P1 vs √(χ/α_Q)", "—",
+                    fmt(mean_norm) + " ≤ " + fmt(bound.mean_norm) + (mean_norm <= bound.mean_norm ? " (holds)" : " (VIOLATED)"),
+                    "the proof's β, by Jensen"});
+  } else {
+    rows.push_back({"Theorem 1: mean of ‖x − x̂‖²_P1 over the second half vs the bound", "bound (18) holds",
+                    fmt(mean_sq) + "; bound not available (a Riccati condition is not proved, see above)",
+                    "P1 = I stands in for the learning law and the error norm"});
+  }
+  for (Eigen::Index i = 0; i < n; ++i)
+    rows.push_back({"estimation RMS after the transient, " + s.names[static_cast<std::size_t>(i)] + " (" +
+                        s.units[static_cast<std::size_t>(i)] + ")",
+                    "estimates converge (figure)", fmt(std::sqrt(b.sq[static_cast<std::size_t>(i)] / b.n)),
+                    "second half of the run (t ≥ " + fmt(s.horizon / 2) + " s)"});
+  const Metrics& m = r.result.metrics;
+  rows.push_back({"tracking: RMS of cᵀ(x − x*) over the run", "tracks the reference (figure)",
+                  fmt(m.rms_tracking_error), "signed S = cᵀ(x̂ − x*) (the paper's ½‖x* − x̂‖² has no sign)"});
+  rows.push_back({"reaching time of |S| ≤ band (s)", "—", fmt(m.reaching_time), "band " + fmt(e.law.band)});
+  rows.push_back({"super-twisting gains W, λ", s.paper_gains, fmt(e.law.W) + ", " + fmt(e.law.lambda),
+                  "u = −(W ∫ sign S + λ |S|^½ sign S), the integral kept within the input range"});
+  rows.push_back({"max |u| applied, chattering TV(u)/s", "—", fmt(m.max_abs_input) + ", " + fmt(m.chattering_index), ""});
+
+  const std::string f = "hosm_neuro.csv";
+  Figure states{"fig_states_estimates.png", {}, static_cast<int>(n), 1, 1000, 250 * static_cast<int>(n)};
+  const std::vector<std::string> plant_cols = r.scenario.plant->state_names();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const std::string k = std::to_string(i + 1);
+    states.panels.push_back(panel(s.names[static_cast<std::size_t>(i)], s.units[static_cast<std::size_t>(i)],
+                                  {line(f, "t", plant_cols[static_cast<std::size_t>(i)], "plant"),
+                                   line(f, "t", "xhat" + k, "DNN estimate"), line(f, "t", "xref" + k, "reference")}));
+  }
+  Figure control{"fig_control.png", {}, 3, 1, 1000, 800};
+  control.panels = {panel("sliding variable S = c'(xhat - xref)", "", {line(f, "t", "S", "S")}),
+                    panel("control", "", {line(f, "t", "u", "applied u")}),
+                    panel("weights", "Frobenius norm", {line(f, "t", "W1_norm", "|W1|"), line(f, "t", "W2_norm", "|W2|")})};
+  figures(ctx, {states, control});
+}
+
+}  // namespace
+
+void reproduce_dnn_furuta(ReproduceContext& ctx) {
+  run_dnn(ctx, {"furuta", 1e-3, 20.0, {0, 1, 3}, {"pendulum angle alpha", "pendulum rate", "arm angle theta", "arm rate"},
+                {"rad", "rad/s", "rad", "rad/s"}, "5, 2"});
+}
+
+void reproduce_dnn_ozonation(ReproduceContext& ctx) {
+  run_dnn(ctx, {"ozonation", 0.01, 600.0, {0, 1, 2, 3},
+                {"gas ozone x1", "dissolved ozone x2", "contaminant x3", "contaminant x4"},
+                {"0.1 mmol/l", "umol", "10 umol/l", "10 umol/l"}, "0.5, 0.3"});
+}
+
+}  // namespace sliver::runtime

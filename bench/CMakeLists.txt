@@ -28,3 +28,7 @@ if(SLICOT_LIBRARY)
   add_executable(bench_synthesis bench_synthesis.cpp)
   target_link_libraries(bench_synthesis PRIVATE sliver_synthesis benchmark::benchmark ${SLICOT_LIBRARY})
 endif()
+
+# bench_dnn: DNN observer steps per second and the paper-001 closed loops (docs/runtime.md).
+add_executable(bench_dnn bench_dnn.cpp)
+target_link_libraries(bench_dnn PRIVATE sliver_all)

@@ -174,9 +174,17 @@ DnnExperiment ozonation_experiment(double horizon) {
                                                           {0, 0.3, 0, 0.3}}));
   o.structure.phi = SigmoidLayer::uniform(2.0, 1.0, sigmoid_rows({{0, 0, 0, 0}}));
   o.C = Eigen::RowVector4d(1, 0, 0, 0);
-  o.K1 = Eigen::Vector4d(0.1, 0.0, 0.0, 0.0);
+  o.K1 = Eigen::Vector4d(0.01, 0.0, 0.0, 0.0);
   common_weights(o);
-  o.q0 = 1e-5;
+  // The reactor's slow modes (−0.02 1/s) leave little room: a coarse search (factors of 10) found
+  // both conditions proved with a stronger ridge (smaller W*), a small Λσ (Q's λmax(Λσ) l_σ), a large
+  // Λ_K1 with a small K1 (Q1's Λ_K1⁻¹ against R2's K1 Λ_K1 K1ᵀ).
+  o.least_squares.ridge = 0.1;
+  o.ism.ridge = 0.1;
+  o.lambda_f = 1e2;
+  o.lambda_K1 = 100.0;
+  o.lambda_sigma = 0.1;
+  o.q0 = 1e-4;
   o.k = 0.01;
   o.delta = 0.01;
   e.law.c = e.c;

@@ -97,4 +97,5 @@ TEST_CASE("docs/reproduce: dnn-furuta table matches the binary", "[reproduce-doc
 TEST_CASE("docs/reproduce: dnn-ozonation table matches the binary", "[reproduce-docs]") {
   const auto s = check_experiment("dnn-ozonation");
   check_certificates(s, 2);
+  CHECK(s["details"]["mean_error_sq_P1"].get<double>() <= s["details"]["bound_mean_sq"].get<double>());
 }

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "runtime/dnn_experiments.hpp"
+#include "runtime/output_set.hpp"
 #include "synthesis/certainty.hpp"
 
 namespace sliver::runtime {
@@ -33,6 +34,33 @@ std::string riccati_verdict(const DnnRiccatiResult& r) {
     case Certainty::refuted: return "refuted: " + r.reason;
     default: return "unknown: " + r.reason;
   }
+}
+
+json matrix_json(const Eigen::MatrixXd& m) {
+  json a = json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    json row = json::array();
+    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
+    a.push_back(row);
+  }
+  return a;
+}
+
+// The observer-data spec of `sliver synth dnn-riccati` for the design (doubles print round-trip, so
+// the CLI re-decides the same conditions).
+json riccati_spec(const DnnDesign& d, const DnnDesignOptions& o) {
+  return {{"A", matrix_json(o.structure.A)},
+          {"C", matrix_json(Eigen::MatrixXd(o.C))},
+          {"K1", matrix_json(Eigen::MatrixXd(o.K1))},
+          {"W1", matrix_json(d.nominal.W1)},
+          {"W2", matrix_json(d.nominal.W2)},
+          {"Lambda_sigma", o.lambda_sigma}, {"Lambda_phi", o.lambda_phi}, {"Lambda_f", o.lambda_f},
+          {"Lambda_xi1", o.lambda_xi1}, {"Lambda_xi2", o.lambda_xi2}, {"Lambda_1", o.lambda_1},
+          {"Lambda_2", o.lambda_2}, {"Lambda_fbar", o.lambda_fbar}, {"Lambda_ftilde", o.lambda_ftilde},
+          {"Lambda_K1", o.lambda_K1}, {"Lambda_K2", o.lambda_K2}, {"Lambda_u", o.lambda_u}, {"Q0", o.q0},
+          {"delta", o.delta}, {"f1", 0}, {"f2", 0},
+          // the upper ends of the enclosures the design used
+          {"l_sigma", d.l_sigma * (1 + 1e-12)}, {"phi_plus", d.phi_plus * (1 + 1e-12)}, {"v1", 0}};
 }
 
 void run_dnn(ReproduceContext& ctx, const DnnSetup& s) {
@@ -88,12 +116,14 @@ void run_dnn(ReproduceContext& ctx, const DnnSetup& s) {
                     fmt(deriv) + "; [" + rs + "]",
                     "relay gain " + fmt(o.ism.gain) + ", τ = " + fmt(o.ism.tau) + " s; the run uses least squares"});
   }
+  write_file_atomic(ctx.path("certificate_riccati.json"), riccati_spec(d, e.design).dump(2) + "\n");
+  ctx.file("certificate_riccati.json");
   for (int j = 0; j < 2; ++j)
     rows.push_back({"certificate: Riccati condition (17), j = " + std::to_string(j + 1) +
                         (j == 0 ? " (A1 = A − K1 C)" : " (A2 = A)"),
                     "assumed solvable (Theorem 1)", riccati_verdict(d.riccati[j]),
                     "verified solver on the trained W*, every Λ = value·I (docs/runtime.md); Hamiltonian margin " +
-                        fmt(d.riccati[j].margin)});
+                        fmt(d.riccati[j].margin) + "; re-check: sliver synth dnn-riccati certificate_riccati.json"});
   const double mean_sq = b.n > 0 ? b.sum_sq / b.n : kNaN;
   const double mean_norm = b.n > 0 ? b.sum_norm / b.n : kNaN;
   ctx.report.extra["mean_error_sq_P1"] = mean_sq;

@@ -192,6 +192,10 @@ TEST_CASE("dnn: scenario law hosm-neuro runs on both plants and rejects bad inpu
     CHECK_FALSE(r.diverged);
     CHECK(r.metrics.estimation.size() == 1);
   }
+  nlohmann::json ism = {{"plant", "furuta"}, {"law", {{"name", "hosm-neuro"}, {"training", "ism"}}}, {"Ts", 0.01}, {"horizon", 1.0}};
+  CHECK_NOTHROW(build_scenario(ism));
+  nlohmann::json bad_training = {{"plant", "furuta"}, {"law", {{"name", "hosm-neuro"}, {"training", "x"}}}, {"Ts", 0.01}, {"horizon", 1.0}};
+  CHECK_THROWS_WITH(build_scenario(bad_training), Contains("training"));
   nlohmann::json bad = {{"plant", "furuta"}, {"law", {{"name", "hosm-neuro"}, {"W", -1}}}, {"Ts", 0.01}, {"horizon", 1.0}};
   CHECK_THROWS_AS(build_scenario(bad), ScenarioError);
   nlohmann::json wrong = {{"plant", "motor-rig"}, {"law", {{"name", "hosm-neuro"}}}, {"Ts", 0.01}, {"horizon", 1.0}};

@@ -36,3 +36,6 @@ endif()
 # bench_hosm: super-twisting with a 5th-order differentiator, steps per second (docs/runtime.md).
 add_executable(bench_hosm bench_hosm.cpp)
 target_link_libraries(bench_hosm PRIVATE sliver_all)
+# bench_dnn: DNN observer steps per second and the paper-001 closed loops (docs/runtime.md).
+add_executable(bench_dnn bench_dnn.cpp)
+target_link_libraries(bench_dnn PRIVATE sliver_all)

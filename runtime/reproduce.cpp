@@ -2,6 +2,7 @@
 
 #include "runtime/reproduce_boundary_layer_cart.hpp"
 #include "runtime/reproduce_context.hpp"
+#include "runtime/reproduce_dnn.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -619,6 +620,8 @@ const std::vector<std::pair<std::string, Experiment>>& experiments() {
       {"ftsmc-pendulum", reproduce_ftsmc_pendulum},
       {"hosm-differentiator", reproduce_hosm_differentiator},
       {"hosm-controllers", reproduce_hosm_controllers},
+      {"dnn-furuta", reproduce_dnn_furuta},
+      {"dnn-ozonation", reproduce_dnn_ozonation},
   };
   return e;
 }

@@ -6,7 +6,7 @@
 // "certificate:" and its sliver value with "proved", "refuted" or "unknown"; the certificate file
 // (a verify spec) is written next to the results.
 // Names: ismc-motor, ismo-motor, ito-scalar, adaptive-tutorial, adaptive-pneumatic,
-// boundary-layer-cart, ftsmc-pendulum, hosm-differentiator, hosm-controllers.
+// boundary-layer-cart, ftsmc-pendulum, hosm-differentiator, hosm-controllers, dnn-furuta, dnn-ozonation.
 #pragma once
 
 #include <functional>

@@ -1,5 +1,6 @@
 #include "runtime/pendulum_certificates.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -16,17 +17,17 @@ namespace sliver::runtime {
 
 using expr::Expr;
 
-LoopProblem pendulum_reaching_problem(const PendulumSmcParams& law, const ReachingCertificateOptions& o) {
+LoopProblem pendulum_reaching_problem(const PendulumSmcParams& law, const ReachingCertificateOptions& o, int side) {
   const TerminalSmcConstants<double> c = law.constants();
   if (!(o.sigma_min > 0 && o.sigma_min < o.sigma_half_width && o.eta > 0 && o.theta_spread >= 0 &&
         o.e1_half_width > law.singular_floor))
     throw std::invalid_argument("reaching certificate: bad region options");
+  if (side != 1 && side != -1) throw std::invalid_argument("reaching certificate: side is +1 or -1");
   ModelProblem mp;
-  const Expr e1 = mp.state("e1", -o.e1_half_width, o.e1_half_width);
+  // One side of the strip |e1| < ε (its boundary e1 = ±ε stays in the region).
+  const Expr e1 = side > 0 ? mp.state("e1", law.singular_floor, o.e1_half_width)
+                           : mp.state("e1", -o.e1_half_width, -law.singular_floor);
   const Expr sigma = mp.state("sigma", -o.sigma_half_width, o.sigma_half_width);
-  // The strip |e1| < ε (its boundary stays in the region); the σ range of the excluded box covers
-  // the whole state range.
-  mp.exclude({{-law.singular_floor, law.singular_floor}, {-2 * o.sigma_half_width, 2 * o.sigma_half_width}});
   std::array<Expr, 3> theta;
   for (int i = 0; i < 3; ++i) {
     const double v = law.theta_hat[static_cast<std::size_t>(i)];
@@ -69,8 +70,8 @@ LoopProblem pendulum_reaching_problem(const PendulumSmcParams& law, const Reachi
   out.problem = mp.finish({e2, sigma_dot}, {}, P, q, o.min_width);
   out.covers = "reaching condition sigma sigma' <= -eta |sigma| of law " + law.law +
                " with the exact state, every t over one reference period, |d| <= L_d, true Theta within " +
-               format_double(o.theta_spread) + " relative of Theta^, |e1| <= " + format_double(o.e1_half_width) +
-               " outside |e1| < eps, " + format_double(o.sigma_min) + " <= |sigma| <= " + format_double(o.sigma_half_width);
+               format_double(o.theta_spread) + " relative of Theta^, " + (side > 0 ? "eps <= e1 <= " : "-eps >= e1 >= -") + format_double(o.e1_half_width) +
+               ", " + format_double(o.sigma_min) + " <= |sigma| <= " + format_double(o.sigma_half_width);
   return out;
 }
 
@@ -83,6 +84,17 @@ ReachingCertificate certify_reaching(const LoopProblem& loop, std::size_t max_bo
   options.quiet = true;
   options.prove_positive_definite = false;
   return {loop, verify::certify_ito_condition(loop.problem, condition, options)};
+}
+
+std::string reaching_verdict(const ReachingCertificate& positive, const ReachingCertificate& negative) {
+  using verify::CertificateStatus;
+  const auto a = positive.result.status, b = negative.result.status;
+  if (a == CertificateStatus::refuted) return reaching_verdict(positive) + " (e1 > 0 side)";
+  if (b == CertificateStatus::refuted) return reaching_verdict(negative) + " (e1 < 0 side)";
+  if (a == CertificateStatus::proved && b == CertificateStatus::proved)
+    return "proved (sup (σσ̇ + η|σ|) = " + format_double(std::max(positive.result.margin, negative.result.margin)) +
+           " < 0, " + std::to_string(positive.result.boxes.proved + negative.result.boxes.proved) + " boxes, both sides of e1 = 0)";
+  return "unknown (e1 > 0: " + reaching_verdict(positive) + "; e1 < 0: " + reaching_verdict(negative) + ")";
 }
 
 nlohmann::json verify_result_json(const ReachingCertificate& c) {

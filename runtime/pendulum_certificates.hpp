@@ -4,9 +4,11 @@
 // verified condition F = σ σ̇ + η |σ| < 0 is the reaching condition σ σ̇ ≤ −η |σ| (strictly), for
 //   every t in [0, 2π/w] (y_d = A sin w t), every disturbance |d| ≤ L_d, every true Θ in the box
 //   [Θ̂_i (1 − ρ), Θ̂_i (1 + ρ)] while the law uses Θ̂, the law fed the exact state,
-// over |e1| ≤ E, σ_min ≤ |σ| ≤ S, outside the strip |e1| < ε (the law's singularity floor, where the
-// law's derivative factor differs from the surface's true one). From it: every trajectory that stays in
-// the region reaches |σ| ≤ σ_min within (|σ(0)| − σ_min) / η.
+// over ε ≤ |e1| ≤ E, σ_min ≤ |σ| ≤ S: outside the strip |e1| < ε (the law's singularity floor, where
+// the law's derivative factor differs from the surface's true one, which is infinite at e1 = 0). The
+// two sides e1 ≥ ε and e1 ≤ −ε are two problems (a verify spec's excluded box must lie strictly inside
+// the state box, so one box cannot remove the strip). From both: every trajectory that stays in the
+// region reaches |σ| ≤ σ_min within (|σ(0)| − σ_min) / η.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -27,7 +29,8 @@ struct ReachingCertificateOptions {
   double min_width = 1e-3;
 };
 
-LoopProblem pendulum_reaching_problem(const PendulumSmcParams& law, const ReachingCertificateOptions& options);
+// side = +1: ε ≤ e1 ≤ E; side = −1: −E ≤ e1 ≤ −ε.
+LoopProblem pendulum_reaching_problem(const PendulumSmcParams& law, const ReachingCertificateOptions& options, int side);
 
 struct ReachingCertificate {
   LoopProblem loop;
@@ -39,6 +42,8 @@ ReachingCertificate certify_reaching(const LoopProblem& loop, std::size_t max_bo
 
 // "proved (sup F = ..., N boxes)", "refuted (witness e1 = ..., ...)" or "unknown (P % of the volume proved, N boxes)".
 std::string reaching_verdict(const ReachingCertificate& certificate);
+// Both sides: proved when both are, refuted (with the witness) when either is, else unknown.
+std::string reaching_verdict(const ReachingCertificate& positive, const ReachingCertificate& negative);
 // The verifier's result JSON (verify/result_json.hpp).
 nlohmann::json verify_result_json(const ReachingCertificate& certificate);
 

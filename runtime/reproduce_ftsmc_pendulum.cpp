@@ -170,27 +170,33 @@ void reproduce_ftsmc_pendulum(ReproduceContext& ctx) {
   const auto& ft_law = dynamic_cast<const PendulumSmcLaw&>(*ft.scenario.controller);
   ReachingCertificateOptions rco;
   const double sigma0 = terminal_sliding_variable(ft_law.params().constants(), 0.5, 0.0 - 0.1);
-  auto reaching_row = [&](const std::string& file, const std::string& quantity, const PendulumSmcParams& lp,
+  auto reaching_row = [&](const std::string& name, const std::string& quantity, const PendulumSmcParams& lp,
                           bool bound) {
-    const LoopProblem loop = pendulum_reaching_problem(lp, rco);
-    write_file_atomic(ctx.path(file), certificate_file_text(loop));
-    ctx.file(file);
-    ctx.note("verifying " + file);
-    const ReachingCertificate c = certify_reaching(loop, ctx.options.certify_boxes);
-    ctx.report.extra[file] = verify_result_json(c);
-    const bool proved = c.result.status == verify::CertificateStatus::proved;
-    std::string note = "states e1, σ; V = σ²/2, q = (0, η = " + fmt(rco.eta) + "), so F = σσ̇ + η|σ|; region |e1| ≤ " +
-                       fmt(rco.e1_half_width) + " outside |e1| < ε = " + fmt(lp.singular_floor) + ", " + fmt(rco.sigma_min) +
-                       " ≤ |σ| ≤ " + fmt(rco.sigma_half_width) + ", t over one period, |d| ≤ " + fmt(lp.disturbance_bound) +
-                       ", true Θ within ±" + percent(rco.theta_spread) + " of Θ̂ = " + theta_text(de.theta) +
-                       ", K = L_d + δ = " + fmt(lp.disturbance_bound + lp.delta) + ", exact state; file " + file;
+    std::vector<ReachingCertificate> sides;
+    for (int side : {1, -1}) {
+      const std::string file = "certificate_" + name + (side > 0 ? "_positive.json" : "_negative.json");
+      const LoopProblem loop = pendulum_reaching_problem(lp, rco, side);
+      write_file_atomic(ctx.path(file), certificate_file_text(loop));
+      ctx.file(file);
+      ctx.note("verifying " + file);
+      sides.push_back(certify_reaching(loop, ctx.options.certify_boxes));
+      ctx.report.extra[file] = verify_result_json(sides.back());
+    }
+    const bool proved = sides[0].result.status == verify::CertificateStatus::proved &&
+                        sides[1].result.status == verify::CertificateStatus::proved;
+    std::string note = "states e1, σ; V = σ²/2, q = (0, η = " + fmt(rco.eta) + "), so F = σσ̇ + η|σ|; region " +
+                       fmt(lp.singular_floor) + " ≤ |e1| ≤ " + fmt(rco.e1_half_width) + " (two files, one per sign of e1), " +
+                       fmt(rco.sigma_min) + " ≤ |σ| ≤ " + fmt(rco.sigma_half_width) + ", t over one period, |d| ≤ " +
+                       fmt(lp.disturbance_bound) + ", true Θ within ±" + percent(rco.theta_spread) + " of Θ̂ = " +
+                       theta_text(de.theta) + ", K = L_d + δ = " + fmt(lp.disturbance_bound + lp.delta) +
+                       ", exact state; files certificate_" + name + "_{positive,negative}.json";
     if (bound)
       note += proved ? "; certified reaching-time bound (|σ(0)| − σ_min)/η = " + fmt((std::abs(sigma0) - rco.sigma_min) / rco.eta) +
-                           " s from σ(0) = " + fmt(sigma0) + " (x(0) = (0.5, 0)), simulated (exact state, |σ| ≤ 0.01): see next row"
+                           " s from σ(0) = " + fmt(sigma0) + " (x(0) = (0.5, 0)) while the state stays in the region"
                      : "; no reaching-time bound without the proof";
-    rows.push_back({quantity, "σσ̇ ≤ −δ|σ| argued by Lyapunov (nominal model)", reaching_verdict(c), note});
+    rows.push_back({quantity, "σσ̇ ≤ −δ|σ| argued by Lyapunov (nominal model)", reaching_verdict(sides[0], sides[1]), note});
   };
-  reaching_row("certificate_ftsm_reaching.json", "certificate: FTSMC reaching condition σσ̇ ≤ −η|σ|", ft_law.params(), true);
+  reaching_row("ftsm_reaching", "certificate: FTSMC reaching condition σσ̇ ≤ −η|σ|", ft_law.params(), true);
   {
     Run reach = run(ctx, "ftsm_reaching", pendulum_scenario("ftsm", 2.0, th, 0.3, {0.5, 0.0}, false));
     rows.push_back({"reaching time |σ| ≤ 0.01, FTSMC with the exact state (s)", "—", fmt(reach.result.metrics.reaching_time),
@@ -199,7 +205,7 @@ void reproduce_ftsmc_pendulum(ReproduceContext& ctx) {
   PendulumSmcParams weak = ft_law.params();
   weak.delta = -0.1;  // K = 0.2 < L_d = 0.3, asked with a small η: only the disturbance can break it
   rco.eta = 0.05;
-  reaching_row("certificate_ftsm_weak_gain.json", "certificate: FTSMC reaching condition with K = 0.2 < L_d", weak, false);
+  reaching_row("ftsm_weak_gain", "certificate: FTSMC reaching condition with K = 0.2 < L_d", weak, false);
 
   ctx.report.extra["theta_de"] = vec_json(de.theta);
   ctx.report.extra["theta_ls"] = vec_json(theta_ls);

@@ -54,7 +54,7 @@ TEST_CASE("the reaching condition is refuted when the switching gain is below L_
   law.delta = -0.1;       // K = 0.2 < L_d
   ReachingCertificateOptions o;
   o.eta = 0.05;
-  const ReachingCertificate c = certify_reaching(pendulum_reaching_problem(law, o), 20000, 1);
+  const ReachingCertificate c = certify_reaching(pendulum_reaching_problem(law, o, 1), 20000, 1);
   REQUIRE(c.result.status == sliver::verify::CertificateStatus::refuted);
   REQUIRE(c.result.witness);
   // The witness's disturbance (variable index: e1, sigma, theta1..3, d, t) pushes against the gain.

@@ -1,4 +1,4 @@
-// sliver tune SPEC.json [--json] [--quiet] [--seed N] [--threads N] [--out FILE]
+// sliver tune SPEC.json [--json] [--quiet] [--seed N] [--algorithm NAME] [--threads N] [--out FILE]
 //
 // Gains in a box minimising an objective, each candidate sent through the verifier (synthesis/
 // certified_tuning.hpp; spec and output in docs/synthesis.md). Exit codes: 0 a certified gain was
@@ -26,6 +26,7 @@ struct TuneOptions {
   std::string spec, out;
   bool json = false, quiet = false;
   std::optional<std::int64_t> seed;
+  std::string algorithm;  // empty: the spec's search.global
   int threads = 0;
   std::string max_memory;
 };
@@ -126,6 +127,13 @@ int run_tune(const TuneOptions& o) {
   try {
     std::string dir;
     t = tune_spec_from_json(load_tune_spec(o.spec, dir), dir);
+    if (!o.algorithm.empty()) {
+      const auto m = synthesis::global_method_from_name(o.algorithm == "de" ? "DE" : o.algorithm);
+      if (!m)
+        throw std::invalid_argument("--algorithm: unknown global method '" + o.algorithm +
+                                    "' (de, GN_ISRES, GN_ESCH, GN_CRS2_LM, GN_DIRECT_L)");
+      t.options.search.global = *m;
+    }
     if (o.seed) {
       if (*o.seed < 0) throw std::invalid_argument("--seed must be >= 0");
       t.options.search.seed = static_cast<std::uint64_t>(*o.seed);
@@ -177,6 +185,9 @@ void add_tune_command(CLI::App& cli, Action& action) {
   cmd->add_flag("--json", o->json, "Print the result as JSON");
   cmd->add_flag("--quiet", o->quiet, "No progress on stderr");
   cmd->add_option("--seed", o->seed, "Seed of the global search (default: the spec's, else 1)");
+  cmd->add_option("--algorithm", o->algorithm,
+                  "Global search (overrides the spec's search.global): de (differential evolution "
+                  "DE/rand/1/bin, pagmo2) or GN_ISRES, GN_ESCH, GN_CRS2_LM, GN_DIRECT_L");
   cmd->add_option("--threads", o->threads, "Verifier threads (default: all cores; the answer does not depend on it)")
       ->check(integer_in(0, kMaxThreads));
   cmd->add_option("--out", o->out, "Also write the JSON result to this file (atomically)");

@@ -281,7 +281,7 @@ TuneSpec tune_spec_from_json(const Json& spec, const std::string& dir) {
     if (so.contains("global")) {
       const auto m = synthesis::global_method_from_name(text(so["global"], "'global'"));
       if (!m) throw std::invalid_argument("unknown global method '" + so["global"].get<std::string>() +
-                                          "' (GN_ISRES, GN_ESCH, GN_CRS2_LM, GN_DIRECT_L)");
+                                          "' (GN_ISRES, GN_ESCH, GN_CRS2_LM, GN_DIRECT_L, DE)");
       s.global = *m;
     }
     if (so.contains("local")) {

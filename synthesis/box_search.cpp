@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "numerics/rounding.hpp"
+#include "synthesis/differential_evolution.hpp"
 
 namespace sliver::synthesis {
 namespace {
@@ -21,7 +22,8 @@ const std::map<std::string, GlobalMethod>& global_names() {
   static const std::map<std::string, GlobalMethod> m = {{"GN_ISRES", GlobalMethod::isres},
                                                         {"GN_ESCH", GlobalMethod::esch},
                                                         {"GN_CRS2_LM", GlobalMethod::crs2_lm},
-                                                        {"GN_DIRECT_L", GlobalMethod::direct_l}};
+                                                        {"GN_DIRECT_L", GlobalMethod::direct_l},
+                                                        {"DE", GlobalMethod::de}};
   return m;
 }
 
@@ -122,6 +124,7 @@ nlopt::algorithm nlopt_global(GlobalMethod m) {
     case GlobalMethod::esch: return nlopt::GN_ESCH;
     case GlobalMethod::crs2_lm: return nlopt::GN_CRS2_LM;
     case GlobalMethod::direct_l: return nlopt::GN_DIRECT_L;
+    case GlobalMethod::de: break;  // pagmo2, not NLopt
   }
   return nlopt::GN_ISRES;
 }
@@ -305,6 +308,21 @@ GlobalSearchResult global_search(const BoxNlp& nlp, const BoxSearchOptions& opti
   recorder.progress = options.progress;
   const bool native_constraints = options.global == GlobalMethod::isres;
   if (!native_constraints) recorder.penalty = options.penalty;
+  if (options.global == GlobalMethod::de) {
+    // DE/rand/1/bin on the penalised objective: NP = population (default 10 n, at least 10), as many
+    // generations as the evaluation budget allows (NP evaluations each, plus the initial population).
+    DifferentialEvolutionOptions d;
+    d.population = options.population > 0 ? options.population : std::max(10u, 10 * n);
+    d.generations = static_cast<unsigned>(std::max(1, options.global_evaluations / static_cast<int>(d.population) - 1));
+    d.seed = options.seed;
+    differential_evolution([&recorder](const Eigen::VectorXd& k) { return recorder.record(k, nullptr); }, nlp.lower,
+                           nlp.upper, d);
+    GlobalSearchResult result;
+    result.best = recorder.best;
+    result.most_feasible = recorder.most_feasible;
+    result.evaluations = recorder.evaluations;
+    return result;
+  }
   nlopt::opt opt = make_nlopt(nlopt_global(options.global), nlp, recorder, options.global_evaluations,
                               native_constraints, options.feasibility_tolerance);
   if (options.population > 0) opt.set_population(options.population);

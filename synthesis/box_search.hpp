@@ -1,6 +1,7 @@
 // Minimisation of f(k) over a box lower <= k <= upper subject to inequality constraints c(k) <= 0:
 // an NLopt global search (GN_ISRES takes the constraints; GN_ESCH, GN_CRS2_LM and GN_DIRECT_L see a
-// penalised objective f + penalty * sum max(0, c_j)), then a local refinement from a start point
+// penalised objective f + penalty * sum max(0, c_j), and so does DE, pagmo2's DE/rand/1/bin with
+// F = 0.6, CR = 0.5), then a local refinement from a start point
 // (Ipopt with a limited-memory Hessian when the problem supplies derivatives, NLopt LN_COBYLA
 // without them, LD_SLSQP with them). Floating point only: nothing here is a proof; the certified
 // tuning (certified_tuning.hpp) sends what it finds to the verifier.
@@ -17,10 +18,11 @@
 
 namespace sliver::synthesis {
 
-enum class GlobalMethod { isres, esch, crs2_lm, direct_l };
+enum class GlobalMethod { isres, esch, crs2_lm, direct_l, de };
 enum class LocalMethod { automatic, ipopt, cobyla, slsqp, none };
 
-// NLopt's names ("GN_ISRES", "GN_ESCH", "GN_CRS2_LM", "GN_DIRECT_L"; "ipopt", "LN_COBYLA",
+// NLopt's names ("GN_ISRES", "GN_ESCH", "GN_CRS2_LM", "GN_DIRECT_L"; "DE" for differential evolution
+// DE/rand/1/bin through pagmo2, synthesis/differential_evolution.hpp; "ipopt", "LN_COBYLA",
 // "LD_SLSQP", "none", "auto"). nullopt for an unknown name.
 std::optional<GlobalMethod> global_method_from_name(const std::string& name);
 std::optional<LocalMethod> local_method_from_name(const std::string& name);

@@ -21,6 +21,10 @@ target_link_libraries(bench_tuning PRIVATE sliver_all benchmark::benchmark)
 add_executable(bench_runtime bench_runtime.cpp)
 target_link_libraries(bench_runtime PRIVATE sliver_all)
 
+# bench_pendulum: the paper-002 simulation, identification (LS, DE) and reaching certificate (docs/runtime.md).
+add_executable(bench_pendulum bench_pendulum.cpp)
+target_link_libraries(bench_pendulum PRIVATE sliver_all benchmark::benchmark)
+
 # bench_synthesis: Lyapunov float solve and enclosure against SLICOT's SB03MD (libslicot-dev, Fortran;
 # linked only here). Built when SLICOT is installed.
 find_library(SLICOT_LIBRARY slicot)

@@ -141,7 +141,10 @@ void reproduce_ftsmc_pendulum(ReproduceContext& ctx) {
   rows.push_back({"convergence time |x1 − y_d| ≤ 0.005 rad for good, FTSMC / SMC-DD (s)", "FTSMC faster (fig. 3)",
                   fmt(settle_time(ft.result, "error", band)) + " / " + fmt(settle_time(dd.result, "error", band)), track});
   rows.push_back({"chattering: total variation of u, FTSMC / SMC-DD (N)", "FTSMC without chattering (figs. 4–5)",
-                  fmt(total_variation(ft.result)) + " / " + fmt(total_variation(dd.result)), track});
+                  fmt(total_variation(ft.result)) + " / " + fmt(total_variation(dd.result)),
+                  track + "; not reproduced: both laws as written switch K/ĝ ≈ ±5 N (sign σ̂ with the ICD's 15 ms lag, "
+                          "|σ| ≈ 0.05), the terminal term does not remove that; the paper's smooth FTSMC input "
+                          "(fig. 5) needs something the paper does not state (a boundary layer, a filtered input)"});
 
   // 3. Sliding-phase times: formulas (8), (32) against the sliding-phase ODE and a closed loop started
   // on the surface with the exact state.

@@ -146,6 +146,13 @@ void reproduce_ftsmc_pendulum(ReproduceContext& ctx) {
                           "|σ| ≈ 0.05), the terminal term does not remove that; the paper's smooth FTSMC input "
                           "(fig. 5) needs something the paper does not state (a boundary layer, a filtered input)"});
 
+  for (const auto& e : ft.result.metrics.estimation)
+    if (e.monitor == "controller" && e.rms.size() == 2)
+      rows.push_back({"ICD estimate error RMS (max) of x1, x2, FTSMC run (rad, rad/s)", "accurate estimate (figs. 7–8)",
+                      fmt(e.rms[0], 3) + " (" + fmt(e.max_abs[0], 3) + "), " + fmt(e.rms[1], 3) + " (" + fmt(e.max_abs[1], 3) + ")",
+                      "ω = 0.01, γ = (10, 15, 15), RK4 with 4 substeps per 1 ms sample; over the whole run, the reaching "
+                      "transient included; the 15 ms lag and the chattering dominate"});
+
   // 3. Sliding-phase times: formulas (8), (32) against the sliding-phase ODE and a closed loop started
   // on the surface with the exact state.
   const double r = design.q / design.p, e10 = 0.5;

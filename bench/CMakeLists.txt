@@ -24,6 +24,9 @@ target_link_libraries(bench_runtime PRIVATE sliver_all)
 # bench_cart_pendulum: paper 003's boundary-layer law and its ultimate-bound certificate (docs/runtime.md).
 add_executable(bench_cart_pendulum bench_cart_pendulum.cpp)
 target_link_libraries(bench_cart_pendulum PRIVATE sliver_all)
+# bench_pendulum: the paper-002 simulation, identification (LS, DE) and reaching certificate (docs/runtime.md).
+add_executable(bench_pendulum bench_pendulum.cpp)
+target_link_libraries(bench_pendulum PRIVATE sliver_all benchmark::benchmark)
 
 # bench_synthesis: Lyapunov float solve and enclosure against SLICOT's SB03MD (libslicot-dev, Fortran;
 # linked only here). Built when SLICOT is installed.

@@ -46,6 +46,14 @@ nlohmann::json certificate_json(const Certificate& c) {
   return j;
 }
 
+std::string witness_text(const verify::ItoProblem& problem, const verify::CertifyResult& result) {
+  std::string w;
+  const auto names = problem.variable_names();
+  for (std::size_t i = 0; i < names.size() && result.witness; ++i)
+    w += (w.empty() ? "" : ", ") + names[i] + " = " + format_double(result.witness->point[i]);
+  return w;
+}
+
 std::string verdict_text(const Certificate& c) {
   const verify::CertifyResult& r = c.result;
   switch (r.status) {
@@ -54,13 +62,8 @@ std::string verdict_text(const Certificate& c) {
              ", sup F = " + format_double(r.margin) + " < 0, " + std::to_string(r.boxes.proved) + " boxes)";
     case verify::CertificateStatus::vacuous:
       return "vacuous (the region is empty)";
-    case verify::CertificateStatus::refuted: {
-      std::string w;
-      const auto names = c.loop.problem.variable_names();
-      for (std::size_t i = 0; i < names.size() && r.witness; ++i)
-        w += (w.empty() ? "" : ", ") + names[i] + " = " + format_double(r.witness->point[i]);
-      return "refuted (witness " + w + ")";
-    }
+    case verify::CertificateStatus::refuted:
+      return "refuted (witness " + witness_text(c.loop.problem, r) + ")";
     case verify::CertificateStatus::unknown:
       break;
   }

@@ -37,6 +37,8 @@ Certificate certify_loop(const LoopProblem& loop, const CertificateOptions& opti
 nlohmann::json certificate_json(const Certificate& certificate);
 // "proved (margin M)", "refuted (witness x1 = .., ...)" or "unknown (P % of the volume proved, N boxes)".
 std::string verdict_text(const Certificate& certificate);
+// "x1 = v1, x2 = v2, ..." over the problem's variables (round-trip numbers); empty without a witness.
+std::string witness_text(const verify::ItoProblem& problem, const verify::CertifyResult& result);
 
 // The verify spec of the loop's problem, as the text of a JSON file.
 std::string certificate_file_text(const LoopProblem& loop);

@@ -9,6 +9,7 @@
 #include "numerics/json_decimal.hpp"
 #include "numerics/rounding.hpp"
 #include "plants/inverted_pendulum.hpp"
+#include "runtime/certificate.hpp"
 #include "runtime/model_problem.hpp"
 #include "runtime/terminal_smc.hpp"
 #include "verify/result_json.hpp"
@@ -109,13 +110,8 @@ std::string reaching_verdict(const ReachingCertificate& c) {
              " boxes)";
     case verify::CertificateStatus::vacuous:
       return "vacuous (the region is empty)";
-    case verify::CertificateStatus::refuted: {
-      std::string w;
-      const auto names = c.loop.problem.variable_names();
-      for (std::size_t i = 0; i < names.size() && r.witness; ++i)
-        w += (w.empty() ? "" : ", ") + names[i] + " = " + format_double(r.witness->point[i]);
-      return "refuted (witness " + w + ")";
-    }
+    case verify::CertificateStatus::refuted:
+      return "refuted (witness " + witness_text(c.loop.problem, r) + ")";
     case verify::CertificateStatus::unknown:
       break;
   }

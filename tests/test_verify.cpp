@@ -12,38 +12,16 @@
 #include "numerics/mpfr_scalar.hpp"
 #include "verify/branch_and_bound.hpp"
 #include "verify/paver.hpp"
+#include "verify_test_support.hpp"
 
 using namespace sliver;
 using namespace sliver::verify;
+using sliver_test::Loaded;
+using sliver_test::load;
+using sliver_test::quiet_options;
+using sliver_test::reference_value;
 
 namespace {
-
-struct Loaded {
-  ItoProblem problem;
-  CompiledCondition condition;
-};
-
-Loaded load(const std::string& json_text) {
-  Loaded l;
-  l.problem = verify::problem_from_json(parse_json_keeping_decimals(json_text));
-  l.condition = compile_condition(l.problem);
-  return l;
-}
-
-CertifyOptions quiet_options(double min_width) {
-  CertifyOptions o;
-  o.min_width = min_width;
-  o.quiet = true;
-  return o;
-}
-
-// F at a point in 256-bit MPFR (a reference value, not a bound).
-double reference_value(const CompiledCondition& c, const std::vector<double>& point) {
-  MpfrPrecision precision(256);
-  std::vector<MpfrFloat> in(point.begin(), point.end());
-  const std::vector<MpfrFloat> out = c.value.evaluate(in);
-  return out[0].convert_to<double>();
-}
 
 bool in_exclude_interior(const ItoProblem& p, const std::vector<double>& point) {
   if (p.exclude.empty()) return false;

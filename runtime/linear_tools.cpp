@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "numerics/eigen_interval.hpp"
+#include "numerics/rounding.hpp"
 
 #include "synthesis/lyapunov.hpp"
 #include "synthesis/robust_lyapunov.hpp"
@@ -52,6 +53,7 @@ Eigen::MatrixXd lyapunov_AtP_PA(const Eigen::MatrixXd& A, const Eigen::MatrixXd&
 }
 
 Interval ito_trace_term(const Eigen::MatrixXd& G, const Eigen::MatrixXd& P) {
+  UpwardRounding up;  // the sum is an enclosure: outward rounding
   Interval sum(0.0);
   for (Eigen::Index c = 0; c < G.cols(); ++c)
     for (Eigen::Index i = 0; i < G.rows(); ++i)

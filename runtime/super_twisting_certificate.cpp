@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "numerics/interval.hpp"
+#include "numerics/rounding.hpp"
 #include "runtime/model_problem.hpp"
 
 namespace sliver::runtime {
@@ -113,6 +114,7 @@ verify::ItoProblem super_twisting_gain_problem(double L, double k1_lo, double k1
 
 double super_twisting_time_factor(const Eigen::Matrix2d& Pm, const Eigen::Vector2d& q) {
   using sliver::Interval;
+  UpwardRounding up;  // every bound below is an outward-rounded interval operation
   const Interval p11(Pm(0, 0)), p12(Pm(0, 1)), p22(Pm(1, 1));
   const Interval trace = p11 + p22;
   const Interval det = p11 * p22 - p12 * p12;

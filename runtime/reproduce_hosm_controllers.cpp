@@ -5,6 +5,7 @@
 // the quadratic certificate's reach ends.
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -24,6 +25,21 @@
 
 namespace sliver::runtime {
 namespace {
+
+// v to `digits` significant digits, rounded up (an upper bound printed as one): the table shows a
+// short bound that is the same in every build; summary.json keeps the exact double. The last bits
+// of the factor depend on the build (the sanitizer build's bound is one ulp wider), both upper bounds.
+std::string upper_bound_text(double v, int digits) {
+  if (!std::isfinite(v)) return format_double(v);
+  const double step = std::pow(10.0, std::floor(std::log10(std::abs(v))) - digits + 1);
+  double w = v;
+  for (int k = 0; k < 4; ++k, w += 0.5 * step) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*g", digits, w);
+    if (decimal_lower(buf) >= v) return buf;
+  }
+  return format_double(v);
+}
 
 using namespace repro;
 using nlohmann::json;
@@ -118,7 +134,7 @@ void st_certificate_row(ReproduceContext& ctx, const std::string& file, const st
   if (c.certified()) {
     const double factor = super_twisting_time_factor(form.P, q);
     details["reaching_time_factor"] = factor;
-    verdict += "; reaching time T ≤ " + format_double(factor) + "·V(0)^(1/2)";
+    verdict += "; reaching time T ≤ " + upper_bound_text(factor, 6) + "·V(0)^(1/2)";
   } else if (c.result.status == verify::CertificateStatus::refuted) {
     verdict += " (refutes this V only)";
   }

@@ -9,21 +9,10 @@
 #include <vector>
 
 #include "runtime/hosm_differentiator.hpp"
+#include "runtime/reproduce_hosm.hpp"
 
 using namespace sliver::runtime;
 
-namespace {
-double signal(int k, double t) {
-  double a = 0, b = 0;
-  switch (k % 4) {
-    case 0: a = std::sin(t), b = std::cos(t / 2); break;
-    case 1: a = std::cos(t), b = -std::sin(t / 2); break;
-    case 2: a = -std::sin(t), b = -std::cos(t / 2); break;
-    default: a = -std::cos(t), b = std::sin(t / 2); break;
-  }
-  return a + 0.5 * std::ldexp(b, -k);
-}
-}  // namespace
 
 int main() {
   bool ok = true;
@@ -33,15 +22,15 @@ int main() {
     std::vector<std::array<double, 6>> ly;
     for (int k = 0; k < 4; ++k) {
       const double tau = std::ldexp(tau_max, -k);
-      HosmDifferentiator d(n, 1.0 + std::ldexp(1.0, -(n + 2)), DifferentiatorScheme::taylor);
-      d.reset(signal(0, 0));
+      HosmDifferentiator d(n, hosm_test_lipschitz(n), DifferentiatorScheme::taylor);
+      d.reset(hosm_test_signal(0, 0));
       std::array<double, 6> w{};
       const long steps = std::lround(30.0 / tau);
       for (long j = 0; j < steps; ++j) {
         const double t = static_cast<double>(j) * tau;
         if (t >= 20.0)
-          for (int i = 0; i <= n; ++i) w[static_cast<std::size_t>(i)] = std::max(w[static_cast<std::size_t>(i)], std::abs(d.z(i) - signal(i, t)));
-        d.step(signal(0, t), tau);
+          for (int i = 0; i <= n; ++i) w[static_cast<std::size_t>(i)] = std::max(w[static_cast<std::size_t>(i)], std::abs(d.z(i) - hosm_test_signal(i, t)));
+        d.step(hosm_test_signal(0, t), tau);
       }
       lx.push_back(std::log(tau));
       std::array<double, 6> l{};

@@ -96,15 +96,6 @@ Accuracy measure(const json& scenario, int r, double band) {
   return a;
 }
 
-double slope(const std::vector<double>& x, const std::vector<double>& y) {
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  const double m = static_cast<double>(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const double a = std::log(x[i]), b = std::log(y[i]);
-    sx += a, sy += b, sxx += a * a, sxy += a * b;
-  }
-  return (m * sxy - sx * sy) / (m * sxx - sx * sx);
-}
 
 std::string deviation_note(double fitted, double theory) {
   return std::abs(fitted - theory) <= 0.15 ? "" : "; off by more than 0.15";
@@ -209,7 +200,7 @@ void reproduce_hosm_controllers(ReproduceContext& ctx) {
       for (int i = 0; i < r; ++i) {
         std::vector<double> y;
         for (const auto& s : sup) y.push_back(s[static_cast<std::size_t>(i)]);
-        const double fitted = slope(taus, y);
+        const double fitted = log_log_slope(taus, y);
         ctx.report.extra["slopes"][tag].push_back(fitted);
         rows.push_back({"exponent tau S^(" + std::to_string(i) + ")" + tag, std::to_string(r - i), fmt(fitted, 3),
                         grid_text(taus) + deviation_note(fitted, r - i)});
@@ -232,7 +223,7 @@ void reproduce_hosm_controllers(ReproduceContext& ctx) {
     for (double t : reach) times += (times.empty() ? "" : " / ") + fmt(t);
     rows.push_back({"super-twisting convergence time |S| ≤ 1e-3, " + grid_text(taus) + ", each (s)", "finite time",
                     times, "S' = u + sin t, S(0) = 1, lambda = 1.5, W = 1.1 (L = 1), reduced form"});
-    const double a0 = slope(taus, s0), a1 = slope(taus, s1);
+    const double a0 = log_log_slope(taus, s0), a1 = log_log_slope(taus, s1);
     rows.push_back({"exponent tau S super-twisting", "2", fmt(a0, 3), grid_text(taus) + deviation_note(a0, 2)});
     rows.push_back({"exponent tau S' super-twisting", "1", fmt(a1, 3), "S' = d + u at the samples" + deviation_note(a1, 1)});
   }

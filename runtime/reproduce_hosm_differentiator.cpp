@@ -19,18 +19,6 @@ namespace {
 
 using namespace repro;
 
-// f(t) = sin t + 0.5 cos(t/2): |f^(m)| ≤ 1 + 0.5·2^{−m}, so L = 1 + 2^{−(n+2)} bounds |f^(n+1)|.
-double signal(int k, double t) {
-  double a = 0, b = 0;
-  switch (k % 4) {
-    case 0: a = std::sin(t), b = std::cos(t / 2); break;
-    case 1: a = std::cos(t), b = -std::sin(t / 2); break;
-    case 2: a = -std::sin(t), b = -std::cos(t / 2); break;
-    default: a = -std::cos(t), b = std::sin(t / 2); break;
-  }
-  return a + 0.5 * std::ldexp(b, -k);
-}
-double lipschitz(int n) { return 1.0 + std::ldexp(1.0, -(n + 2)); }
 
 constexpr double kHorizon = 30.0, kFrom = 20.0;  // errors measured over [20, 30] s (converged by then)
 constexpr double kNoiseTau = 1e-4;
@@ -39,31 +27,21 @@ constexpr double kNoiseTau = 1e-4;
 double uniform(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * 0x1p-52 - 1.0; }
 
 std::array<double, 6> sup_errors(int n, DifferentiatorScheme scheme, double tau, double eps, std::uint64_t seed) {
-  HosmDifferentiator d(n, lipschitz(n), scheme);
-  d.reset(signal(0, 0.0));
+  HosmDifferentiator d(n, hosm_test_lipschitz(n), scheme);
+  d.reset(hosm_test_signal(0, 0.0));
   std::mt19937_64 g(seed);
   std::array<double, 6> w{};
   const auto steps = static_cast<long>(std::llround(kHorizon / tau));
   for (long k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * tau;
     if (t >= kFrom)
-      for (int i = 0; i <= n; ++i) w[static_cast<std::size_t>(i)] = std::max(w[static_cast<std::size_t>(i)], std::abs(d.z(i) - signal(i, t)));
+      for (int i = 0; i <= n; ++i) w[static_cast<std::size_t>(i)] = std::max(w[static_cast<std::size_t>(i)], std::abs(d.z(i) - hosm_test_signal(i, t)));
     const double noise = eps > 0 ? eps * uniform(g) : 0.0;
-    d.step(signal(0, t) + noise, tau);
+    d.step(hosm_test_signal(0, t) + noise, tau);
   }
   return w;
 }
 
-// Least-squares slope of log y against log x.
-double slope(const std::vector<double>& x, const std::vector<double>& y) {
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  const double m = static_cast<double>(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const double a = std::log(x[i]), b = std::log(y[i]);
-    sx += a, sy += b, sxx += a * a, sxy += a * b;
-  }
-  return (m * sxy - sx * sy) / (m * sxx - sx * sx);
-}
 
 std::string range_text(const std::vector<double>& v) { return fmt(v.front()) + " … " + fmt(v.back()); }
 
@@ -99,6 +77,28 @@ PlotPanel loglog(const std::string& csv, const std::string& xname, int n, const 
 
 }  // namespace
 
+double hosm_test_signal(int k, double t) {
+  double a = 0, b = 0;
+  switch (k % 4) {
+    case 0: a = std::sin(t), b = std::cos(t / 2); break;
+    case 1: a = std::cos(t), b = -std::sin(t / 2); break;
+    case 2: a = -std::sin(t), b = -std::cos(t / 2); break;
+    default: a = -std::cos(t), b = std::sin(t / 2); break;
+  }
+  return a + 0.5 * std::ldexp(b, -k);
+}
+double hosm_test_lipschitz(int n) { return 1.0 + std::ldexp(1.0, -(n + 2)); }
+
+double log_log_slope(const std::vector<double>& x, const std::vector<double>& y) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double m = static_cast<double>(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double a = std::log(x[i]), b = std::log(y[i]);
+    sx += a, sy += b, sxx += a * a, sxy += a * b;
+  }
+  return (m * sxy - sx * sy) / (m * sxx - sx * sx);
+}
+
 void reproduce_hosm_differentiator(ReproduceContext& ctx) {
   auto& rows = ctx.report.rows;
   Figure tau_fig{"fig_tau_sweep.png", {}, 2, 5, 1800, 700};
@@ -122,7 +122,7 @@ void reproduce_hosm_differentiator(ReproduceContext& ctx) {
       for (int i = 0; i <= n; ++i) {
         std::vector<double> y;
         for (const auto& e : s.err) y.push_back(e[static_cast<std::size_t>(i)]);
-        const double fitted = slope(s.x, y);
+        const double fitted = log_log_slope(s.x, y);
         ctx.report.extra["tau_slopes"][sname][std::to_string(n)].push_back(fitted);
         const bool holds = std::abs(fitted - (n - i + 1)) <= 0.15;
         const std::string why = scheme == DifferentiatorScheme::euler
@@ -153,7 +153,7 @@ void reproduce_hosm_differentiator(ReproduceContext& ctx) {
     for (int i = 0; i <= n; ++i) {
       std::vector<double> y;
       for (const auto& e : s.err) y.push_back(e[static_cast<std::size_t>(i)]);
-      const double fitted = slope(s.x, y);
+      const double fitted = log_log_slope(s.x, y);
       ctx.report.extra["noise_slopes"][std::to_string(n)].push_back(fitted);
       const double theory = static_cast<double>(n - i + 1) / (n + 1);
       rows.push_back({"exponent noise z_" + std::to_string(i) + " n=" + std::to_string(n),

@@ -1,10 +1,13 @@
 #include "runtime/dnn_design.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "numerics/eigen_interval.hpp"
+#include "numerics/rounding.hpp"
 #include "synthesis/certainty.hpp"
+#include "synthesis/verified_matrix.hpp"
 
 namespace sliver::runtime {
 namespace {
@@ -81,16 +84,40 @@ DnnDesign design_dnn_observer(const DnnDesignOptions& o, const TrainingRecord& r
 
 DnnBound theorem1_bound(const DnnDesign& d, const DnnDesignOptions& o, const DnnBoundInput& in) {
   DnnBound b;
-  const Eigen::MatrixXd P1inv = d.P1.inverse();
-  const double k2_term = o.k * o.k * (o.C * P1inv * P1inv * o.C.transpose())(0, 0) / o.lambda_K2;
-  b.chi = in.f0 + in.upsilon1 + 4 * in.upsilon2 + (o.k > 0 ? 2 * std::sqrt(o.lambda_xi2 * in.upsilon2 / o.k) : 0.0) +
-          k2_term + 2 * d.phi_plus * in.v0;
-  // λmin(P1^{-1/2} Q0 P1^{-1/2}) = q0 · λmin(P1⁻¹) = q0 / λmax(P1) for Q0 = q0 I.
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (d.P1 + d.P1.transpose()));
-  b.alpha_q = o.q0 / es.eigenvalues().maxCoeff();
-  b.mean_square = b.chi / b.alpha_q;
-  b.mean_norm = std::sqrt(b.mean_square);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  b.chi = b.alpha_q = b.lambda_min = b.lambda_max = b.mean_square = b.mean_norm = nan;
+  if (!d.proved) return b;
+  const SymmetricSpectrumBounds spec = symmetric_spectrum_bounds(d.riccati[0].enclosure);
+  if (!(spec.lambda_min.lower() > 0) || !std::isfinite(spec.lambda_max.upper())) return b;
+  UpwardRounding up;
+  const Interval lmin(spec.lambda_min.lower()), lmax(spec.lambda_max.upper());
+  // C P1⁻¹ Λ_K2⁻¹ P1⁻¹ Cᵀ = ‖P1⁻¹Cᵀ‖² / Λ_K2 ≤ ‖C‖² / (Λ_K2 λmin(P1)²) for Λ_K2 = λ_K2 I.
+  Interval c2(0.0);
+  for (Eigen::Index i = 0; i < o.C.size(); ++i) c2 += sqr(Interval(o.C(i)));
+  const Interval k(o.k);
+  const Interval k2_term = sqr(k) * c2 / (Interval(o.lambda_K2) * sqr(lmin));
+  Interval phi_plus(0.0);
+  for (Eigen::Index i = 0; i < d.nominal.phi.a.size(); ++i) phi_plus += sqr(Interval(d.nominal.phi.a(i)));
+  Interval chi = Interval(in.f0) + Interval(in.upsilon1) + Interval(4.0) * Interval(in.upsilon2) + k2_term +
+                 Interval(2.0) * phi_plus * Interval(in.v0);
+  if (in.upsilon2 > 0) chi += Interval(2.0) * sqrt(Interval(o.lambda_xi2) * Interval(in.upsilon2) / k);
+  // λmin(P1^{-1/2} Q0 P1^{-1/2}) = q0 λmin(P1⁻¹) = q0 / λmax(P1) for Q0 = q0 I.
+  const Interval alpha = Interval(o.q0) / lmax;
+  const Interval ms = chi / alpha;
+  b.chi = chi.upper();
+  b.alpha_q = alpha.lower();
+  b.lambda_min = lmin.lower();
+  b.lambda_max = lmax.upper();
+  b.mean_square = ms.upper();
+  b.mean_norm = sqrt(Interval(ms.upper())).upper();
   return b;
+}
+
+double p1_norm_sq_upper(const DnnDesign& d, const Eigen::VectorXd& delta) {
+  UpwardRounding up;
+  const IntervalVector x = to_interval(delta);
+  // Not proved: the float P1 (the identity) stands in, enclosed as a point matrix.
+  return quadratic_form(x, d.proved ? d.riccati[0].enclosure : to_interval(d.P1)).upper();
 }
 
 DnnObserverParams observer_params(const DnnDesign& d, const DnnDesignOptions& o) {

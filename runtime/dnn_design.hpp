@@ -9,7 +9,8 @@
 // the mean over time of ‖Δ‖²_{P1} (Δ = x − x̂) is at most χ / α_Q, and by Jensen the mean of
 // ‖Δ‖_{P1} at most √(χ / α_Q) (the sign term's −2k|CΔ| ≤ 0 is dropped: α̃ = 0). f̃0 bounds
 // ‖f − f0‖²_{Λf} (f̃1 = f̃2 = 0 here), v0 bounds u² (v1 = 0), Υ1, Υ2 the disturbance powers.
-// Floating-point evaluation from the float solution P1 (a comparison, not a certificate).
+// Evaluated in interval arithmetic from the verified enclosure of P1 (eigenvalue bounds of the
+// enclosure, every operation rounded outward): the result is an upper bound for every P1 in it.
 #pragma once
 
 #include <Eigen/Dense>
@@ -63,12 +64,20 @@ struct DnnBoundInput {
   double v0 = 0;      // v0 (sup u²)
   double upsilon1 = 0, upsilon2 = 0;
 };
+// Upper bounds (lower for α_Q and λmin) proved from the enclosure of P1; every field NaN when the
+// design is not proved or P1's eigenvalue bounds cannot be established.
 struct DnnBound {
-  double chi = 0, alpha_q = 0;
-  double mean_square = 0;  // bound on the mean of ‖Δ‖²_{P1}
-  double mean_norm = 0;    // bound on the mean of ‖Δ‖_{P1}
+  double chi = 0;          // upper bound of χ
+  double alpha_q = 0;      // lower bound of α_Q
+  double lambda_min = 0, lambda_max = 0;  // lower bound of λmin(P1), upper bound of λmax(P1)
+  double mean_square = 0;  // upper bound of χ / α_Q, the bound on the mean of ‖Δ‖²_{P1}
+  double mean_norm = 0;    // upper bound of √(χ / α_Q), the bound on the mean of ‖Δ‖_{P1}
 };
+// The inputs are taken as exact bounds (the caller rounds measured values up).
 DnnBound theorem1_bound(const DnnDesign& design, const DnnDesignOptions& options, const DnnBoundInput& in);
+// An upper bound of max over P1 in the design's enclosure of Δᵀ P1 Δ (interval arithmetic; with the
+// design's float P1 when it is not proved).
+double p1_norm_sq_upper(const DnnDesign& design, const Eigen::VectorXd& delta);
 
 // The observer parameters of a design (x̂(0), learning step sizes from the caller).
 DnnObserverParams observer_params(const DnnDesign& design, const DnnDesignOptions& options);

@@ -68,8 +68,12 @@ void common_weights(DnnDesignOptions& o) {
   o.lambda_K2 = 1e4;
   o.lambda_sigma = 1.0;
   o.lambda_phi = 1e6;
-  o.lambda_1 = 1e4;
-  o.lambda_2 = 1e4;
+  // Λ1, Λ2 enter (17) only as δ²Λ_j⁻¹ (1e-4 here, negligible beside Q0) but the learning law's
+  // W̃ feedback as Λ_j N_δ P1 with ‖N_δ‖ = 1/δ: Λ_j = 1e4 made it so stiff that the explicit Euler
+  // step overshot, the adaptive step sizes collapsed to 0 in the first milliseconds and froze a
+  // biased W (docs/runtime.md).
+  o.lambda_1 = 1.0;
+  o.lambda_2 = 1.0;
 }
 
 }  // namespace

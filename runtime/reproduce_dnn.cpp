@@ -1,8 +1,11 @@
 #include "runtime/reproduce_dnn.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
+#include "numerics/decimal.hpp"
+#include "numerics/rounding.hpp"
 #include "runtime/dnn_experiments.hpp"
 #include "runtime/output_set.hpp"
 #include "synthesis/certainty.hpp"
@@ -24,9 +27,65 @@ struct DnnSetup {
 // What the run measures for Theorem 1 and the convergence rows (second half of the run: after the
 // transient).
 struct BoundStats {
-  double sum_sq = 0, sum_norm = 0, n = 0, f0 = 0, v0 = 0;
-  std::vector<double> sq;  // Σ (x_i − x̂_i)² per plant state, second half
+  double sum_sq = 0, sum_norm = 0, n = 0, f0 = 0, v0 = 0, t_last = 0, u_last = 0;
+  std::vector<double> x_last;  // the plant state at the last sample
+  std::vector<double> sq;     // Σ (x_i − x̂_i)² per plant state, second half
+  std::vector<double> state;  // Σ x_i², second half
 };
+
+// v to `digits` significant digits rounded up (up) or down: a bound printed as one (summary.json keeps
+// the double).
+std::string bound_text(double v, int digits, bool up) {
+  if (!std::isfinite(v) || v == 0) return format_double(v);
+  const double step = std::pow(10.0, std::floor(std::log10(std::abs(v))) - digits + 1);
+  double w = v;
+  for (int k = 0; k < 4; ++k, w += (up ? 0.5 : -0.5) * step) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*g", digits, w);
+    if (up ? decimal_lower(buf) >= v : decimal_upper(buf) <= v) return buf;
+  }
+  return format_double(v);
+}
+
+// The sampled maxima f̃0, v0 rounded up by a relative 1e-9 (their float evaluation's error).
+double widened(double v) { return v * (1 + 1e-9); }
+
+// Singular values of the observability matrix [C; CJ; …; CJ^{n−1}] (float SVD: a diagnostic).
+Eigen::VectorXd observability_singular_values(const Eigen::MatrixXd& J, const Eigen::RowVectorXd& C) {
+  const Eigen::Index n = J.rows();
+  Eigen::MatrixXd O(n, n);
+  Eigen::RowVectorXd row = C;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    O.row(i) = row;
+    row = row * J;
+  }
+  return Eigen::JacobiSVD<Eigen::MatrixXd>(O).singularValues();
+}
+
+// "rank r of n, σmin/σmax = q" (rank: singular values above 1e-10 σmax).
+std::string observability_text(const Eigen::MatrixXd& J, const Eigen::RowVectorXd& C) {
+  const Eigen::VectorXd sv = observability_singular_values(J, C);
+  const double top = sv.maxCoeff();
+  Eigen::Index rank = 0;
+  for (Eigen::Index i = 0; i < sv.size(); ++i) rank += sv(i) > 1e-10 * top ? 1 : 0;
+  return "rank " + std::to_string(rank) + " of " + std::to_string(sv.size()) + ", σmin/σmax = " +
+         fmt(sv.minCoeff() / top, 3);
+}
+
+// The Jacobian of f at x by central differences (steps 1e-6 · max(1, |x_i|)).
+template <class F>
+Eigen::MatrixXd jacobian(const F& f, const Eigen::VectorXd& x) {
+  const Eigen::Index n = x.size();
+  Eigen::MatrixXd J(n, n);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double h = 1e-6 * std::max(1.0, std::abs(x(j)));
+    Eigen::VectorXd a = x, b = x;
+    a(j) += h;
+    b(j) -= h;
+    J.col(j) = (f(a) - f(b)) / (2 * h);
+  }
+  return J;
+}
 
 std::string riccati_verdict(const DnnRiccatiResult& r) {
   switch (r.feasible) {
@@ -70,6 +129,7 @@ void run_dnn(ReproduceContext& ctx, const DnnSetup& s) {
              {"substeps", 4}, {"record_interval", s.horizon / 2000}};
   BoundStats b;
   b.sq.assign(static_cast<std::size_t>(n), 0.0);
+  b.state.assign(static_cast<std::size_t>(n), 0.0);
   const HosmNeuroLaw* law = nullptr;
   Run r = run(ctx, "hosm_neuro", sc, [&](Scenario& scen) {
     law = dynamic_cast<const HosmNeuroLaw*>(scen.controller.get());
@@ -86,14 +146,24 @@ void run_dnn(ReproduceContext& ctx, const DnnSetup& s) {
       for (Eigen::Index i = 0; i < z.size(); ++i) f(i) = dx[static_cast<std::size_t>(s.observed[static_cast<std::size_t>(i)])];
       b.f0 = std::max(b.f0, e.design.lambda_f * (f - d.nominal.rhs(z, applied)).squaredNorm());
       b.v0 = std::max(b.v0, applied * applied);
+      b.t_last = t;
+      b.u_last = applied;
+      b.x_last.assign(x, x + n);
       if (t < s.horizon / 2) return;
-      const Eigen::VectorXd delta = z - z_hat;
-      const double q = delta.dot(d.P1 * delta);
-      b.sum_sq += q;
-      b.sum_norm += std::sqrt(q);
+      // Upper bounds for every P1 in the verified enclosure, summed rounding upward: the averages
+      // below bound the averaged error of the proved P1 from above.
+      const double q = p1_norm_sq_upper(d, z - z_hat);
+      {
+        UpwardRounding up;
+        b.sum_sq += q;
+        b.sum_norm += std::sqrt(q);
+      }
       b.n += 1;
       const Eigen::VectorXd xh = law->plant_estimate();
-      for (Eigen::Index i = 0; i < n; ++i) b.sq[static_cast<std::size_t>(i)] += (x[i] - xh(i)) * (x[i] - xh(i));
+      for (Eigen::Index i = 0; i < n; ++i) {
+        b.sq[static_cast<std::size_t>(i)] += (x[i] - xh(i)) * (x[i] - xh(i));
+        b.state[static_cast<std::size_t>(i)] += x[i] * x[i];
+      }
     };
   });
   const DnnDesign& d = *law->design();
@@ -124,36 +194,84 @@ void run_dnn(ReproduceContext& ctx, const DnnSetup& s) {
                     "assumed solvable (Theorem 1)", riccati_verdict(d.riccati[j]),
                     "verified solver on the trained W*, every Λ = value·I (docs/runtime.md); Hamiltonian margin " +
                         fmt(d.riccati[j].margin) + "; re-check: sliver synth dnn-riccati certificate_riccati.json"});
-  const double mean_sq = b.n > 0 ? b.sum_sq / b.n : kNaN;
-  const double mean_norm = b.n > 0 ? b.sum_norm / b.n : kNaN;
+  double mean_sq = kNaN, mean_norm = kNaN;
+  if (b.n > 0) {
+    UpwardRounding up;
+    mean_sq = b.sum_sq / b.n;
+    mean_norm = b.sum_norm / b.n;
+  }
   ctx.report.extra["mean_error_sq_P1"] = mean_sq;
   ctx.report.extra["f0"] = b.f0;
   ctx.report.extra["v0"] = b.v0;
-  if (d.proved) {
-    DnnBoundInput in;
-    in.f0 = b.f0;
-    in.v0 = b.v0;
-    const DnnBound bound = theorem1_bound(d, e.design, in);
+  DnnBoundInput in;
+  in.f0 = widened(b.f0);
+  in.v0 = widened(b.v0);
+  const DnnBound bound = theorem1_bound(d, e.design, in);
+  if (d.proved && std::isfinite(bound.mean_square)) {
     ctx.report.extra["bound_mean_sq"] = bound.mean_square;
+    ctx.report.extra["bound_mean_norm"] = bound.mean_norm;
+    const std::string up_sq = bound_text(bound.mean_square, 4, true), up_n = bound_text(bound.mean_norm, 4, true);
     rows.push_back({"Theorem 1: mean of ‖x − x̂‖²_P1 over the second half vs the bound χ/α_Q",
-                    "bound (18) holds", fmt(mean_sq) + " ≤ " + fmt(bound.mean_square) + " (" +
-                        (mean_sq <= bound.mean_square ? "holds, " + fmt(bound.mean_square / mean_sq, 3) + "× margin"
-                                                      : "VIOLATED") + ")",
-                    "χ = " + fmt(bound.chi) + " from f̃0 = max ‖f − f0‖²_Λf = " + fmt(b.f0) +
-                        " measured on the run, v0 = max u² = " + fmt(b.v0) + ", Υ1 = Υ2 = 0; α_Q = " + fmt(bound.alpha_q)});
+                    "bound (18) holds",
+                    bound_text(mean_sq, 4, true) + " ≤ " + up_sq + " (" +
+                        (mean_sq <= bound.mean_square ? "holds by a factor " + bound_text(bound.mean_square / mean_sq, 3, false)
+                                                      : std::string("VIOLATED")) + ")",
+                    "interval arithmetic from the verified enclosure of P1 (λmin ≥ " + bound_text(bound.lambda_min, 4, false) +
+                        ", λmax ≤ " + bound_text(bound.lambda_max, 4, true) + "), outward rounded; χ ≤ " +
+                        bound_text(bound.chi, 4, true) + " from f̃0 = max ‖f − f0‖²_Λf = " + fmt(b.f0) +
+                        " and v0 = max u² = " + fmt(b.v0) + " measured on the run (taken as the known bounds), Υ1 = Υ2 = 0; α_Q ≥ " +
+                        bound_text(bound.alpha_q, 4, false) + "; measured: the maximum over the enclosure"});
     rows.push_back({"Theorem 1: mean of ‖x − x̂‖_P1 vs √(χ/α_Q)", "—",
-                    fmt(mean_norm) + " ≤ " + fmt(bound.mean_norm) + (mean_norm <= bound.mean_norm ? " (holds)" : " (VIOLATED)"),
+                    bound_text(mean_norm, 4, true) + " ≤ " + up_n +
+                        (mean_norm <= bound.mean_norm ? " (holds by a factor " + bound_text(bound.mean_norm / mean_norm, 3, false) + ")"
+                                                      : std::string(" (VIOLATED)")),
                     "the proof's β, by Jensen"});
   } else {
     rows.push_back({"Theorem 1: mean of ‖x − x̂‖²_P1 over the second half vs the bound", "bound (18) holds",
-                    fmt(mean_sq) + "; bound not available (a Riccati condition is not proved, see above)",
+                    fmt(mean_sq) + "; bound not available (a Riccati condition or P1's eigenvalue bounds not proved)",
                     "P1 = I stands in for the learning law and the error norm"});
   }
-  for (Eigen::Index i = 0; i < n; ++i)
-    rows.push_back({"estimation RMS after the transient, " + s.names[static_cast<std::size_t>(i)] + " (" +
-                        s.units[static_cast<std::size_t>(i)] + ")",
-                    "estimates converge (figure)", fmt(std::sqrt(b.sq[static_cast<std::size_t>(i)] / b.n)),
-                    "second half of the run (t ≥ " + fmt(s.horizon / 2) + " s)"});
+  {
+    // Observability of the estimation error from y through the linearisations at the end of the run:
+    // the DNN's linear part A, the trained DNN model at x̂(T) and the plant at x(T), each in the
+    // observed coordinates.
+    const Eigen::Index m = d.nominal.A.rows();
+    const Plant& plant = *r.scenario.plant;
+    auto plant_rhs = [&](const Eigen::VectorXd& z) {
+      std::vector<double> x = b.x_last, dx(static_cast<std::size_t>(n));
+      for (Eigen::Index i = 0; i < m; ++i) x[static_cast<std::size_t>(s.observed[static_cast<std::size_t>(i)])] = z(i);
+      plant.drift(b.t_last, x.data(), b.u_last, dx.data());
+      Eigen::VectorXd out(m);
+      for (Eigen::Index i = 0; i < m; ++i) out(i) = dx[static_cast<std::size_t>(s.observed[static_cast<std::size_t>(i)])];
+      return out;
+    };
+    Eigen::VectorXd z_last(m);
+    for (Eigen::Index i = 0; i < m; ++i) z_last(i) = b.x_last[static_cast<std::size_t>(s.observed[static_cast<std::size_t>(i)])];
+    const Eigen::MatrixXd J_plant = jacobian(plant_rhs, z_last);
+    const Eigen::MatrixXd J_dnn =
+        jacobian([&](const Eigen::VectorXd& z) { return d.nominal.rhs(z, b.u_last); }, law->observer().estimate());
+    rows.push_back({"observability from y of [C; CJ; …; CJⁿ⁻¹]: J = A; the DNN model at x̂(T); the plant at x(T)",
+                    "(A, C) observable (assumed)",
+                    observability_text(d.nominal.A, e.design.C) + "; " + observability_text(J_dnn, e.design.C) + "; " +
+                        observability_text(J_plant, e.design.C),
+                    "float SVD of the linearisations (central differences) at the end of the run, in the observed "
+                    "coordinates; a small σmin/σmax: a direction the output sees only weakly"});
+  }
+  json rms = json::array();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const double err = std::sqrt(b.sq[k] / b.n);
+    rms.push_back(err);
+    rows.push_back({"estimation RMS after the transient, " + s.names[k] + " (" + s.units[k] + ")",
+                    "estimates converge (figure)",
+                    fmt(err) + (err > 0.1 * std::sqrt(b.state[k] / b.n)
+                                    ? " (not converged: above 10% of the state's RMS; weakly observable from y, "
+                                      "see the observability row)"
+                                    : ""),
+                    "second half of the run (t ≥ " + fmt(s.horizon / 2) + " s); RMS of the state itself " +
+                        fmt(std::sqrt(b.state[k] / b.n))});
+  }
+  ctx.report.extra["estimation_rms"] = rms;
   const Metrics& m = r.result.metrics;
   rows.push_back({"tracking: RMS of cᵀ(x − x*) over the run", "tracks the reference (figure)",
                   fmt(m.rms_tracking_error), "signed S = cᵀ(x̂ − x*) (the paper's ½‖x* − x̂‖² has no sign)"});

@@ -135,10 +135,14 @@ TEST_CASE("docs/reproduce: dnn-furuta table matches the binary", "[reproduce-doc
   check_certificates(s, 2);
   // Both Riccati conditions proved: the Theorem-1 bound is computed and holds on the run.
   CHECK(s["details"]["mean_error_sq_P1"].get<double>() <= s["details"]["bound_mean_sq"].get<double>());
+  // The estimates converge: RMS errors over the second half (rad, rad/s) below 0.01.
+  for (const auto& e : s["details"]["estimation_rms"]) CHECK(e.get<double>() < 0.01);
 }
 
 TEST_CASE("docs/reproduce: dnn-ozonation table matches the binary", "[reproduce-docs]") {
   const auto s = check_experiment("dnn-ozonation");
   check_certificates(s, 2);
   CHECK(s["details"]["mean_error_sq_P1"].get<double>() <= s["details"]["bound_mean_sq"].get<double>());
+  // Estimation RMS over the second half (scaled units) below 1: x3, x4 used to sit about 5 off.
+  for (const auto& e : s["details"]["estimation_rms"]) CHECK(e.get<double>() < 1.0);
 }

@@ -168,26 +168,34 @@ DnnExperiment ozonation_experiment(double horizon) {
       rhs, [two_pi](double t) { return 1.0 + 0.5 * std::sin(two_pi * t / 50) + 0.3 * std::sin(two_pi * t / 13); },
       Eigen::Vector4d(0.0, 0.0, 1.0, 1.0), 0.01, 600.0);
   DnnDesignOptions& o = e.design;
-  o.structure.A = Eigen::Vector4d(-0.05, -0.04, -0.02, -0.02).asDiagonal();
-  o.structure.sigma = SigmoidLayer::uniform(2.0, 1.0,
-                                            sigmoid_rows({{0, 0, 0, 0},
-                                                          {0, 0.5, 0, 0},
-                                                          {0, 0, 0.5, 0},
-                                                          {0, 0, 0, 0.5},
-                                                          {0, 0.3, 0.3, 0},
-                                                          {0, 0.3, 0, 0.3}}));
+  // A = the reactor's linearisation at the operating point z = (1, 4, 0, 0), v = 1 (inlet at its
+  // nominal value, dissolved ozone at Q_max, contaminants consumed): Hurwitz (−0.05, −0.02, −0.0050,
+  // −0.0102 1/s) and, unlike a diagonal A, observable from y = x1 as the theorem assumes.
+  Eigen::MatrixXd A_lin(4, 4);
+  const Eigen::Vector4d z_op(1.0, 4.0, 0.0, 0.0);
+  for (int j = 0; j < 4; ++j) {
+    Eigen::VectorXd a = z_op, b = z_op;
+    a(j) += 1e-6;
+    b(j) -= 1e-6;
+    A_lin.col(j) = (rhs(a, 1.0) - rhs(b, 1.0)) / 2e-6;
+  }
+  o.structure.A = A_lin;
+  // One bias neuron in each layer: the modes at −0.005 1/s leave (17) no room for the Lipschitz term
+  // λmax(Λσ) l_σ of state-dependent neurons (with any of them both conditions were refuted at
+  // ω = 0), so W1* σ is a trained offset and W2* φ u the trained input gain.
+  o.structure.sigma = SigmoidLayer::uniform(2.0, 1.0, sigmoid_rows({{0, 0, 0, 0}}));
   o.structure.phi = SigmoidLayer::uniform(2.0, 1.0, sigmoid_rows({{0, 0, 0, 0}}));
   o.C = Eigen::RowVector4d(1, 0, 0, 0);
   o.K1 = Eigen::Vector4d(0.01, 0.0, 0.0, 0.0);
   common_weights(o);
-  // The reactor's slow modes (−0.02 1/s) leave little room: a coarse search (factors of 10) found
-  // both conditions proved with a stronger ridge (smaller W*), a small Λσ (Q's λmax(Λσ) l_σ), a large
-  // Λ_K1 with a small K1 (Q1's Λ_K1⁻¹ against R2's K1 Λ_K1 K1ᵀ).
+  // A coarse search (factors of 10) with both conditions proved: a large Λσ (R1's W1* Λσ⁻¹ W1*ᵀ; l_σ = 0
+  // leaves Q free of it), a large Λ_K1 with a small K1 (Q1's Λ_K1⁻¹ against R2's K1 Λ_K1 K1ᵀ), and
+  // the largest Q0 that keeps them proved (the bound shrinks with Q0).
   o.least_squares.ridge = 0.1;
   o.ism.ridge = 0.1;
   o.lambda_f = 1e2;
-  o.lambda_K1 = 100.0;
-  o.lambda_sigma = 0.1;
+  o.lambda_K1 = 1e4;
+  o.lambda_sigma = 1e3;
   o.q0 = 1e-4;
   o.k = 0.01;
   o.delta = 0.01;

@@ -143,6 +143,6 @@ TEST_CASE("docs/reproduce: dnn-ozonation table matches the binary", "[reproduce-
   const auto s = check_experiment("dnn-ozonation");
   check_certificates(s, 2);
   CHECK(s["details"]["mean_error_sq_P1"].get<double>() <= s["details"]["bound_mean_sq"].get<double>());
-  // Estimation RMS over the second half (scaled units) below 1: x3, x4 used to sit about 5 off.
-  for (const auto& e : s["details"]["estimation_rms"]) CHECK(e.get<double>() < 1.0);
+  // Estimation RMS over the second half (scaled units) below 0.5: x3, x4 once sat about 5 off.
+  for (const auto& e : s["details"]["estimation_rms"]) CHECK(e.get<double>() < 0.5);
 }

@@ -1,6 +1,7 @@
 // DNN observer benchmarks (plain chrono timing, best of 3 runs):
-//  1. The observer of the ozonation experiment (4 states, 6 σ and 1 φ neurons) with the learning law
-//     on (both layers, adaptive step sizes): observer Euler steps per second. Target ≥ 1e5 steps/s.
+//  1. The observer of the ozonation experiment with its σ layer widened to 6 state-dependent neurons
+//     (4 states, 6 σ and 1 φ neurons; the experiment itself uses one bias neuron) with the learning
+//     law on (both layers, adaptive step sizes): observer Euler steps per second. Target ≥ 1e5 steps/s.
 //  2. The closed loops of `reproduce dnn-furuta` (20 s, Ts = 1 ms) and `dnn-ozonation` (600 s,
 //     Ts = 10 ms) without rows: samples per second, training and Riccati decisions excluded.
 // Build: add_executable(bench_dnn bench_dnn.cpp), linked to sliver_all.
@@ -23,7 +24,11 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 int main() {
   const DnnExperiment e = ozonation_experiment(10.0);
   const DnnLoop loop = build_dnn_loop(e, nlohmann::json{{"k1", 1e-3}, {"k2", 1e-3}});
-  const DnnObserverParams p = loop.law->observer().params();
+  DnnObserverParams p = loop.law->observer().params();
+  Eigen::MatrixXd c(6, 4);
+  c << 0, 0, 0, 0, 0, 0.5, 0, 0, 0, 0, 0.5, 0, 0, 0, 0, 0.5, 0, 0.3, 0.3, 0, 0, 0.3, 0, 0.3;
+  p.nominal.sigma = SigmoidLayer::uniform(2.0, 1.0, c);
+  p.nominal.W1 = Eigen::MatrixXd::Constant(4, 6, 0.01);
   const int steps = 1000000;
   double best = 1e300, checksum = 0;
   for (int run = 0; run < 3; ++run) {
@@ -33,7 +38,7 @@ int main() {
     best = std::min(best, seconds_since(t0));
     checksum += obs.estimate().sum();
   }
-  std::printf("dnn observer (4 states, learning on): %.3g steps/s (%d steps in %.3f s; checksum %.6g)\n",
+  std::printf("dnn observer (4 states, 6 + 1 neurons, learning on): %.3g steps/s (%d steps in %.3f s; checksum %.6g)\n",
               steps / best, steps, best, checksum);
   for (const auto& [plant, Ts, horizon] : {std::tuple{"furuta", 1e-3, 20.0}, std::tuple{"ozonation", 1e-2, 600.0}}) {
     double loop_best = 1e300;

@@ -1,6 +1,7 @@
 // DNN observer of paper 001: one step of the learning law against hand-computed values, the observer
 // exact on a plant that is itself the DNN with the nominal weights (frozen learning), least squares
-// recovering the weights of such a plant, a failed hypothesis of Theorem 1 named, the ozonation and
+// recovering the weights of such a plant, a failed hypothesis of Theorem 1 named, Theorem 1's bound from
+// the enclosure of P1 above its float evaluation, the ozonation and
 // Furuta right-hand sides against hand values, and the scenario law running on both plants.
 #include <catch2/catch.hpp>
 
@@ -200,4 +201,36 @@ TEST_CASE("dnn: scenario law hosm-neuro runs on both plants and rejects bad inpu
   CHECK_THROWS_AS(build_scenario(bad), ScenarioError);
   nlohmann::json wrong = {{"plant", "motor-rig"}, {"law", {{"name", "hosm-neuro"}}}, {"Ts", 0.01}, {"horizon", 1.0}};
   CHECK_THROWS_WITH(build_scenario(wrong), Contains("furuta"));
+}
+
+TEST_CASE("dnn: Theorem 1's bound from the enclosure of P1 bounds the float evaluation from above") {
+  const DnnExperiment e = furuta_experiment(1.0);
+  const DnnDesign d = design_dnn_observer(e.design, e.record);
+  REQUIRE(d.proved);
+  DnnBoundInput in;
+  in.f0 = 2.0;
+  in.v0 = 0.5;
+  const DnnBound b = theorem1_bound(d, e.design, in);
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(d.P1);
+  const double lmin = es.eigenvalues().minCoeff(), lmax = es.eigenvalues().maxCoeff();
+  CHECK(b.lambda_min <= lmin);
+  CHECK(b.lambda_max >= lmax);
+  CHECK(b.lambda_min > 0.99 * lmin);
+  CHECK(b.lambda_max < 1.01 * lmax);
+  // χ = f̃0 + k²‖C‖²/(λ_K2 λmin²) + 2 φ⁺ v0 (‖C‖ = 1, Υ = 0), α_Q = q0 / λmax, by hand in floats.
+  const auto& o = e.design;
+  const double chi = in.f0 + o.k * o.k / (o.lambda_K2 * lmin * lmin) + 2 * o.structure.phi.a.squaredNorm() * in.v0;
+  const double ms = chi / (o.q0 / lmax);
+  CHECK(b.chi >= chi);
+  CHECK(b.chi < chi * (1 + 1e-6));
+  CHECK(b.mean_square >= ms);
+  CHECK(b.mean_square < 1.02 * ms);
+  CHECK(b.mean_norm >= std::sqrt(ms));
+  const Eigen::Vector3d delta(0.1, -0.2, 0.05);
+  const double q = delta.dot(d.P1 * delta), qu = p1_norm_sq_upper(d, delta);
+  CHECK(qu >= q);
+  CHECK(qu < q * (1 + 1e-6));
+  DnnDesign unproved = d;
+  unproved.proved = false;
+  CHECK(std::isnan(theorem1_bound(unproved, e.design, in).mean_square));
 }

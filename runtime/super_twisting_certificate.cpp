@@ -1,10 +1,15 @@
 #include "runtime/super_twisting_certificate.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <nlopt.hpp>
+#include <string>
+#include <vector>
 #include <numbers>
 #include <stdexcept>
 #include <utility>
 
+#include "numerics/decimal.hpp"
 #include "numerics/interval.hpp"
 #include "numerics/rounding.hpp"
 #include "runtime/model_problem.hpp"
@@ -126,6 +131,193 @@ double super_twisting_time_factor(const Eigen::Matrix2d& Pm, const Eigen::Vector
   const Interval gamma = Interval(qmin) / Interval(trace.upper());
   const Interval t = Interval(2.0) * sqrt(Interval(2.0)) / (Interval(gamma.lower()) * sqrt(Interval(lambda_min_lo.lower())));
   return t.upper();
+}
+
+namespace {
+
+// ζ1^{4−j} ζ2^j and its gradient.
+struct QuarticTerms {
+  double m[5], d1[5], d2[5];
+  QuarticTerms(double a, double b) {
+    const double pa[5] = {1, a, a * a, a * a * a, a * a * a * a}, pb[5] = {1, b, b * b, b * b * b, b * b * b * b};
+    for (int j = 0; j < 5; ++j) {
+      m[j] = pa[4 - j] * pb[j];
+      d1[j] = j < 4 ? (4 - j) * pa[3 - j] * pb[j] : 0.0;
+      d2[j] = j > 0 ? j * pa[4 - j] * pb[j - 1] : 0.0;
+    }
+  }
+};
+
+// Samples of half the unit ∞-sphere (the other half is its mirror: W(−ζ) = W(ζ), g(−ζ, −ρ) = −g(ζ, ρ)).
+std::vector<std::pair<double, double>> half_square(int n) {
+  std::vector<std::pair<double, double>> pts;
+  for (int i = 0; i <= n; ++i) {
+    const double s = -1.0 + 2.0 * i / n;
+    pts.emplace_back(1.0, s);
+    pts.emplace_back(s, 1.0);
+  }
+  return pts;
+}
+
+// −max over the samples and ρ = ±L of ∇W·g.
+double quartic_margin(const SuperTwistingGains& k, const std::array<double, 5>& c, int n) {
+  double worst = -1e300;
+  for (const auto& [a, b] : half_square(n)) {
+    const QuarticTerms t(a, b);
+    double w1 = 0, w2 = 0;
+    for (int j = 0; j < 5; ++j) w1 += c[static_cast<std::size_t>(j)] * t.d1[j], w2 += c[static_cast<std::size_t>(j)] * t.d2[j];
+    worst = std::max(worst, w1 * (-0.5 * k.k1 * a + 0.5 * b) - w2 * k.k2 * a + k.L * std::abs(a) * std::abs(w2));
+  }
+  return -worst;
+}
+
+struct QuarticLp {
+  SuperTwistingGains k;
+  std::vector<std::pair<double, double>> pts;
+};
+
+// Rows per sample: ∇W·g(ρ = −L) + t, ∇W·g(ρ = +L) + t, W − 1, 0.02 − W (each ≤ 0); variables c0..c4, t.
+void quartic_rows(unsigned m, double* res, unsigned nv, const double* x, double* grad, void* data) {
+  const auto* lp = static_cast<const QuarticLp*>(data);
+  unsigned r = 0;
+  for (const auto& [a, b] : lp->pts) {
+    const QuarticTerms t(a, b);
+    const double g1 = -0.5 * lp->k.k1 * a + 0.5 * b;
+    double row[4][6] = {};
+    for (const double rho : {-lp->k.L, lp->k.L}) {
+      const int i = rho < 0 ? 0 : 1;
+      const double g2 = -lp->k.k2 * a + std::abs(a) * rho;
+      for (int j = 0; j < 5; ++j) row[i][j] = t.d1[j] * g1 + t.d2[j] * g2;
+      row[i][5] = 1;
+    }
+    for (int j = 0; j < 5; ++j) row[2][j] = t.m[j], row[3][j] = -t.m[j];
+    const double off[4] = {0, 0, -1, 0.02};
+    for (int i = 0; i < 4; ++i, ++r) {
+      double v = off[i];
+      for (unsigned j = 0; j < nv; ++j) {
+        v += row[i][j] * x[j];
+        if (grad) grad[r * nv + j] = row[i][j];
+      }
+      if (r < m) res[r] = v;
+    }
+  }
+}
+
+double round7(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.7g", v);
+  return std::stod(buf);
+}
+
+}  // namespace
+
+SuperTwistingQuartic super_twisting_quartic(const SuperTwistingGains& k) {
+  QuarticLp lp{k, half_square(200)};
+  nlopt::opt opt(nlopt::LD_SLSQP, 6);
+  opt.set_lower_bounds(std::vector<double>{-50, -50, -50, -50, -50, -10});
+  opt.set_upper_bounds(std::vector<double>{50, 50, 50, 50, 50, 10});
+  opt.set_max_objective(
+      [](unsigned, const double* x, double* g, void*) {
+        if (g) std::fill(g, g + 6, 0.0), g[5] = 1;
+        return x[5];
+      },
+      nullptr);
+  opt.add_inequality_mconstraint(quartic_rows, &lp, std::vector<double>(4 * lp.pts.size(), 1e-12));
+  opt.set_xtol_rel(1e-10);
+  opt.set_maxeval(500);
+  // Start: the square of a quadratic form that is positive definite, W = (ζ1² − ζ1ζ2 + ζ2²)²/4.
+  std::vector<double> x{0.25, -0.5, 0.75, -0.5, 0.25, -1.0};
+  double value = 0;
+  try {
+    opt.optimize(x, value);
+  } catch (const std::exception&) {
+    // SLSQP may stop on round-off near the optimum; its last point is still a candidate, checked below.
+  }
+  SuperTwistingQuartic f;
+  for (std::size_t j = 0; j < 5; ++j) f.c[j] = round7(x[j]);
+  f.sampled_margin = quartic_margin(k, f.c, 4000);
+  return f;
+}
+
+double super_twisting_quartic_rate(const SuperTwistingQuartic& form) {
+  const double r = kSuperTwistingQuarticInnerRadius;
+  return form.sampled_margin > 0 ? r * r * r * form.sampled_margin / 4 : 0.0;
+}
+
+std::string super_twisting_quartic_text(const SuperTwistingQuartic& form) {
+  static const char* mono[5] = {"z1^4", "z1^3*z2", "z1^2*z2^2", "z1*z2^3", "z2^4"};
+  std::string s;
+  for (std::size_t j = 0; j < 5; ++j)
+    s += (j == 0 ? "" : " + ") + format_double(form.c[j]) + "*" + mono[j];
+  return s;
+}
+
+namespace {
+
+Expr quartic_expr(plants::SymbolTable<Expr>& sym, const SuperTwistingQuartic& form, const Expr& z1, const Expr& z2) {
+  Expr w = plants::integer<Expr>(0);
+  for (int j = 0; j < 5; ++j) {
+    Expr term = sym("c" + std::to_string(j), form.c[static_cast<std::size_t>(j)]);
+    if (4 - j > 0) term = term * (4 - j == 1 ? z1 : pow_int(z1, 4 - j));
+    if (j > 0) term = term * (j == 1 ? z2 : pow_int(z2, j));
+    w = j == 0 ? term : w + term;
+  }
+  return w;
+}
+
+}  // namespace
+
+LoopProblem super_twisting_quartic_problem(const SuperTwistingGains& k, const SuperTwistingQuartic& form, double q) {
+  if (!(k.L >= 0) || !(k.k1 > 0) || !(k.k2 > 0)) throw std::invalid_argument("super-twisting: k1, k2 > 0, L >= 0");
+  ModelProblem mp;
+  const Expr z1 = mp.state("z1", -1.0, 1.0);
+  const Expr z2 = mp.state("z2", -1.0, 1.0);
+  const double r = kSuperTwistingQuarticInnerRadius;
+  mp.exclude({{-r, r}, {-r, r}});
+  const Expr rho = mp.param("rho", -k.L, k.L);
+  auto& sym = mp.symbols();
+  const Expr half = plants::exact_constant(0.5);
+  const Expr g1 = -(half * sym("k1", k.k1) * z1) + half * z2;
+  const Expr g2 = -(sym("k2", k.k2) * z1) + abs(z1) * rho;
+  const Expr w = quartic_expr(sym, form, z1, z2);
+  LoopProblem out;
+  out.problem = mp.finish({g1, g2}, {}, Eigen::Matrix2d::Identity(), Eigen::Vector2d(q, q), 1e-3);
+  out.problem.lyapunov_matrix.clear();
+  out.problem.lyapunov = expr::to_string(w);
+  out.covers =
+      "super-twisting loop x1' = -k1 |x1|^(1/2) sign x1 + x2, x2' = -k2 sign x1 + rho, |rho| <= L, in zeta = "
+      "(|x1|^(1/2) sign x1, x2) after the time change dt' = dt/|zeta1|: the quartic form W(zeta) decreases at "
+      "the rate q on the annulus 3/4 <= |zeta|_inf <= 1, hence (homogeneity) everywhere, in finite time "
+      "(with W > 0, proved separately)";
+  return out;
+}
+
+LoopProblem super_twisting_quartic_positivity(const SuperTwistingQuartic& form, double q) {
+  ModelProblem mp;
+  const Expr z1 = mp.state("z1", -1.0, 1.0);
+  const Expr z2 = mp.state("z2", -1.0, 1.0);
+  const double r = kSuperTwistingQuarticInnerRadius;
+  mp.exclude({{-r, r}, {-r, r}});
+  const Expr quarter = plants::exact_constant(0.25);
+  const Expr w = quartic_expr(mp.symbols(), form, z1, z2);
+  LoopProblem out;
+  out.problem = mp.finish({-(quarter * z1), -(quarter * z2)}, {}, Eigen::Matrix2d::Identity(), Eigen::Vector2d(q, q), 1e-3);
+  out.problem.lyapunov_matrix.clear();
+  out.problem.lyapunov = expr::to_string(w);
+  out.covers = "positivity of the quartic form: grad W . (-zeta/4) = -W (Euler), so -W + q |zeta|_1 < 0 on the annulus "
+               "3/4 <= |zeta|_inf <= 1 means W > 0 there, hence on every zeta != 0";
+  return out;
+}
+
+double super_twisting_quartic_time_factor(const SuperTwistingQuartic& form, double q) {
+  using sliver::Interval;
+  if (!(q > 0)) return std::numeric_limits<double>::infinity();
+  UpwardRounding up;
+  Interval c(0.0);
+  for (double v : form.c) c = c + Interval(std::abs(v));
+  const Interval root = sqrt(Interval(c.upper()));
+  const Interval c34 = root * sqrt(Interval(root.upper()));  // C^{3/4} = C^{1/2} C^{1/4}
+  return (Interval(4.0) * Interval(c34.upper()) / Interval(q)).upper();
 }
 
 }  // namespace sliver::runtime

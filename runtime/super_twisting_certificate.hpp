@@ -12,6 +12,8 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <array>
+#include <string>
 
 #include "runtime/motor_certificates.hpp"
 
@@ -46,5 +48,41 @@ verify::ItoProblem super_twisting_gain_problem(double L, double k1_lo, double k1
 
 // Upper bound (outward rounded) of the reaching time T / V(0)^{1/2} the proof gives, for P and q.
 double super_twisting_time_factor(const Eigen::Matrix2d& P, const Eigen::Vector2d& q);
+
+// A less conservative certificate: a homogeneous quartic form in ζ,
+//   W(ζ) = c0 ζ1⁴ + c1 ζ1³ζ2 + c2 ζ1²ζ2² + c3 ζ1ζ2³ + c4 ζ2⁴,
+// the Lyapunov function V = W (smooth in ζ; in x it is continuous, and absolutely continuous along every
+// trajectory, which crosses x1 = 0 transversally). Two verifier problems, both on the ∞-norm annulus
+// {r ≤ ‖ζ‖∞ ≤ 1}, r = kSuperTwistingQuarticInnerRadius:
+//  * positivity, with Euler's identity ∇W·ζ = 4W: drift −ζ/4 gives the condition −W + q‖ζ‖₁ < 0, so W > 0
+//    on the annulus, hence (degree 4) on every ζ ≠ 0;
+//  * decrease, ∇W·g + q‖ζ‖₁ < 0 for every ρ ∈ [−L, L], with g the time-changed field above.
+// By homogeneity ∇W·g ≤ −q ‖ζ‖∞⁴ everywhere, so Ẇ = ∇W·g/|ζ1| ≤ −q ‖ζ‖∞³ ≤ −q (W/C)^{3/4} with
+// C = Σ|c_j| ≥ max of W on the unit ∞-sphere: every trajectory reaches 0 before T = 4 C^{3/4} W(0)^{1/4}/q.
+// The coefficients come from a sampled linear program (NLopt SLSQP, floating point): maximise the margin
+// t with ∇W·g(ζ_j, ±L) ≤ −t, 0.02 ≤ W(ζ_j) ≤ 1 on samples ζ_j of the unit ∞-sphere; only the verifier's
+// answers are proofs. The coefficients are rounded to 7 significant digits; the proofs are about the
+// doubles nearest to those decimals, taken exactly.
+struct SuperTwistingQuartic {
+  std::array<double, 5> c{};
+  double sampled_margin = 0;  // min over the samples of −max_ρ ∇W·g (W ≤ 1 there): > 0 is promising
+};
+
+SuperTwistingQuartic super_twisting_quartic(const SuperTwistingGains& gains);
+
+constexpr double kSuperTwistingQuarticInnerRadius = 0.75;
+
+// The rate that leaves half the sampled margin on the annulus: q = r³·t/4 (0 when t ≤ 0).
+double super_twisting_quartic_rate(const SuperTwistingQuartic& form);
+
+// W as text, "c0*z1^4 + ..." with the coefficients' exact decimals.
+std::string super_twisting_quartic_text(const SuperTwistingQuartic& form);
+
+// The decrease problem and the positivity problem above, rate q on both states.
+LoopProblem super_twisting_quartic_problem(const SuperTwistingGains& gains, const SuperTwistingQuartic& form, double q);
+LoopProblem super_twisting_quartic_positivity(const SuperTwistingQuartic& form, double q);
+
+// Upper bound (outward rounded) of T / W(0)^{1/4} = 4 C^{3/4}/q.
+double super_twisting_quartic_time_factor(const SuperTwistingQuartic& form, double q);
 
 }  // namespace sliver::runtime

@@ -24,7 +24,7 @@ int main() {
   const SuperTwistingQuartic f = super_twisting_quartic(g);
   const double q = super_twisting_quartic_rate(f);
   std::printf("W = %s, sampled margin %g, q = %g\n", super_twisting_quartic_text(f).c_str(), f.sampled_margin, q);
-  const Certificate pos = certify_loop(super_twisting_quartic_positivity(f, q), o);
+  const Certificate pos = certify_loop(super_twisting_quartic_positivity(f, super_twisting_quartic_positivity_rate(f)), o);
   std::printf("W > 0 on 3/4 <= |zeta| <= 1: %s\n", verdict_text(pos).c_str());
   const Certificate dec = certify_loop(super_twisting_quartic_problem(g, f, q), o);
   const double t = super_twisting_quartic_time_factor(f, q);

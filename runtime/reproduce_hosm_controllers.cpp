@@ -19,6 +19,7 @@
 #include "runtime/plant_integrator_chain.hpp"
 #include "runtime/output_set.hpp"
 #include "runtime/reproduce_hosm.hpp"
+#include "runtime/super_twisting_boundary.hpp"
 #include "runtime/super_twisting_certificate.hpp"
 #include "verify/paver.hpp"
 #include "verify/spec_json.hpp"
@@ -137,6 +138,77 @@ void st_certificate_row(ReproduceContext& ctx, const std::string& file, const st
                                  "; V = zeta^T P zeta / 2 on 1/2 ≤ |zeta|_inf ≤ 1, " + pv + "; " + note + "; file " + file});
 }
 
+// The quartic certificate (runtime/super_twisting_certificate.hpp): positivity and decrease, two
+// verifier problems, two files; the row is proved only when both are.
+struct QuarticOutcome {
+  bool proved = false;
+  std::string verdict;
+};
+
+QuarticOutcome st_quartic_certificate(ReproduceContext& ctx, const std::string& stem, const SuperTwistingGains& g,
+                                      std::string* v_text = nullptr) {
+  const SuperTwistingQuartic form = super_twisting_quartic(g);
+  const double q = super_twisting_quartic_rate(form);
+  if (v_text) *v_text = super_twisting_quartic_text(form) + ", q = " + format_double(q);
+  const LoopProblem pos = super_twisting_quartic_positivity(form, super_twisting_quartic_positivity_rate(form)), dec = super_twisting_quartic_problem(g, form, q);
+  // An empty stem: only the verdict (the reach checks of the boundary rows keep no files).
+  const std::string pos_file = stem + "_positive.json", dec_file = stem.empty() ? "" : stem + ".json";
+  if (!stem.empty()) {
+    write_file_atomic(ctx.path(pos_file), certificate_file_text(pos));
+    write_file_atomic(ctx.path(dec_file), certificate_file_text(dec));
+    ctx.file(pos_file);
+    ctx.file(dec_file);
+    ctx.note("verifying " + dec_file);
+  }
+  CertificateOptions o;
+  o.max_boxes = ctx.options.certify_boxes;
+  const Certificate cp = certify_loop(pos, o), cd = certify_loop(dec, o);
+  using verify::CertificateStatus;
+  json details = certificate_json(cd);
+  details["positivity"] = certificate_json(cp);
+  details["sampled_margin"] = form.sampled_margin;
+  QuarticOutcome out;
+  out.proved = cp.result.status == CertificateStatus::proved && cd.result.status == CertificateStatus::proved;
+  if (out.proved) {
+    const double factor = super_twisting_quartic_time_factor(form, q);
+    details["reaching_time_factor"] = factor;
+    out.verdict = "proved (W > 0: sup (−W + q|zeta|_1) = " + format_double(cp.result.margin) + " < 0, " +
+                  std::to_string(cp.result.boxes.proved) + " boxes; decrease: sup F = " + format_double(cd.result.margin) +
+                  " < 0, " + std::to_string(cd.result.boxes.proved) + " boxes); reaching time T ≤ " +
+                  upper_bound_text(factor, 6) + "·W(0)^(1/4)";
+  } else if (cd.result.status == CertificateStatus::refuted || cp.result.status == CertificateStatus::refuted) {
+    const Certificate& c = cd.result.status == CertificateStatus::refuted ? cd : cp;
+    out.verdict = verdict_text(c) + (&c == &cp ? " (W not positive)" : "") + " (refutes this V only)";
+  } else {
+    out.verdict = "unknown (decrease: " + verdict_text(cd) + "; W > 0: " + verdict_text(cp) + ")";
+  }
+  details["status"] = out.proved ? "proved" : cd.result.status == CertificateStatus::refuted ? "refuted" : "unknown";
+  if (!stem.empty()) ctx.report.extra[dec_file] = details;
+  return out;
+}
+
+void st_quartic_row(ReproduceContext& ctx, const std::string& stem, const std::string& quantity, const std::string& paper,
+                    const SuperTwistingGains& g) {
+  std::string v;
+  const QuarticOutcome o = st_quartic_certificate(ctx, stem, g, &v);
+  ctx.report.rows.push_back({quantity, paper, o.verdict,
+                             "k1 = " + format_double(g.k1) + ", k2 = " + format_double(g.k2) + ", L = " + format_double(g.L) +
+                                 "; W = " + v + " on 3/4 ≤ |zeta|_inf ≤ 1 (positivity and decrease, files " + stem +
+                                 "_positive.json and " + stem + ".json)"});
+}
+
+// The smallest k1 (on a 0.01 grid) where the quartic form's sampled margin is positive, by bisection
+// between the stability boundary (below it no V exists) and `hi` (assumed to have a positive margin).
+double quartic_k1(double k2, double L, double lo, double hi) {
+  lo = std::floor(lo * 100) / 100, hi = std::ceil(hi * 100) / 100;
+  if (!(super_twisting_quartic({hi, k2, L}).sampled_margin > 0)) return std::numeric_limits<double>::infinity();
+  while (hi - lo > 0.015) {
+    const double mid = std::round((lo + hi) * 50) / 100;  // a multiple of 0.01 strictly between
+    (super_twisting_quartic({mid, k2, L}).sampled_margin > 0 ? hi : lo) = mid;
+  }
+  return hi;
+}
+
 // Paves (k1, k2) ∈ [0.25, 4]² for L = 1 with the Moreno–Osorio form: the certified gain region.
 void st_gain_paving(ReproduceContext& ctx) {
   const std::string file = "certificate_st_gain_paving.json";
@@ -158,6 +230,20 @@ void st_gain_paving(ReproduceContext& ctx) {
     return std::string("outside");
   };
   const std::string levant = class_at(1.5, 1.1), certified = class_at(2.0, 1.5);
+  // Box corners for the figure, one closed outline per box (gnuplot draws lines, blank line between).
+  std::string cert_csv = "k1,k2\n", ref_csv = "k1,k2\n";
+  for (const auto& b : r.boxes) {
+    if (b.cls != verify::PaveClass::certified && b.cls != verify::PaveClass::refuted) continue;
+    std::string& out = b.cls == verify::PaveClass::certified ? cert_csv : ref_csv;
+    const double x0 = b.box[0].lower(), x1 = b.box[0].upper(), y0 = b.box[1].lower(), y1 = b.box[1].upper();
+    const double xs[5] = {x0, x1, x1, x0, x0}, ys[5] = {y0, y0, y1, y1, y0};
+    for (int i = 0; i < 5; ++i) out += format_double(xs[i]) + "," + format_double(ys[i]) + "\n";
+    out += "\n";
+  }
+  write_file_atomic(ctx.path("st_gains_certified.csv"), cert_csv);
+  write_file_atomic(ctx.path("st_gains_refuted.csv"), ref_csv);
+  ctx.file("st_gains_certified.csv");
+  ctx.file("st_gains_refuted.csv");
   ctx.report.extra["gain_paving"] = {{"certified", r.volume_certified}, {"refuted", r.volume_refuted},
                                      {"undecided", r.volume_undecided}, {"boxes", r.boxes.size()},
                                      {"levant_setting", levant}, {"k1_2_k2_1.5", certified}};
@@ -242,14 +328,49 @@ void reproduce_hosm_controllers(ReproduceContext& ctx) {
   st_certificate_row(ctx, "certificate_st_unstable.json", "certificate: super-twisting, k2 < L: k1 = 1.5, k2 = 0.9 (L = 1)",
                      "unstable (k2 < L: rho = L sign x1 defeats the integral term)", {1.5, 0.9, 1.0}, "");
   st_gain_paving(ctx);
+  st_quartic_row(ctx, "certificate_st_levant_quartic",
+                 "certificate: super-twisting, Levant's setting k1 = 1.5 √L, k2 = 1.1 L (L = 1), quartic V in zeta",
+                 "stable (Seeber & Horn 2017)", {1.5, 1.1, 1.0});
+  st_quartic_row(ctx, "certificate_st_unstable_quartic",
+                 "certificate: super-twisting, k2 < L: k1 = 1.5, k2 = 0.9 (L = 1), quartic V in zeta",
+                 "unstable (k2 < L)", {1.5, 0.9, 1.0});
+  // The necessary and sufficient boundary (worst-case half revolution, runtime/super_twisting_boundary.hpp)
+  // beside the smallest k1 each certificate reaches.
+  std::string reach_csv = "k1,k2\n";
   for (double k2 : {1.1, 1.5, 2.0, 3.0}) {
     ctx.note("stability boundary at k2 = " + format_double(k2));
+    const double exact = super_twisting_k1_boundary(k2, 1.0);
     const double quad = quadratic_k1(k2, 1.0);
-    ctx.report.extra["boundary"].push_back({{"k2", k2}, {"k1_quadratic", quad}});
-    rows.push_back({"smallest k1 a quadratic V in zeta reaches at k2 = " + format_double(k2) + ", L = 1",
-                    "— (Seeber & Horn's necessary and sufficient boundary cannot be larger; not evaluated here)", fmt(quad),
-                    "smallest k1 on a 0.05 grid with a negative sampled margin (float search, not verified); Levant's "
-                    "k1 = 1.5 at k2 = 1.1 lies below it, so the quadratic certificate cannot reach that setting"});
+    const double quart = quartic_k1(k2, 1.0, exact, quad);
+    std::string proof = "not checked";
+    if (std::isfinite(quart)) {
+      const QuarticOutcome o = st_quartic_certificate(ctx, "", {quart, k2, 1.0});
+      proof = o.proved ? "proved there" : "not proved there (" + o.verdict + ")";
+      if (o.proved) reach_csv += format_double(quart) + "," + format_double(k2) + "\n";
+    }
+    ctx.report.extra["boundary"].push_back({{"k2", k2}, {"k1_necessary_sufficient", exact}, {"k1_quadratic", quad}, {"k1_quartic", quart}});
+    rows.push_back({"stability boundary: smallest stable k1 at k2 = " + format_double(k2) + ", L = 1",
+                    "k1 > k1*(k2), the worst-case criterion of Seeber & Horn (2017), computed here", fmt(exact, 5),
+                    "k1* where the worst-case half revolution (rho = L sign x1') stops contracting (float bisection); "
+                    "the certificates reach less: quadratic V from k1 = " + fmt(quad) + " (0.05 grid, sampled), " +
+                        (std::isfinite(quart) ? "quartic V from k1 = " + fmt(quart) + " (0.01 grid, sampled; verifier: " + proof +
+                                                    "), so the certified set is smaller than the stable set for k1 in (" +
+                                                    fmt(exact, 4) + ", " + fmt(quart) + ")"
+                                              : "quartic V: no positive sampled margin up to that k1")});
+  }
+  // The boundary curve k2 ↦ k1*(k2) for the gain figure.
+  {
+    std::string csv = "k1,k2\n";
+    for (int i = 0; i <= 40; ++i) {
+      const double k2 = 1.0 + 0.01 * std::pow(300.0, i / 40.0);  // dense near k2 = L, up to 4
+      csv += format_double(super_twisting_k1_boundary(k2, 1.0)) + "," + format_double(k2) + "\n";
+    }
+    write_file_atomic(ctx.path("st_boundary.csv"), csv);
+    ctx.file("st_boundary.csv");
+    write_file_atomic(ctx.path("st_levant.csv"), "k1,k2\n1.5,1.1\n");
+    ctx.file("st_levant.csv");
+    write_file_atomic(ctx.path("st_quartic_reach.csv"), reach_csv);
+    ctx.file("st_quartic_reach.csv");
   }
 
   const auto fig = [](const std::string& png, const std::string& csv, int r) {
@@ -262,6 +383,19 @@ void reproduce_hosm_controllers(ReproduceContext& ctx) {
   figures(ctx, {fig("fig_levant_r1.png", "levant_r1.csv", 1), fig("fig_levant_r2.png", "levant_r2.csv", 2),
                 fig("fig_levant_r3.png", "levant_r3.csv", 3), fig("fig_levant_r4.png", "levant_r4.csv", 4),
                 fig("fig_super_twisting.png", "super_twisting.csv", 1)});
+  {
+    Figure f{"fig_st_gains.png", {}, 1, 1, 900, 800};
+    PlotPanel p{"super-twisting gains, L = 1: Moreno–Osorio paving and the necessary and sufficient boundary", "k1", "k2", {}};
+    p.series = {PlotSeries{"st_gains_certified.csv", "k1", "k2", "certified boxes (Moreno–Osorio V)", "lines lc rgb 'forest-green'"},
+                PlotSeries{"st_gains_refuted.csv", "k1", "k2", "refuted boxes (this V only)", "lines lc rgb 'red'"},
+                PlotSeries{"st_boundary.csv", "k1", "k2", "stability boundary k1*(k2) (worst case, Seeber and Horn)", "lines lw 3 lc rgb 'black'"},
+                PlotSeries{"st_quartic_reach.csv", "k1", "k2", "smallest k1 proved with the quartic V (0.01 grid)", "points pt 5 ps 1.5 lc rgb 'purple'"},
+                PlotSeries{"st_levant.csv", "k1", "k2", "Levant (1.5, 1.1): proved with the quartic V", "points pt 7 ps 2 lc rgb 'blue'"}};
+    p.x_range = std::make_pair(0.0, 4.0);
+    p.y_range = std::make_pair(0.0, 4.0);
+    f.panels = {p};
+    figures(ctx, {f});
+  }
 }
 
 }  // namespace sliver::runtime

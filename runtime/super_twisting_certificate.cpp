@@ -176,7 +176,7 @@ struct QuarticLp {
   std::vector<std::pair<double, double>> pts;
 };
 
-// Rows per sample: ∇W·g(ρ = −L) + t, ∇W·g(ρ = +L) + t, W − 1, 0.02 − W (each ≤ 0); variables c0..c4, t.
+// Rows per sample: ∇W·g(ρ = −L) + t, ∇W·g(ρ = +L) + t, W − 1, 0.001 − W (each ≤ 0); variables c0..c4, t.
 void quartic_rows(unsigned m, double* res, unsigned nv, const double* x, double* grad, void* data) {
   const auto* lp = static_cast<const QuarticLp*>(data);
   unsigned r = 0;
@@ -191,7 +191,7 @@ void quartic_rows(unsigned m, double* res, unsigned nv, const double* x, double*
       row[i][5] = 1;
     }
     for (int j = 0; j < 5; ++j) row[2][j] = t.m[j], row[3][j] = -t.m[j];
-    const double off[4] = {0, 0, -1, 0.02};
+    const double off[4] = {0, 0, -1, 0.001};
     for (int i = 0; i < 4; ++i, ++r) {
       double v = off[i];
       for (unsigned j = 0; j < nv; ++j) {
@@ -236,6 +236,13 @@ SuperTwistingQuartic super_twisting_quartic(const SuperTwistingGains& k) {
   SuperTwistingQuartic f;
   for (std::size_t j = 0; j < 5; ++j) f.c[j] = round7(x[j]);
   f.sampled_margin = quartic_margin(k, f.c, 4000);
+  f.sampled_min = 1e300;
+  for (const auto& [a, b] : half_square(4000)) {
+    const QuarticTerms t(a, b);
+    double w = 0;
+    for (int j = 0; j < 5; ++j) w += f.c[static_cast<std::size_t>(j)] * t.m[j];
+    f.sampled_min = std::min(f.sampled_min, w);
+  }
   return f;
 }
 
@@ -290,6 +297,11 @@ LoopProblem super_twisting_quartic_problem(const SuperTwistingGains& k, const Su
       "the rate q on the annulus 3/4 <= |zeta|_inf <= 1, hence (homogeneity) everywhere, in finite time "
       "(with W > 0, proved separately)";
   return out;
+}
+
+double super_twisting_quartic_positivity_rate(const SuperTwistingQuartic& form) {
+  const double r = kSuperTwistingQuarticInnerRadius;
+  return form.sampled_min > 0 ? r * r * r * form.sampled_min / 4 : 0.0;
 }
 
 LoopProblem super_twisting_quartic_positivity(const SuperTwistingQuartic& form, double q) {

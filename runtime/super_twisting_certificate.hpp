@@ -60,12 +60,13 @@ double super_twisting_time_factor(const Eigen::Matrix2d& P, const Eigen::Vector2
 // By homogeneity ∇W·g ≤ −q ‖ζ‖∞⁴ everywhere, so Ẇ = ∇W·g/|ζ1| ≤ −q ‖ζ‖∞³ ≤ −q (W/C)^{3/4} with
 // C = Σ|c_j| ≥ max of W on the unit ∞-sphere: every trajectory reaches 0 before T = 4 C^{3/4} W(0)^{1/4}/q.
 // The coefficients come from a sampled linear program (NLopt SLSQP, floating point): maximise the margin
-// t with ∇W·g(ζ_j, ±L) ≤ −t, 0.02 ≤ W(ζ_j) ≤ 1 on samples ζ_j of the unit ∞-sphere; only the verifier's
+// t with ∇W·g(ζ_j, ±L) ≤ −t, 0.001 ≤ W(ζ_j) ≤ 1 on samples ζ_j of the unit ∞-sphere; only the verifier's
 // answers are proofs. The coefficients are rounded to 7 significant digits; the proofs are about the
 // doubles nearest to those decimals, taken exactly.
 struct SuperTwistingQuartic {
   std::array<double, 5> c{};
   double sampled_margin = 0;  // min over the samples of −max_ρ ∇W·g (W ≤ 1 there): > 0 is promising
+  double sampled_min = 0;     // min of W over the samples of the unit ∞-sphere
 };
 
 SuperTwistingQuartic super_twisting_quartic(const SuperTwistingGains& gains);
@@ -75,10 +76,13 @@ constexpr double kSuperTwistingQuarticInnerRadius = 0.75;
 // The rate that leaves half the sampled margin on the annulus: q = r³·t/4 (0 when t ≤ 0).
 double super_twisting_quartic_rate(const SuperTwistingQuartic& form);
 
+// The rate of the positivity problem: q = r³·min W/4 (0 when the sampled minimum is ≤ 0).
+double super_twisting_quartic_positivity_rate(const SuperTwistingQuartic& form);
+
 // W as text, "c0*z1^4 + ..." with the coefficients' exact decimals.
 std::string super_twisting_quartic_text(const SuperTwistingQuartic& form);
 
-// The decrease problem and the positivity problem above, rate q on both states.
+// The decrease problem and the positivity problem above, rate q on both states (each its own rate).
 LoopProblem super_twisting_quartic_problem(const SuperTwistingGains& gains, const SuperTwistingQuartic& form, double q);
 LoopProblem super_twisting_quartic_positivity(const SuperTwistingQuartic& form, double q);
 

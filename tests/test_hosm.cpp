@@ -10,6 +10,7 @@
 #include "runtime/law_levant.hpp"
 #include "runtime/law_super_twisting.hpp"
 #include "runtime/scenario.hpp"
+#include "runtime/super_twisting_boundary.hpp"
 #include "runtime/super_twisting_certificate.hpp"
 
 using namespace sliver::runtime;
@@ -180,4 +181,46 @@ TEST_CASE("super-twisting certificate: proved for k1 = 2, k2 = 1.5; refuted with
     CHECK(c.result.status == sliver::verify::CertificateStatus::refuted);
     REQUIRE(c.result.witness);
   }
+}
+
+TEST_CASE("super-twisting quartic certificate: proved for k1 = 2, k2 = 1.5; never proved with k2 < L", "[hosm]") {
+  using sliver::verify::CertificateStatus;
+  CertificateOptions o;
+  o.max_boxes = 20000;
+  o.threads = 1;
+  {
+    const SuperTwistingGains g{2.0, 1.5, 1.0};
+    const SuperTwistingQuartic f = super_twisting_quartic(g);
+    REQUIRE(f.sampled_margin > 0);
+    const double q = super_twisting_quartic_rate(f);
+    CHECK(certify_loop(super_twisting_quartic_positivity(f, super_twisting_quartic_positivity_rate(f)), o).result.status ==
+          CertificateStatus::proved);
+    CHECK(certify_loop(super_twisting_quartic_problem(g, f, q), o).result.status == CertificateStatus::proved);
+    CHECK(std::isfinite(super_twisting_quartic_time_factor(f, q)));
+  }
+  {
+    // k2 < L: ρ = L sign x1 keeps x2 growing; no V can prove it, and the search finds no margin.
+    const SuperTwistingGains g{1.5, 0.9, 1.0};
+    const SuperTwistingQuartic f = super_twisting_quartic(g);
+    CHECK(f.sampled_margin <= 0);
+    const Certificate c = certify_loop(super_twisting_quartic_problem(g, f, 0.01), o);
+    CHECK(c.result.status != CertificateStatus::proved);
+  }
+}
+
+TEST_CASE("super-twisting boundary: the worst-case half revolution", "[hosm]") {
+  // Levant's setting contracts, k1 = 0.9 at k2 = 1.1 does not (the boundary lies between), k2 ≤ L never.
+  const double R = super_twisting_contraction(1.5, 1.1, 1.0);
+  CHECK(R < 1);
+  CHECK(super_twisting_contraction(0.9, 1.1, 1.0) > 1);
+  CHECK(std::isinf(super_twisting_contraction(1.5, 1.0, 1.0)));
+  const double k1 = super_twisting_k1_boundary(1.1, 1.0);
+  CHECK(k1 > 0.9);
+  CHECK(k1 < 1.5);
+  CHECK(super_twisting_contraction(k1 * 1.001, 1.1, 1.0) < 1);
+  CHECK(super_twisting_contraction(k1 * 0.999, 1.1, 1.0) > 1);
+  // Without perturbation the half revolution contracts for any gains; no admissible random ρ beats
+  // the worst case.
+  CHECK(super_twisting_contraction(0.3, 0.3, 0.0) < 1);
+  for (unsigned seed = 0; seed < 4; ++seed) CHECK(super_twisting_contraction_random(1.5, 1.1, 1.0, seed, 0.1) <= R);
 }

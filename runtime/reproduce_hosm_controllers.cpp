@@ -289,7 +289,11 @@ void reproduce_hosm_controllers(ReproduceContext& ctx) {
         const double fitted = log_log_slope(taus, y);
         ctx.report.extra["slopes"][tag].push_back(fitted);
         rows.push_back({"exponent tau S^(" + std::to_string(i) + ")" + tag, std::to_string(r - i), fmt(fitted, 3),
-                        grid_text(taus) + deviation_note(fitted, r - i)});
+                        grid_text(taus) + deviation_note(fitted, r - i) +
+                            (scheme == "euler" && !deviation_note(fitted, r - i).empty()
+                                 ? ": the Euler differentiator's estimates of S^(i), i ≥ 1, are only O(tau) accurate "
+                                   "(hosm-differentiator), so Levant's order is not guaranteed with it; the Taylor row holds it"
+                                 : "")});
       }
     }
   }

@@ -3,6 +3,7 @@
 // convergence and the accuracy |S^(i)| ∝ τ^{r−i} (fitted slopes beside the theory), then the verified
 // super-twisting certificates for Levant's setting, a certified pair and an unstable pair, and where
 // the quadratic certificate's reach ends.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -20,6 +21,7 @@
 #include "runtime/output_set.hpp"
 #include "runtime/reproduce_hosm.hpp"
 #include "runtime/super_twisting_boundary.hpp"
+#include "runtime/super_twisting_paving.hpp"
 #include "runtime/super_twisting_certificate.hpp"
 #include "verify/paver.hpp"
 #include "verify/spec_json.hpp"
@@ -259,6 +261,36 @@ void st_gain_paving(ReproduceContext& ctx) {
        "only; `sliver pave " + file + " --over k1,k2` draws the region; file " + file});
 }
 
+// Paves the same gain box with one quartic form per box (runtime/super_twisting_paving.hpp).
+void st_quartic_paving(ReproduceContext& ctx) {
+  ctx.note("paving the super-twisting gains with quartic forms");
+  QuarticPavingOptions o;
+  const QuarticPaving p = super_twisting_quartic_paving(o);
+  std::string csv = "k1,k2\n";
+  std::size_t certified = 0;
+  double smallest = 1e300;
+  for (const auto& b : p.boxes) {
+    smallest = std::min(smallest, b.k1_hi - b.k1_lo);
+    if (b.cls != QuarticBoxClass::certified) continue;
+    ++certified;
+    const double xs[5] = {b.k1_lo, b.k1_hi, b.k1_hi, b.k1_lo, b.k1_lo}, ys[5] = {b.k2_lo, b.k2_lo, b.k2_hi, b.k2_hi, b.k2_lo};
+    for (int i = 0; i < 5; ++i) csv += format_double(xs[i]) + "," + format_double(ys[i]) + "\n";
+    csv += "\n";
+  }
+  write_file_atomic(ctx.path("st_gains_quartic.csv"), csv);
+  ctx.file("st_gains_quartic.csv");
+  ctx.report.extra["quartic_paving"] = {{"certified", p.fraction_certified}, {"skipped_unstable", p.fraction_skipped},
+                                        {"boxes", p.boxes.size()}, {"verifier_calls", p.verifier_calls}};
+  ctx.report.rows.push_back(
+      {"certificate: super-twisting gain region, (k1, k2) in [0.25, 4]², L = 1, one quartic V per gain box",
+       "stable right of the boundary k1*(k2), k2 > L",
+       "unknown: proved on " + percent(p.fraction_certified) + " of the gain box (" + std::to_string(certified) +
+           " boxes); not searched (k2 ≤ L or left of the computed boundary) " + percent(p.fraction_skipped) + ", the rest not certified",
+       "quadtree from a 4 × 4 grid down to sides of " + fmt(smallest, 3) + " (" + std::to_string(p.verifier_calls) +
+           " verifier calls); per box W fitted at its corners, W > 0 and the decrease with k1, k2 as parameters proved; "
+           "the Moreno–Osorio row above proves a different part (fig_st_gains.png)"});
+}
+
 }  // namespace
 
 void reproduce_hosm_controllers(ReproduceContext& ctx) {
@@ -332,6 +364,7 @@ void reproduce_hosm_controllers(ReproduceContext& ctx) {
   st_certificate_row(ctx, "certificate_st_unstable.json", "certificate: super-twisting, k2 < L: k1 = 1.5, k2 = 0.9 (L = 1)",
                      "unstable (k2 < L: rho = L sign x1 defeats the integral term)", {1.5, 0.9, 1.0}, "");
   st_gain_paving(ctx);
+  st_quartic_paving(ctx);
   st_quartic_row(ctx, "certificate_st_levant_quartic",
                  "certificate: super-twisting, Levant's setting k1 = 1.5 √L, k2 = 1.1 L (L = 1), quartic V in zeta",
                  "stable (Seeber & Horn 2017)", {1.5, 1.1, 1.0});
@@ -388,16 +421,22 @@ void reproduce_hosm_controllers(ReproduceContext& ctx) {
                 fig("fig_levant_r3.png", "levant_r3.csv", 3), fig("fig_levant_r4.png", "levant_r4.csv", 4),
                 fig("fig_super_twisting.png", "super_twisting.csv", 1)});
   {
-    Figure f{"fig_st_gains.png", {}, 1, 1, 900, 800};
-    PlotPanel p{"super-twisting gains, L = 1: Moreno–Osorio paving and the necessary and sufficient boundary", "k1", "k2", {}};
-    p.series = {PlotSeries{"st_gains_certified.csv", "k1", "k2", "certified boxes (Moreno–Osorio V)", "lines lc rgb 'forest-green'"},
-                PlotSeries{"st_gains_refuted.csv", "k1", "k2", "refuted boxes (this V only)", "lines lc rgb 'red'"},
-                PlotSeries{"st_boundary.csv", "k1", "k2", "stability boundary k1*(k2) (worst case, Seeber and Horn)", "lines lw 3 lc rgb 'black'"},
+    Figure f{"fig_st_gains.png", {}, 1, 2, 1600, 760};
+    const PlotSeries boundary{"st_boundary.csv", "k1", "k2", "stability boundary k1*(k2) (worst case, Seeber and Horn)",
+                              "lines lw 3 lc rgb 'black'"};
+    const PlotSeries levant{"st_levant.csv", "k1", "k2", "Levant (1.5, 1.1): proved with the quartic V", "points pt 7 ps 2 lc rgb 'blue'"};
+    PlotPanel p{"Moreno–Osorio quadratic V (gain-dependent), L = 1", "k1", "k2", {}};
+    p.series = {PlotSeries{"st_gains_certified.csv", "k1", "k2", "certified boxes", "lines lc rgb 'forest-green'"},
+                PlotSeries{"st_gains_refuted.csv", "k1", "k2", "refuted boxes (this V only)", "lines lc rgb 'red'"}, boundary,
                 PlotSeries{"st_quartic_reach.csv", "k1", "k2", "smallest k1 proved with the quartic V (0.01 grid)", "points pt 5 ps 1.5 lc rgb 'purple'"},
-                PlotSeries{"st_levant.csv", "k1", "k2", "Levant (1.5, 1.1): proved with the quartic V", "points pt 7 ps 2 lc rgb 'blue'"}};
+                levant};
     p.x_range = std::make_pair(0.0, 4.0);
     p.y_range = std::make_pair(0.0, 4.0);
-    f.panels = {p};
+    PlotPanel p2{"one quartic V per gain box, L = 1", "k1", "k2", {}};
+    p2.series = {PlotSeries{"st_gains_quartic.csv", "k1", "k2", "certified boxes", "lines lc rgb 'forest-green'"}, boundary, levant};
+    p2.x_range = p.x_range;
+    p2.y_range = p.y_range;
+    f.panels = {p, p2};
     figures(ctx, {f});
   }
 }

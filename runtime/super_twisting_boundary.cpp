@@ -45,7 +45,7 @@ double sweep(double k1, double k2, double L, double x1, double a, double b, doub
 
 double super_twisting_contraction(double k1, double k2, double L) {
   if (!(k2 > L)) return std::numeric_limits<double>::infinity();
-  constexpr double h = 2e-5;
+  constexpr double h = 1e-4;
   bool crossed = false;
   double x2c = 0;
   // x1 > 0 from the start (ẋ1 = 1) to the next crossing; the sweep goes down in x2 in stretches

@@ -172,34 +172,41 @@ double quartic_margin(const SuperTwistingGains& k, const std::array<double, 5>& 
 }
 
 struct QuarticLp {
-  SuperTwistingGains k;
+  std::vector<SuperTwistingGains> corners;  // ∇W·g is affine in (k1, k2, ρ): its vertices cover the box
   std::vector<std::pair<double, double>> pts;
 };
 
-// Rows per sample: ∇W·g(ρ = −L) + t, ∇W·g(ρ = +L) + t, W − 1, 0.001 − W (each ≤ 0); variables c0..c4, t.
+// Rows per sample: ∇W·g + t ≤ 0 at every corner and ρ = ±L, then W − 1 ≤ 0 and 0.001 − W ≤ 0;
+// variables c0..c4, t.
 void quartic_rows(unsigned m, double* res, unsigned nv, const double* x, double* grad, void* data) {
   const auto* lp = static_cast<const QuarticLp*>(data);
   unsigned r = 0;
+  const auto put = [&](const double* row, double off) {
+    double v = off;
+    for (unsigned j = 0; j < nv; ++j) {
+      v += row[j] * x[j];
+      if (grad) grad[r * nv + j] = row[j];
+    }
+    if (r < m) res[r] = v;
+    ++r;
+  };
   for (const auto& [a, b] : lp->pts) {
     const QuarticTerms t(a, b);
-    const double g1 = -0.5 * lp->k.k1 * a + 0.5 * b;
-    double row[4][6] = {};
-    for (const double rho : {-lp->k.L, lp->k.L}) {
-      const int i = rho < 0 ? 0 : 1;
-      const double g2 = -lp->k.k2 * a + std::abs(a) * rho;
-      for (int j = 0; j < 5; ++j) row[i][j] = t.d1[j] * g1 + t.d2[j] * g2;
-      row[i][5] = 1;
-    }
-    for (int j = 0; j < 5; ++j) row[2][j] = t.m[j], row[3][j] = -t.m[j];
-    const double off[4] = {0, 0, -1, 0.001};
-    for (int i = 0; i < 4; ++i, ++r) {
-      double v = off[i];
-      for (unsigned j = 0; j < nv; ++j) {
-        v += row[i][j] * x[j];
-        if (grad) grad[r * nv + j] = row[i][j];
+    double row[6] = {};
+    for (const auto& k : lp->corners) {
+      const double g1 = -0.5 * k.k1 * a + 0.5 * b;
+      for (const double rho : {-k.L, k.L}) {
+        const double g2 = -k.k2 * a + std::abs(a) * rho;
+        for (int j = 0; j < 5; ++j) row[j] = t.d1[j] * g1 + t.d2[j] * g2;
+        row[5] = 1;
+        put(row, 0);
       }
-      if (r < m) res[r] = v;
     }
+    for (int j = 0; j < 5; ++j) row[j] = t.m[j];
+    row[5] = 0;
+    put(row, -1);
+    for (int j = 0; j < 5; ++j) row[j] = -t.m[j];
+    put(row, 0.001);
   }
 }
 
@@ -212,7 +219,18 @@ double round7(double v) {
 }  // namespace
 
 SuperTwistingQuartic super_twisting_quartic(const SuperTwistingGains& k) {
-  QuarticLp lp{k, half_square(200)};
+  return super_twisting_quartic_box(k.L, k.k1, k.k1, k.k2, k.k2, 200);
+}
+
+SuperTwistingQuartic super_twisting_quartic_box(double L, double k1_lo, double k1_hi, double k2_lo, double k2_hi,
+                                                int samples) {
+  QuarticLp lp{{}, half_square(samples)};
+  for (const double a : {k1_lo, k1_hi})
+    for (const double b : {k2_lo, k2_hi}) {
+      bool seen = false;  // a single pair or an edge: each distinct corner once
+      for (const auto& c : lp.corners) seen = seen || (c.k1 == a && c.k2 == b);
+      if (!seen) lp.corners.push_back({a, b, L});
+    }
   nlopt::opt opt(nlopt::LD_SLSQP, 6);
   opt.set_lower_bounds(std::vector<double>{-50, -50, -50, -50, -50, -10});
   opt.set_upper_bounds(std::vector<double>{50, 50, 50, 50, 50, 10});
@@ -222,7 +240,8 @@ SuperTwistingQuartic super_twisting_quartic(const SuperTwistingGains& k) {
         return x[5];
       },
       nullptr);
-  opt.add_inequality_mconstraint(quartic_rows, &lp, std::vector<double>(4 * lp.pts.size(), 1e-12));
+  const std::size_t rows = lp.pts.size() * (2 * lp.corners.size() + 2);
+  opt.add_inequality_mconstraint(quartic_rows, &lp, std::vector<double>(rows, 1e-12));
   opt.set_xtol_rel(1e-10);
   opt.set_maxeval(500);
   // Start: the square of a quadratic form that is positive definite, W = (ζ1² − ζ1ζ2 + ζ2²)²/4.
@@ -235,9 +254,10 @@ SuperTwistingQuartic super_twisting_quartic(const SuperTwistingGains& k) {
   }
   SuperTwistingQuartic f;
   for (std::size_t j = 0; j < 5; ++j) f.c[j] = round7(x[j]);
-  f.sampled_margin = quartic_margin(k, f.c, 4000);
+  f.sampled_margin = 1e300;
+  for (const auto& k : lp.corners) f.sampled_margin = std::min(f.sampled_margin, quartic_margin(k, f.c, 20 * samples));
   f.sampled_min = 1e300;
-  for (const auto& [a, b] : half_square(4000)) {
+  for (const auto& [a, b] : half_square(20 * samples)) {
     const QuarticTerms t(a, b);
     double w = 0;
     for (int j = 0; j < 5; ++j) w += f.c[static_cast<std::size_t>(j)] * t.m[j];
@@ -319,6 +339,27 @@ LoopProblem super_twisting_quartic_positivity(const SuperTwistingQuartic& form, 
   out.covers = "positivity of the quartic form: grad W . (-zeta/4) = -W (Euler), so -W + q |zeta|_1 < 0 on the annulus "
                "3/4 <= |zeta|_inf <= 1 means W > 0 there, hence on every zeta != 0";
   return out;
+}
+
+verify::ItoProblem super_twisting_quartic_gain_problem(const SuperTwistingQuartic& form, double L, double k1_lo,
+                                                       double k1_hi, double k2_lo, double k2_hi) {
+  if (!(k2_lo > 0) || !(k1_lo > 0) || !(k1_lo < k1_hi) || !(k2_lo < k2_hi) || !(L >= 0))
+    throw std::invalid_argument("super-twisting quartic gain box: 0 < k1_lo < k1_hi, 0 < k2_lo < k2_hi, L >= 0");
+  ModelProblem mp;
+  const Expr z1 = mp.state("z1", -1.0, 1.0);
+  const Expr z2 = mp.state("z2", -1.0, 1.0);
+  const double r = kSuperTwistingQuarticInnerRadius;
+  mp.exclude({{-r, r}, {-r, r}});
+  const Expr k1 = mp.param("k1", k1_lo, k1_hi);
+  const Expr k2 = mp.param("k2", k2_lo, k2_hi);
+  const Expr rho = mp.param("rho", -L, L);
+  const Expr half = plants::exact_constant(0.5);
+  const Expr w = quartic_expr(mp.symbols(), form, z1, z2);
+  verify::ItoProblem p = mp.finish({-(half * k1 * z1) + half * z2, -(k2 * z1) + abs(z1) * rho}, {},
+                                   Eigen::Matrix2d::Identity(), Eigen::Vector2d::Zero(), 1e-3);
+  p.lyapunov_matrix.clear();
+  p.lyapunov = expr::to_string(w);
+  return p;
 }
 
 double super_twisting_quartic_time_factor(const SuperTwistingQuartic& form, double q) {

@@ -71,6 +71,12 @@ struct SuperTwistingQuartic {
 
 SuperTwistingQuartic super_twisting_quartic(const SuperTwistingGains& gains);
 
+// One W for a whole gain box: the same program with the decrease rows at the box's corners (for fixed ζ,
+// ∇W·g is affine in (k1, k2, ρ), so the corners bound it over the box); `samples` intervals per side of
+// the sampled half sphere (200 for a single pair). The margin is the smallest over the corners.
+SuperTwistingQuartic super_twisting_quartic_box(double L, double k1_lo, double k1_hi, double k2_lo, double k2_hi,
+                                                int samples);
+
 constexpr double kSuperTwistingQuarticInnerRadius = 0.75;
 
 // The rate that leaves half the sampled margin on the annulus: q = r³·t/4 (0 when t ≤ 0).
@@ -85,6 +91,12 @@ std::string super_twisting_quartic_text(const SuperTwistingQuartic& form);
 // The decrease problem and the positivity problem above, rate q on both states (each its own rate).
 LoopProblem super_twisting_quartic_problem(const SuperTwistingGains& gains, const SuperTwistingQuartic& form, double q);
 LoopProblem super_twisting_quartic_positivity(const SuperTwistingQuartic& form, double q);
+
+// The decrease problem with the gains as parameters, k1 ∈ [k1_lo, k1_hi], k2 ∈ [k2_lo, k2_hi] (beside ρ),
+// for one fixed W and q = 0 (a proof is a strict margin on the compact annulus for every gain pair of
+// the box, which with the positivity of W is all the argument needs).
+verify::ItoProblem super_twisting_quartic_gain_problem(const SuperTwistingQuartic& form, double L, double k1_lo,
+                                                       double k1_hi, double k2_lo, double k2_hi);
 
 // Upper bound (outward rounded) of T / W(0)^{1/4} = 4 C^{3/4}/q.
 double super_twisting_quartic_time_factor(const SuperTwistingQuartic& form, double q);

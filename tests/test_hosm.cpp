@@ -11,6 +11,7 @@
 #include "runtime/law_super_twisting.hpp"
 #include "runtime/scenario.hpp"
 #include "runtime/super_twisting_boundary.hpp"
+#include "runtime/super_twisting_paving.hpp"
 #include "runtime/super_twisting_certificate.hpp"
 
 using namespace sliver::runtime;
@@ -223,4 +224,20 @@ TEST_CASE("super-twisting boundary: the worst-case half revolution", "[hosm]") {
   // the worst case.
   CHECK(super_twisting_contraction(0.3, 0.3, 0.0) < 1);
   for (unsigned seed = 0; seed < 4; ++seed) CHECK(super_twisting_contraction_random(1.5, 1.1, 1.0, seed, 0.1) <= R);
+}
+
+TEST_CASE("super-twisting quartic paving: a stable gain box proved, an unstable one never", "[hosm]") {
+  QuarticPavingOptions o;
+  o.k1_lo = 2.0, o.k1_hi = 2.5, o.k2_lo = 2.0, o.k2_hi = 2.5;
+  o.initial = 1;
+  o.min_side = 0.25;
+  const QuarticPaving p = super_twisting_quartic_paving(o);
+  CHECK(p.fraction_certified == Approx(1.0));
+  // k2 < L throughout: skipped, nothing certified.
+  o.k1_lo = 1.0, o.k1_hi = 2.0, o.k2_lo = 0.5, o.k2_hi = 0.9;
+  const QuarticPaving u = super_twisting_quartic_paving(o);
+  CHECK(u.fraction_certified == 0);
+  CHECK(u.fraction_skipped == Approx(1.0));
+  REQUIRE(u.boxes.size() == 1);
+  CHECK(u.boxes[0].cls == QuarticBoxClass::skipped_unstable);
 }

@@ -123,10 +123,11 @@ TEST_CASE("docs/reproduce: hosm-differentiator table matches the binary", "[repr
 
 TEST_CASE("docs/reproduce: hosm-controllers table matches the binary", "[reproduce-docs]") {
   const auto s = check_experiment("hosm-controllers");
-  check_certificates(s, 6);
+  check_certificates(s, 7);
   // Levant's setting: refuted for the quadratic form, proved with the quartic one.
   CHECK(s["details"]["certificate_st_levant_quartic.json"]["status"] == "proved");
   CHECK(s["details"]["certificate_st_unstable_quartic.json"]["status"] != "proved");
+  CHECK(s["details"]["quartic_paving"]["certified"].get<double>() > 0.5);
   // The pair with k2 < L is never proved; the certified pair is; the gain paving certifies part of the box.
   CHECK(s["details"]["certificate_st_unstable.json"]["status"] != "proved");
   CHECK(s["details"]["certificate_st_certified.json"]["status"] == "proved");

@@ -1,0 +1,40 @@
+// The super-twisting gain region certified with quartic forms: (k1, k2) ∈ [k1_lo, k1_hi] × [k2_lo, k2_hi]
+// for a given L is split as a quadtree; on each box one quartic W is fitted over the box's corners
+// (super_twisting_quartic_box) and the verifier proves W > 0 and, with k1, k2 as parameters over the box,
+// the decrease (super_twisting_quartic_gain_problem). A box is certified when both are proved; otherwise
+// it is split down to `min_side`. Boxes with k2_hi ≤ L (unstable) and boxes left of the computed
+// necessary and sufficient boundary (k1_hi below k1*(k2) on the box, runtime/super_twisting_boundary.hpp,
+// with a 0.02 safety gap) are not searched: they are reported as not certified, never as proved.
+// Deterministic (one thread, fixed order).
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+namespace sliver::runtime {
+
+struct QuarticPavingOptions {
+  double L = 1.0;
+  double k1_lo = 0.25, k1_hi = 4.0, k2_lo = 0.25, k2_hi = 4.0;
+  int initial = 4;               // initial grid initial × initial
+  double min_side = 0.1;         // boxes narrower than twice this are not split further
+  std::size_t max_boxes = 3000;  // verifier budget per problem
+};
+
+enum class QuarticBoxClass { certified, not_certified, skipped_unstable };
+
+struct QuarticPavedBox {
+  double k1_lo, k1_hi, k2_lo, k2_hi;
+  QuarticBoxClass cls;
+};
+
+struct QuarticPaving {
+  std::vector<QuarticPavedBox> boxes;
+  double fraction_certified = 0;  // of the whole gain box's area
+  double fraction_skipped = 0;    // k2 ≤ L or left of the boundary
+  std::size_t verifier_calls = 0;
+};
+
+QuarticPaving super_twisting_quartic_paving(const QuarticPavingOptions& options);
+
+}  // namespace sliver::runtime

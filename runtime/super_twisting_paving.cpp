@@ -65,8 +65,10 @@ struct Paver {
 }  // namespace
 
 QuarticPaving super_twisting_quartic_paving(const QuarticPavingOptions& o) {
-  Paver p{o, {}, {}, (o.k2_hi - o.k2_lo) / 80.0};
-  for (int i = 0; i <= 80; ++i) {
+  // About 0.05 apart in k2 (each point is a bisection of the float boundary).
+  const int n = std::max(2, static_cast<int>(std::ceil((o.k2_hi - o.k2_lo) / 0.05)));
+  Paver p{o, {}, {}, (o.k2_hi - o.k2_lo) / n};
+  for (int i = 0; i <= n; ++i) {
     const double k2 = o.k2_lo + p.step * i;
     if (k2 > o.L) p.boundary.emplace_back(k2, super_twisting_k1_boundary(k2, o.L));
   }

@@ -160,7 +160,7 @@ TEST_CASE("scenario: Levant r = 2 and super-twisting settle the integrator chain
   CHECK_THROWS_AS(build_scenario(bad), ScenarioError);
 }
 
-TEST_CASE("super-twisting certificate: proved for k1 = 2, k2 = 1.5; refuted with k2 < L", "[hosm]") {
+TEST_CASE("super-twisting certificate: proved for k1 = 2 and k2 = 1.5 and refuted with k2 < L", "[hosm]") {
   CertificateOptions o;
   o.max_boxes = 20000;
   {
@@ -184,7 +184,7 @@ TEST_CASE("super-twisting certificate: proved for k1 = 2, k2 = 1.5; refuted with
   }
 }
 
-TEST_CASE("super-twisting quartic certificate: proved for k1 = 2, k2 = 1.5; never proved with k2 < L", "[hosm]") {
+TEST_CASE("super-twisting quartic certificate: proved for k1 = 2 and k2 = 1.5 and never with k2 < L", "[hosm]") {
   using sliver::verify::CertificateStatus;
   CertificateOptions o;
   o.max_boxes = 20000;
@@ -226,7 +226,7 @@ TEST_CASE("super-twisting boundary: the worst-case half revolution", "[hosm]") {
   for (unsigned seed = 0; seed < 4; ++seed) CHECK(super_twisting_contraction_random(1.5, 1.1, 1.0, seed, 0.1) <= R);
 }
 
-TEST_CASE("super-twisting quartic paving: a stable gain box proved, an unstable one never", "[hosm]") {
+TEST_CASE("super-twisting quartic paving: a stable gain box proved and an unstable one never", "[hosm]") {
   QuarticPavingOptions o;
   o.k1_lo = 2.0, o.k1_hi = 2.5, o.k2_lo = 2.0, o.k2_hi = 2.5;
   o.initial = 1;

@@ -1,8 +1,9 @@
 // hosm-controllers: Levant's r-th order controllers (r = 1..4) on S^(r) = d(t) + u fed by the
 // differentiator of order r − 1 (both discretisations), and super-twisting on Ṡ = u + d(t): finite-time
 // convergence and the accuracy |S^(i)| ∝ τ^{r−i} (fitted slopes beside the theory), then the verified
-// super-twisting certificates for Levant's setting, a certified pair and an unstable pair, and where
-// the quadratic certificate's reach ends.
+// super-twisting certificates (quadratic and quartic forms in ζ) for Levant's setting, a certified pair
+// and an unstable pair, the gain pavings with both families, and the necessary and sufficient
+// boundary beside the smallest k1 each certificate reaches.
 #include <algorithm>
 #include <array>
 #include <cmath>

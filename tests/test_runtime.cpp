@@ -119,7 +119,7 @@ TEST_CASE("a diverging run stops with a message and keeps its rows", "[runtime]"
   CHECK(r.row_count() > 0);
 }
 
-TEST_CASE("state feedback tracks the driving cycle; rounding mode is restored", "[runtime]") {
+TEST_CASE("state feedback tracks the driving cycle and the rounding mode is restored", "[runtime]") {
   const SimResult r = run_json(motor(kSf));
   CHECK(!r.diverged);
   CHECK(r.metrics.rms_tracking_error < 0.05);  // rad, against a 20 rad/s cycle

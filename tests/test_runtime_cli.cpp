@@ -118,7 +118,7 @@ TEST_CASE("simulate: a diverging run exits 3 and keeps what it wrote", "[cli]") 
   CHECK(fs::file_size(dir / "out" / "trajectory.csv") > 100);
 }
 
-TEST_CASE("reproduce: unknown name exits 2; an experiment prints its rows as JSON", "[cli]") {
+TEST_CASE("reproduce: unknown name exits 2 and an experiment prints its rows as JSON", "[cli]") {
   const fs::path dir = scratch("reproduce");
   CHECK(run("reproduce nonsense --out " + dir.string()) == 2);
   int code = -1;

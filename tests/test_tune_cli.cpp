@@ -63,7 +63,7 @@ TEST_CASE("tune: a sliding-mode law's switching amplitude meets its closed-form 
   CHECK(j["objective"]["value"].get<double>() <= 20.55 * 1.001);
 }
 
-TEST_CASE("tune: same seed, same answer; --out writes the JSON atomically", "[tune-cli]") {
+TEST_CASE("tune: same seed gives the same answer and --out writes the JSON atomically", "[tune-cli]") {
   const std::string spec = write_spec(ito_spec(R"(, "search": {"global": "GN_CRS2_LM", "evaluations": 300})"));
   const fs::path out = scratch_dir() / "tuned.json";
   const CliRun a = sliver("tune '" + spec + "' --json --quiet --seed 3 --threads 2 --out '" + out.string() + "'");
@@ -120,7 +120,7 @@ TEST_CASE("tune: a simulation cost through the runtime", "[tune-cli]") {
   CHECK(j["certified"] == (r.code == 0));
 }
 
-TEST_CASE("tune: constraints that depend on the gains move the region; empty regions are not certified", "[tune-cli]") {
+TEST_CASE("tune: constraints that depend on the gains move the region and empty regions are not certified", "[tune-cli]") {
   // x <= 3a with the drift -a x + 0.5 (x + |x|): on x > 0, F = x^2 (1 - a + p^2/2) needs a > 1.72.
   const CliRun moving = sliver("tune '" + write_spec(R"json({"problem": {"states": {"x": [-10, 10]},
     "exclude": {"x": [-0.01, 0.01]}, "params": {"p": [-1.2, 1.2]}, "constants": {"a": 1},

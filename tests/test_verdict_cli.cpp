@@ -181,7 +181,7 @@ TEST_CASE("gnuplot runs without a shell: an output directory named it's works") 
   CHECK(fs::exists(out / "pave.json"));
 }
 
-TEST_CASE("an interrupted simulate writes no files; a finished one writes the whole set") {
+TEST_CASE("an interrupted simulate writes no files and a finished one writes the whole set") {
   const fs::path out = cli_scratch_dir() / "simulate_interrupted";
   fs::remove_all(out);
   const std::string scenario = write_scratch_file(

@@ -12,6 +12,7 @@
 #include "numerics/decimal.hpp"
 #include "verify/memory_budget.hpp"
 #include "verify/paver.hpp"
+#include "verify/certificate_json.hpp"
 #include "runtime/output_set.hpp"
 #include "verify/positive_definite.hpp"
 #include "verify/result_json.hpp"
@@ -31,6 +32,7 @@ struct PaveCliOptions {
   bool json = false;
   bool quiet = false;
   std::string max_memory;
+  std::string certificate;
 };
 
 std::vector<std::string> split_names(const std::string& text) {
@@ -101,8 +103,10 @@ int run_pave(const PaveCliOptions& o) {
   verify::PaveOptions options;
   std::vector<std::string> over, axes_names;
   std::vector<std::size_t> axes;
+  Json spec;
   try {
-    problem = verify::problem_from_json(load_spec(o.spec));
+    spec = load_spec(o.spec);
+    problem = verify::problem_from_json(spec);
     condition = verify::compile_condition(problem);
     over = split_names(o.over);
     if (over.empty()) throw std::invalid_argument("--over needs at least one parameter");
@@ -140,7 +144,23 @@ int run_pave(const PaveCliOptions& o) {
     std::cerr << "sliver pave: " << e.what() << "\n";
     return kExitBadInput;
   }
+  verify::CertificateTree tree;
+  if (!o.certificate.empty()) options.tree = &tree;
   const verify::PaveResult r = verify::pave_parameters(problem, condition, options);
+  if (!o.certificate.empty()) {
+    try {
+      verify::CertificateInfo info;
+      info.command = "pave";
+      info.paved = over;
+      info.claim = Json{{"certified", r.certified}, {"refuted", r.refuted}, {"undecided", r.undecided},
+                        {"vacuous", r.vacuous}};
+      info.seconds = r.seconds;
+      verify::write_file_atomically(o.certificate, dump_json(verify::certificate_json(spec, problem, tree, info), 1) + "\n");
+    } catch (const std::exception& e) {
+      std::cerr << "sliver pave: certificate: " << e.what() << "\n";
+      return 1;
+    }
+  }
   verify::PositiveDefiniteOptions pd;
   pd.min_width = options.min_width;
   pd.threads = options.threads;
@@ -193,6 +213,9 @@ void add_pave_command(CLI::App& cli, Action& action) {
   cmd->add_option("--axes", o->axes, "One or two paved parameters for the picture (default: the first two)");
   cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(integer_in(0, kMaxThreads));
   cmd->add_flag("--json", o->json, "Print the paving as JSON");
+  cmd->add_option("--certificate", o->certificate,
+                  "Write a replayable certificate (the paving and state trees with verdicts and witnesses) to "
+                  "this file; `sliver check FILE` replays it");
   cmd->add_flag("--quiet", o->quiet, "No progress on stderr");
   cmd->add_option("--max-memory", o->max_memory,
                   "Memory for paver boxes, bytes or with K/M/G suffix (default: half the physical memory); "

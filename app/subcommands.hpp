@@ -20,6 +20,7 @@ void add_simulate_command(CLI::App& cli, Action& action);
 void add_reproduce_command(CLI::App& cli, Action& action);
 void add_synth_command(CLI::App& cli, Action& action);
 void add_tune_command(CLI::App& cli, Action& action);
+void add_check_command(CLI::App& cli, Action& action);
 
 inline void register_subcommands(CLI::App& cli, Action& action) {
   add_eval_command(cli, action);
@@ -29,6 +30,7 @@ inline void register_subcommands(CLI::App& cli, Action& action) {
   add_reproduce_command(cli, action);
   add_synth_command(cli, action);
   add_tune_command(cli, action);
+  add_check_command(cli, action);
 }
 
 }  // namespace sliver::app

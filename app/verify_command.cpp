@@ -9,6 +9,7 @@
 #include "verify/spec_json.hpp"
 #include "numerics/decimal.hpp"
 #include "verify/branch_and_bound.hpp"
+#include "verify/certificate_json.hpp"
 #include "verify/memory_budget.hpp"
 #include "verify/result_json.hpp"
 
@@ -25,14 +26,17 @@ struct VerifyOptions {
   bool quiet = false;
   bool natural_only = false;
   std::string max_memory;
+  std::string certificate;
 };
 
 int run_verify(const VerifyOptions& o) {
   verify::ItoProblem problem;
   verify::CompiledCondition condition;
   verify::CertifyOptions options;
+  Json spec;
   try {
-    problem = verify::problem_from_json(load_spec(o.spec));
+    spec = load_spec(o.spec);
+    problem = verify::problem_from_json(spec);
     condition = verify::compile_condition(problem);
     options.max_memory = o.max_memory.empty() ? verify::default_memory_budget() : verify::parse_memory_size(o.max_memory);
   } catch (const std::exception& e) {
@@ -44,7 +48,21 @@ int run_verify(const VerifyOptions& o) {
   options.threads = o.threads;
   options.quiet = o.quiet;
   if (o.natural_only) options.enclosure = {false, false};
+  verify::CertificateTree tree;
+  if (!o.certificate.empty()) options.tree = &tree;
   const verify::CertifyResult r = verify::certify_ito_condition(problem, condition, options);
+  if (!o.certificate.empty()) {
+    try {
+      verify::CertificateInfo info;
+      info.command = "verify";
+      info.claim = Json{{"status", verify::to_string(r.status)}};
+      info.seconds = r.seconds;
+      verify::write_file_atomically(o.certificate, dump_json(verify::certificate_json(spec, problem, tree, info), 1) + "\n");
+    } catch (const std::exception& e) {
+      std::cerr << "sliver verify: certificate: " << e.what() << "\n";
+      return 1;
+    }
+  }
   if (o.json) {
     std::cout << dump_json(verify::certify_result_json(problem, r), -1) << "\n";
   } else {
@@ -91,6 +109,9 @@ void add_verify_command(CLI::App& cli, Action& action) {
   cmd->add_option("--max-memory", o->max_memory,
                   "Memory for queued boxes, bytes or with K/M/G suffix (default: half the physical memory); "
                   "when reached the rest stays undecided (unknown)");
+  cmd->add_option("--certificate", o->certificate,
+                  "Write a replayable certificate (the box tree with verdicts and witnesses) to this file; "
+                  "`sliver check FILE` replays it");
   cmd->add_flag("--natural-only", o->natural_only, "Use only the natural interval extension (no affine, no centered form)");
   cmd->callback([&action, o] { action = [o] { return run_verify(*o); }; });
 }

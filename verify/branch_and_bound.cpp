@@ -142,8 +142,10 @@ std::optional<std::size_t> BoxProcessor::choose_split(const Box& box, const BoxE
 
 BoxOutcome BoxProcessor::process(const Box& box, const std::vector<SideRole>& roles) {
   BoxOutcome out;
-  if (inside_exclude(box) || violates_constraint(box)) {
+  const bool excluded = inside_exclude(box);
+  if (excluded || violates_constraint(box)) {
     out.verdict = BoxVerdict::discarded;
+    out.method = excluded ? LeafMethod::exclude_box : LeafMethod::constraint;
     return out;
   }
   BoxEnclosure& e = evaluator_.enclose(box);
@@ -151,6 +153,7 @@ BoxOutcome BoxProcessor::process(const Box& box, const std::vector<SideRole>& ro
   if (proved()) {
     out.verdict = BoxVerdict::proved;
     out.sup = e.value.upper();
+    out.method = LeafMethod::interval;
     return out;
   }
   if (!is_empty(e.center_value) && e.center_value.upper() >= 0) {
@@ -158,6 +161,7 @@ BoxOutcome BoxProcessor::process(const Box& box, const std::vector<SideRole>& ro
     if (auto w = check_witness(candidate_, box, {})) {
       out.verdict = BoxVerdict::refuted;
       out.witness = std::move(w);
+      out.method = LeafMethod::witness_center;
       return out;
     }
   }
@@ -177,6 +181,7 @@ BoxOutcome BoxProcessor::process(const Box& box, const std::vector<SideRole>& ro
       if (auto w = check_witness(vertex, box, {})) {
         out.verdict = BoxVerdict::refuted;
         out.witness = std::move(w);
+        out.method = LeafMethod::witness_vertex;
         return out;
       }
     }
@@ -185,6 +190,7 @@ BoxOutcome BoxProcessor::process(const Box& box, const std::vector<SideRole>& ro
   if (proved()) {
     out.verdict = BoxVerdict::proved;
     out.sup = e.value.upper();
+    out.method = LeafMethod::affine;
     return out;
   }
   double at = 0;
@@ -202,6 +208,7 @@ BoxOutcome BoxProcessor::process(const Box& box, const std::vector<SideRole>& ro
   const auto d = choose_split(box, e, roles);
   if (!d) {
     out.verdict = BoxVerdict::undecided;
+    out.method = LeafMethod::min_width;
     return out;
   }
   out.split_dim = *d;
@@ -230,6 +237,13 @@ CertifyResult certify_ito_condition(const ItoProblem& problem, const CompiledCon
 
   std::vector<Box> wave{root};
   std::vector<BoxOutcome> outcomes;
+  // Certificate recording: the tree node of each box of the wave (empty when not recording).
+  CertificateTree* tree = options.tree;
+  std::vector<CertificateTree::NodeId> ids, next_ids;
+  if (tree) ids.push_back(tree->start(root));
+  auto record = [&](std::size_t i, LeafVerdict v, LeafMethod m) {
+    if (tree) tree->leaf(ids[i], v, m);
+  };
   std::size_t processed = 0;
   double proved_volume = 0, undecided_volume = 0;
   const std::size_t box_bytes = bytes_per_box(root.size());
@@ -241,19 +255,25 @@ CertifyResult certify_ito_condition(const ItoProblem& problem, const CompiledCon
     throw_if_interrupted();
     processed += wave.size();
     std::vector<Box> next;
+    next_ids.clear();
     for (std::size_t i = 0; i < wave.size(); ++i) {
       BoxOutcome& o = outcomes[i];
       switch (o.verdict) {
         case BoxVerdict::proved:
+          record(i, LeafVerdict::proved, o.method);
           ++result.boxes.proved;
           proved_volume += box_volume(wave[i]);
           result.margin = std::max(result.margin, o.sup);
           break;
         case BoxVerdict::refuted:
           ++result.boxes.refuted;
+          if (tree) tree->leaf(ids[i], LeafVerdict::refuted, o.method, o.witness->point);
           if (!result.witness) result.witness = std::move(o.witness);
           break;
-        case BoxVerdict::discarded: ++result.boxes.discarded; break;
+        case BoxVerdict::discarded:
+          record(i, o.method == LeafMethod::exclude_box ? LeafVerdict::excluded : LeafVerdict::constraint, o.method);
+          ++result.boxes.discarded;
+          break;
         case BoxVerdict::split:
         case BoxVerdict::split_frozen:
           // Two waves (this one and the next) are alive at once: both count against the memory budget.
@@ -261,11 +281,18 @@ CertifyResult certify_ito_condition(const ItoProblem& problem, const CompiledCon
             if (result.budget_exhausted.empty() || result.budget_exhausted == "boxes") result.budget_exhausted = "memory";
             ++result.boxes.undecided;
             undecided_volume += box_volume(wave[i]);
+            record(i, LeafVerdict::undecided, LeafMethod::budget);
             break;
+          }
+          if (tree) {
+            const auto [lo, hi] = tree->split(ids[i], wave[i], o.children[0], o.split_dim, problem.exclude);
+            next_ids.push_back(lo);
+            next_ids.push_back(hi);
           }
           for (auto& c : o.children) next.push_back(std::move(c));
           break;
         case BoxVerdict::undecided:
+          record(i, LeafVerdict::undecided, o.method);
           ++result.boxes.undecided;
           undecided_volume += box_volume(wave[i]);
           break;
@@ -284,6 +311,7 @@ CertifyResult certify_ito_condition(const ItoProblem& problem, const CompiledCon
       break;
     }
     wave = std::move(next);
+    std::swap(ids, next_ids);
     const auto now = Clock::now();
     if (!options.quiet && now - start > std::chrono::seconds(1) && now - last_report > std::chrono::milliseconds(500)) {
       std::cerr << "verify: " << processed << " boxes processed, " << wave.size() << " pending, "

@@ -21,6 +21,7 @@
 
 #include "verify/box.hpp"
 #include "verify/box_enclosure.hpp"
+#include "verify/certificate_tree.hpp"
 #include "verify/ito_problem.hpp"
 #include "verify/memory_budget.hpp"
 
@@ -39,6 +40,8 @@ struct CertifyOptions {
   std::size_t max_memory = default_memory_budget();
   bool prove_positive_definite = true;          // check V > 0 (sets CertifyResult::lyapunov)
   std::size_t positive_definite_boxes = 200'000;  // box budget of that check
+  // When set, every box's outcome is recorded there (verify/certificate_tree); null: no recording.
+  CertificateTree* tree = nullptr;
 };
 
 struct Witness {
@@ -87,6 +90,7 @@ struct BoxOutcome {
   std::optional<Witness> witness;    // refuted boxes
   std::size_t split_dim = 0;         // split boxes
   std::vector<Box> children;         // split boxes
+  LeafMethod method = LeafMethod::none;  // what decided the box (for certificates)
 };
 
 // Decides one box: region test, enclosure, witness test at the midpoint, split choice.

@@ -6,6 +6,7 @@
 #include "verify/memory_budget.hpp"
 
 #include <chrono>
+#include <memory>
 #include <optional>
 #include <iostream>
 #include <stdexcept>
@@ -31,12 +32,13 @@ struct InnerOutcome {
   double margin = -kInf;
   std::optional<Witness> witness;
   bool whole = false;
+  std::shared_ptr<CertificateTree> tree;  // certified and vacuous boxes, when recording
 };
 
 class InnerSolver {
  public:
   InnerSolver(const ItoProblem& problem, const CompiledCondition& condition, const PaveOptions& options)
-      : options_(options), processor_(problem, condition, options.enclosure, options.min_width),
+      : problem_(problem), options_(options), processor_(problem, condition, options.enclosure, options.min_width),
         base_(initial_box(problem)) {}
 
   InnerOutcome run(const Box& paved_box) {
@@ -60,6 +62,13 @@ class InnerSolver {
       return std::size_t{0};
     };
     InnerOutcome out;
+    // Recording: the state tree of this paver box, and the tree node of each stacked box.
+    std::shared_ptr<CertificateTree> tree;
+    std::vector<CertificateTree::NodeId> ids;
+    if (options_.tree) {
+      tree = std::make_shared<CertificateTree>();
+      ids.push_back(tree->start(root));
+    }
     std::vector<Box> stack{std::move(root)};
     std::size_t count = 0;
     bool undecided = false, any_proved = false;
@@ -67,6 +76,11 @@ class InnerSolver {
     while (!stack.empty() && !interrupted()) {
       Box box = std::move(stack.back());
       stack.pop_back();
+      CertificateTree::NodeId id = 0;
+      if (tree) {
+        id = ids.back();
+        ids.pop_back();
+      }
       if (++count > options_.max_inner_boxes) {
         undecided = true;
         break;
@@ -76,8 +90,13 @@ class InnerSolver {
         case BoxVerdict::proved:
           out.margin = std::max(out.margin, o.sup);
           any_proved = true;
+          if (tree) tree->leaf(id, LeafVerdict::proved, o.method);
           break;
-        case BoxVerdict::discarded: break;
+        case BoxVerdict::discarded:
+          if (tree)
+            tree->leaf(id, o.method == LeafMethod::exclude_box ? LeafVerdict::excluded : LeafVerdict::constraint,
+                       o.method);
+          break;
         case BoxVerdict::refuted: {
           if (auto whole = processor_.refute_for_all(box, roles)) {
             out.cls = PaveClass::refuted;
@@ -94,6 +113,11 @@ class InnerSolver {
           out.split_side = paved_index(o.split_dim);
           return out;
         case BoxVerdict::split:
+          if (tree) {
+            const auto [lo, hi] = tree->split(id, box, o.children[0], o.split_dim, problem_.exclude);
+            ids.push_back(hi);
+            ids.push_back(lo);
+          }
           for (auto it = o.children.rbegin(); it != o.children.rend(); ++it) stack.push_back(std::move(*it));
           break;
         case BoxVerdict::undecided: undecided = true; break;
@@ -103,6 +127,7 @@ class InnerSolver {
     if (!point_witness && !undecided) {
       // Every box discarded: these parameters leave the region empty, nothing was proved.
       out.cls = any_proved ? PaveClass::certified : PaveClass::vacuous;
+      out.tree = std::move(tree);
       return out;
     }
     if (widest) {  // mixed or undecided: a narrower parameter box may decide
@@ -118,6 +143,7 @@ class InnerSolver {
   }
 
  private:
+  const ItoProblem& problem_;
   const PaveOptions& options_;
   BoxProcessor processor_;
   Box base_;
@@ -145,6 +171,15 @@ PaveResult pave_parameters(const ItoProblem& problem, const CompiledCondition& c
   PaveResult result;
   std::vector<Box> wave{paved_root};
   std::vector<InnerOutcome> outcomes;
+  // Certificate recording: the tree node of each paver box of the wave (empty when not recording).
+  CertificateTree* tree = options.tree;
+  std::vector<CertificateTree::NodeId> ids, next_ids;
+  if (tree) ids.push_back(tree->start(full));
+  auto full_box = [&](const Box& paved_box) {
+    Box b = full;
+    for (std::size_t k = 0; k < options.paved.size(); ++k) b[options.paved[k]] = paved_box[k];
+    return b;
+  };
   std::size_t processed = 0;
   // A paver box in a wave and in the results, plus its inner search's stack (one per thread).
   const std::size_t box_bytes = bytes_per_box(paved_root.size()) + sizeof(PavedBox);
@@ -155,6 +190,7 @@ PaveResult pave_parameters(const ItoProblem& problem, const CompiledCondition& c
     throw_if_interrupted();
     processed += wave.size();
     std::vector<Box> next;
+    next_ids.clear();
     for (std::size_t i = 0; i < wave.size(); ++i) {
       InnerOutcome& o = outcomes[i];
       const bool memory_left = options.max_memory == 0 ||
@@ -167,6 +203,11 @@ PaveResult pave_parameters(const ItoProblem& problem, const CompiledCondition& c
       }
       if (o.split) {
         auto [lo, hi] = bisect_box(wave[i], o.split_side);
+        if (tree) {
+          const auto [a, b] = tree->split(ids[i], full_box(wave[i]), full_box(lo), options.paved[o.split_side], problem.exclude);
+          next_ids.push_back(a);
+          next_ids.push_back(b);
+        }
         next.push_back(std::move(lo));
         next.push_back(std::move(hi));
         continue;
@@ -177,6 +218,13 @@ PaveResult pave_parameters(const ItoProblem& problem, const CompiledCondition& c
       pb.margin = o.margin;
       pb.witness = std::move(o.witness);
       pb.witness_for_whole_box = o.whole;
+      if (tree) {
+        if (o.tree && (o.cls == PaveClass::certified || o.cls == PaveClass::vacuous)) tree->graft(ids[i], *o.tree);
+        else if (o.cls == PaveClass::refuted && pb.witness)
+          tree->leaf(ids[i], o.whole ? LeafVerdict::refuted_whole : LeafVerdict::refuted,
+                     o.whole ? LeafMethod::whole_box : LeafMethod::none, pb.witness->point);
+        else tree->leaf(ids[i], LeafVerdict::undecided, LeafMethod::budget);
+      }
       result.boxes.push_back(std::move(pb));
     }
     for (Box& b : over) {
@@ -185,6 +233,7 @@ PaveResult pave_parameters(const ItoProblem& problem, const CompiledCondition& c
       result.boxes.push_back(std::move(pb));
     }
     wave = std::move(next);
+    std::swap(ids, next_ids);
     const auto now = Clock::now();
     if (!options.quiet && now - start > std::chrono::seconds(1) && now - last_report > std::chrono::milliseconds(500)) {
       std::cerr << "pave: " << processed << " parameter boxes processed, " << wave.size() << " pending\n";

@@ -29,6 +29,9 @@ struct PaveOptions {
   int threads = 0;                         // 0: all cores
   bool quiet = false;
   std::size_t max_memory = default_memory_budget();  // bytes for queued and finished paver boxes; 0: no limit
+  // When set, the paver tree and the state trees of the certified and vacuous paver boxes are recorded
+  // there as one tree over all variables (verify/certificate_tree); null: no recording.
+  CertificateTree* tree = nullptr;
 };
 
 enum class PaveClass { certified, refuted, undecided, vacuous };

@@ -1,0 +1,67 @@
+// sliver check: replays a certificate written by `sliver verify --certificate` or `sliver pave
+// --certificate` with the independent checker (check/): exit 0 when every claim is confirmed, 1 when
+// one is not (the first failing item is named), 2 for a file that is not a certificate.
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "app/subcommands.hpp"
+#include "check/replay.hpp"
+#include "numerics/decimal.hpp"
+
+namespace sliver::app {
+
+namespace {
+
+struct CheckOptions {
+  std::string file;
+  std::size_t max_boxes_per_leaf = 4096;
+};
+
+int run_check(const CheckOptions& o) {
+  std::ifstream in(o.file, std::ios::binary);
+  if (!in) {
+    std::cerr << "sliver check: cannot read '" << o.file << "'\n";
+    return kExitBadInput;
+  }
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  check::ReplayReport r;
+  try {
+    check::ReplayOptions options;
+    options.max_boxes_per_leaf = o.max_boxes_per_leaf;
+    r = check::replay_certificate(Json::parse(text), options);
+  } catch (const std::exception& e) {
+    std::cerr << "sliver check: " << o.file << ": " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  if (!r.confirmed) {
+    std::cerr << "sliver check: rejected: " << r.failure << "\n";
+    std::cout << "certificate: rejected\n";
+    return 1;
+  }
+  std::cout << "certificate: confirmed (" << r.command << ": " << r.status << ")\n"
+            << "leaves: " << r.leaves << " (" << r.counts[0] << " proved, " << r.counts[1] + r.counts[5] << " refuted, "
+            << r.counts[2] << " excluded, " << r.counts[3] << " constraint, " << r.counts[4] << " undecided)\n"
+            << "checker boxes: " << r.checker_boxes << " (" << r.split_leaves << " leaves split further)\n"
+            << "bytes per leaf: " << format_double(r.leaves ? static_cast<double>(text.size()) / static_cast<double>(r.leaves) : 0.0)
+            << "\n"
+            << "replay seconds: " << format_double(r.seconds) << " (proof: " << format_double(r.proof_seconds) << ")\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_check_command(CLI::App& cli, Action& action) {
+  auto o = std::make_shared<CheckOptions>();
+  CLI::App* cmd = cli.add_subcommand("check", "Replay a certificate with the independent checker (exit 0 confirmed, 1 rejected)");
+  cmd->add_option("file", o->file, "Certificate file written by verify/pave --certificate")->required();
+  cmd->add_option("--max-boxes-per-leaf", o->max_boxes_per_leaf,
+                  "Boxes the checker may bisect a leaf into when its enclosures do not confirm it at once")
+      ->default_val(4096)
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 30));
+  cmd->callback([&action, o] { action = [o] { return run_check(*o); }; });
+}
+
+}  // namespace sliver::app

@@ -1,0 +1,212 @@
+// Replayable certificates: verify and pave runs write them, the independent checker (check/) confirms
+// them, and tampered ones are rejected naming what fails.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+
+#include "app/builtin_specs.hpp"
+#include "check/replay.hpp"
+#include "cli_run.hpp"
+#include "numerics/json_decimal.hpp"
+#include "verify/branch_and_bound.hpp"
+#include "verify/certificate_json.hpp"
+#include "verify/paver.hpp"
+#include "verify/spec_json.hpp"
+
+using namespace sliver;
+
+namespace {
+
+// The certificate of a verify run, read back from its JSON text (as `sliver check` reads a file).
+Json verify_certificate(const Json& spec, verify::CertificateStatus expected) {
+  const verify::ItoProblem problem = verify::problem_from_json(spec);
+  const verify::CompiledCondition condition = verify::compile_condition(problem);
+  verify::CertifyOptions options;
+  options.quiet = true;
+  options.threads = 1;
+  options.min_width = problem.min_width;
+  verify::CertificateTree tree;
+  options.tree = &tree;
+  const verify::CertifyResult r = verify::certify_ito_condition(problem, condition, options);
+  REQUIRE(r.status == expected);
+  verify::CertificateInfo info;
+  info.command = "verify";
+  info.claim = Json{{"status", verify::to_string(r.status)}};
+  return Json::parse(dump_json(verify::certificate_json(spec, problem, tree, info), 1));
+}
+
+Json pave_certificate(const Json& spec, const std::string& over) {
+  const verify::ItoProblem problem = verify::problem_from_json(spec);
+  const verify::CompiledCondition condition = verify::compile_condition(problem);
+  verify::PaveOptions options;
+  options.quiet = true;
+  options.threads = 1;
+  options.paved = {problem.states.size()};
+  options.tolerance = width(problem.params[0].outer) / 16;
+  options.min_width = problem.min_width;
+  verify::CertificateTree tree;
+  options.tree = &tree;
+  const verify::PaveResult r = verify::pave_parameters(problem, condition, options);
+  REQUIRE(r.certified > 0);
+  REQUIRE(r.refuted > 0);
+  verify::CertificateInfo info;
+  info.command = "pave";
+  info.paved = {over};
+  info.claim = Json{{"certified", r.certified}, {"refuted", r.refuted}, {"undecided", r.undecided}, {"vacuous", r.vacuous}};
+  return Json::parse(dump_json(verify::certificate_json(spec, problem, tree, info), 1));
+}
+
+std::string hex(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%a", v);
+  return buf;
+}
+
+bool rejected_with(const Json& cert, const std::string& fragment) {
+  const check::ReplayReport r = check::replay_certificate(cert);
+  INFO("failure: " << r.failure);
+  return !r.confirmed && r.failure.find(fragment) != std::string::npos;
+}
+
+// A spec with a decimal constant that no double equals.
+const char* kDecimalSpec = R"({
+  "states": {"x": [-1, 1]},
+  "exclude": {"x": [-0.1, 0.1]},
+  "constants": {"a": 0.1},
+  "drift": ["-x + a*x"],
+  "V": "0.5*x^2"
+})";
+
+}  // namespace
+
+TEST_CASE("certificates of proved, refuted and paving runs are confirmed by the checker") {
+  const Json proved = verify_certificate(app::load_spec("builtin:vanderpol"), verify::CertificateStatus::proved);
+  check::ReplayReport r = check::replay_certificate(proved);
+  INFO(r.failure);
+  CHECK(r.confirmed);
+  CHECK(r.status == "proved");
+  CHECK(r.counts[0] > 0);
+  CHECK(r.counts[3] > 0);  // constraint leaves
+
+  const Json refuted = verify_certificate(app::load_spec("builtin:ito-scalar-wide"), verify::CertificateStatus::refuted);
+  r = check::replay_certificate(refuted);
+  CHECK(r.confirmed);
+  CHECK(r.status == "refuted");
+
+  const Json paving = pave_certificate(app::load_spec("builtin:ito-scalar-pave"), "p");
+  r = check::replay_certificate(paving);
+  INFO(r.failure);
+  CHECK(r.confirmed);
+  CHECK(r.command == "pave");
+  CHECK(r.status.find("certified") != std::string::npos);
+}
+
+TEST_CASE("tampered certificates are rejected, naming the first failing item") {
+  const Json proved = verify_certificate(app::load_spec("builtin:vanderpol"), verify::CertificateStatus::proved);
+  REQUIRE(check::replay_certificate(proved).confirmed);
+
+  SECTION("a leaf removed") {
+    Json c = proved;
+    std::vector<std::uint8_t> bytes = verify::unpack_bytes(c["tree"]["data"].get<std::string>());
+    bytes.pop_back();  // the last leaf of the preorder
+    c["tree"]["data"] = verify::pack_bytes(bytes);
+    c["tree"]["bytes"] = bytes.size();
+    CHECK(rejected_with(c, "incomplete"));
+  }
+  SECTION("a bound changed") {
+    Json c = proved;
+    Json& enclosure = c["problem"]["states"][0]["enclosure"];
+    const double hi = std::strtod(enclosure[1].get<std::string>().c_str(), nullptr);
+    enclosure[1] = hex(hi * 0.5);
+    CHECK(rejected_with(c, "upper bound is below the written"));
+  }
+  SECTION("a state range widened along with its enclosure") {
+    Json c = proved;
+    Json& s = c["problem"]["states"][0];
+    s["range"][1] = "5";
+    s["enclosure"][1] = hex(5.0);
+    CHECK(rejected_with(c, "tree root"));
+  }
+  SECTION("a verdict flipped") {
+    Json c = verify_certificate(app::load_spec("builtin:ito-scalar-wide"), verify::CertificateStatus::refuted);
+    std::vector<std::uint8_t> bytes = verify::unpack_bytes(c["tree"]["data"].get<std::string>());
+    // Leaf 0 (refuted) flipped to proved, its witness dropped and the claim made "proved".
+    std::size_t first_leaf = 0;
+    while (!(bytes[first_leaf] & 0x80)) first_leaf += 2;
+    bytes[first_leaf] = 0x80 | (0 << 4) | 1;
+    bytes.back() = 0x80 | (0 << 4) | 1;
+    c["tree"]["data"] = verify::pack_bytes(bytes);
+    c["tree"]["witnesses"] = Json::array();
+    c["claim"]["status"] = "proved";
+    CHECK(rejected_with(c, "leaf 0 (proved): not confirmed"));
+  }
+  SECTION("a witness moved") {
+    Json c = verify_certificate(app::load_spec("builtin:ito-scalar-wide"), verify::CertificateStatus::refuted);
+    // F = x^2 (p^2/2 - 1) is negative for p < sqrt(2): the moved witness no longer violates anything.
+    c["tree"]["witnesses"][0]["point"][1] = hex(1.401);
+    CHECK(rejected_with(c, "leaf 0: F >= 0 is not confirmed"));
+  }
+  SECTION("a paving's parameter range widened") {
+    Json c = pave_certificate(app::load_spec("builtin:ito-scalar-pave"), "p");
+    Json& p = c["problem"]["params"][0];
+    p["range"][1] = "3";
+    p["enclosure"][1] = hex(3.0);
+    CHECK(rejected_with(c, "tree root"));
+  }
+}
+
+TEST_CASE("a decimal literal replays only with the enclosure that the proof used") {
+  const Json spec = parse_json_keeping_decimals(kDecimalSpec);
+  const Json cert = verify_certificate(spec, verify::CertificateStatus::proved);
+  const Json& a = cert["problem"]["constants"]["a"];
+  REQUIRE(a["value"] == "0.1");
+  // The proof used [prev(0.1), next(0.1)], not the double nearest 0.1.
+  CHECK(a["enclosure"][0] != a["enclosure"][1]);
+  REQUIRE(check::replay_certificate(cert).confirmed);
+
+  SECTION("the enclosure replaced by the double") {
+    Json c = cert;
+    c["problem"]["constants"]["a"]["enclosure"] = Json::array({hex(0.1), hex(0.1)});
+    CHECK(rejected_with(c, "constants.a: the recorded enclosure does not contain 0.1"));
+  }
+  SECTION("the literal replaced by the double's decimal digits and the enclosure by that double") {
+    Json c = cert;
+    c["problem"]["constants"]["a"] = Json{{"value", "0.1000000000000000055511151231257827"},
+                                          {"enclosure", Json::array({hex(0.1), hex(0.1)})}};
+    CHECK(rejected_with(c, "does not contain 0.1000000000000000055511151231257827"));
+  }
+  SECTION("the literal changed within the kept enclosure: checked as written") {
+    Json c = cert;
+    c["problem"]["constants"]["a"]["value"] = "0.1000000000000000055511151231257827";
+    const check::ReplayReport r = check::replay_certificate(c);
+    CHECK(r.confirmed);  // its value lies in the enclosure the proof covered, and the checker re-proves it
+  }
+}
+
+TEST_CASE("sliver check exit codes: 0 confirmed, 1 rejected, 2 not a certificate") {
+  const auto spec = sliver_test::write_scratch_file(kDecimalSpec);
+  const auto cert = sliver_test::cli_scratch_dir() / "decimal.cert";
+  const auto v = sliver_test::run_sliver("verify '" + spec + "' --quiet --certificate '" + cert.string() + "'");
+  REQUIRE(v.code == 0);
+  const auto ok = sliver_test::run_sliver("check '" + cert.string() + "'");
+  CHECK(ok.code == 0);
+  CHECK(ok.out.find("certificate: confirmed (verify: proved)") != std::string::npos);
+
+  Json c = Json::parse(sliver_test::read_text(cert));
+  c["claim"]["status"] = "vacuous";
+  const auto bad = sliver_test::write_scratch_file(c.dump());
+  const auto rejected = sliver_test::run_sliver("check '" + bad + "'");
+  CHECK(rejected.code == 1);
+  CHECK(sliver_test::is_one_line(rejected.err));
+  CHECK(rejected.err.find("claim: status vacuous") != std::string::npos);
+
+  const auto junk = sliver_test::write_scratch_file("{\"format\": \"sliver-certificate\", \"version\": 7}");
+  const auto malformed = sliver_test::run_sliver("check '" + junk + "'");
+  CHECK(malformed.code == 2);
+  CHECK(sliver_test::is_one_line(malformed.err));
+
+  const auto pave_cert = sliver_test::cli_scratch_dir() / "pave.cert";
+  const auto p = sliver_test::run_sliver("pave builtin:ito-scalar-pave --over p --quiet --certificate '" + pave_cert.string() + "'");
+  REQUIRE(p.code == 0);
+  CHECK(sliver_test::run_sliver("check '" + pave_cert.string() + "'").code == 0);
+}

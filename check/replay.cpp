@@ -151,6 +151,8 @@ std::vector<std::uint8_t> decode_tree(const std::string& text, std::size_t expec
       z.push_back(static_cast<std::uint8_t>((acc >> bits) & 0xFF));
     }
   }
+  // zlib expands by at most about 1032:1, so a larger count is not this data's.
+  if (expected > 1100 * z.size() + 64) malformed("tree.bytes: larger than tree.data can hold");
   std::vector<std::uint8_t> out(expected + 1);
   uLongf size = static_cast<uLongf>(out.size());
   if (uncompress(out.data(), &size, z.data(), static_cast<uLong>(z.size())) != Z_OK)

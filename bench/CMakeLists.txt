@@ -12,6 +12,7 @@ target_link_libraries(bench_numerics PRIVATE sliver_numerics benchmark::benchmar
 # bench_verify: the verifier's reference problems in-process (docs/benchmarks.md).
 add_executable(bench_verify bench_verify.cpp)
 target_link_libraries(bench_verify PRIVATE sliver_all benchmark::benchmark)
+target_compile_definitions(bench_verify PRIVATE SLIVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # bench/scaling/*.json
 
 # bench_tuning: the built-in `sliver tune` specs in-process (docs/synthesis.md, "Tuning").
 add_executable(bench_tuning bench_tuning.cpp)

@@ -1,9 +1,15 @@
 // bench_verify: time to decide the built-in verify problems in-process (start-up and parsing not
 // counted), boxes processed, with all enclosures versus the natural interval extension only, and with
-// 1 versus 2 threads; the largest certified Van der Pol level c by bisection; the Itô paving.
+// 1 versus 2 threads; the largest certified Van der Pol level c by bisection; the Itô paving; the
+// scaling family bench/scaling/family_nN.json (N = 2..8 states): boxes, seconds per box, and the growth
+// of the box count per added state (boxes(N) / boxes(N - 1)), on 1 and 2 threads.
 // Run: build/bench/bench_verify --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include "app/builtin_specs.hpp"
@@ -84,6 +90,32 @@ void BM_VanDerPol_largest_c(benchmark::State& state) {
   state.counters["certified_c"] = best;
 }
 
+std::string family_text(int n) {
+  const std::string path = std::string(SLIVER_SOURCE_DIR) + "/bench/scaling/family_n" + std::to_string(n) + ".json";
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("bench_verify: cannot read " + path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Box counts by N (they do not depend on the thread count), for the growth factor.
+std::map<int, double>& family_boxes() {
+  static std::map<int, double> boxes;
+  return boxes;
+}
+
+void BM_Family(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const int threads = static_cast<int>(state.range(1));
+  certify(state, family_text(n), false, threads);
+  const double boxes = state.counters["boxes"];
+  state.counters["s_per_box"] = benchmark::Counter(boxes, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  family_boxes()[n] = boxes;
+  if (auto it = family_boxes().find(n - 1); it != family_boxes().end() && it->second > 0)
+    state.counters["growth"] = boxes / it->second;
+}
+
 void BM_ItoPaving_1e4(benchmark::State& state) {
   const Problem p = load(app::builtin_spec_text("ito-scalar-pave"));
   verify::PaveOptions o;
@@ -112,4 +144,6 @@ BENCHMARK(BM_MotorRig_natural)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MotorRig_2threads)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ItoPaving_1e4)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_VanDerPol_largest_c)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_Family)->ArgNames({"n", "threads"})->ArgsProduct({{2, 3, 4, 5, 6}, {1, 2}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Family)->ArgNames({"n", "threads"})->ArgsProduct({{7, 8}, {1, 2}})->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_MAIN();

@@ -373,6 +373,19 @@ Affine Affine::from_interval(const Interval& x) { return AffineOps::make_symbol(
 Affine Affine::from_interval(const Interval& x, NoiseIndex symbol) { return AffineOps::make_symbol(x, symbol, false); }
 Affine Affine::empty() { return AffineOps::make_empty(); }
 
+Affine Affine::from_terms(double center, std::span<const AffineTerm> terms) {
+  if (!std::isfinite(center)) throw std::invalid_argument("Affine::from_terms: the center is not finite");
+  Affine z;
+  z.center_ = center;
+  z.terms_.reserve(terms.size());
+  for (std::size_t k = 0; k < terms.size(); ++k) {
+    if (!std::isfinite(terms[k].coefficient) || (k > 0 && terms[k].index <= terms[k - 1].index))
+      throw std::invalid_argument("Affine::from_terms: terms must have finite coefficients and increasing indices");
+    if (terms[k].coefficient != 0.0) z.terms_.push_back(terms[k]);
+  }
+  return z;
+}
+
 Interval Affine::to_interval() const {
   switch (state_) {
     case State::empty:

@@ -175,6 +175,9 @@ class Affine {
   // in the same computation, i.e. below the AffineNoiseScope start).
   static Affine from_interval(const Interval& x, NoiseIndex symbol);
   static Affine empty();
+  // center + sum terms[k].coefficient * eps_{terms[k].index}: indices strictly increasing, finite
+  // coefficients (zeros are dropped). Throws std::invalid_argument otherwise.
+  static Affine from_terms(double center, std::span<const AffineTerm> terms);
 
   // Sound enclosure of every value of the form (outward rounded); empty interval for the empty form.
   Interval to_interval() const;

@@ -2,8 +2,35 @@
 
 namespace sliver::verify {
 
+namespace {
+
+// Only sums and products: the one-error-term affine form loses nothing that matters there (the
+// correlations it drops are between rounding errors), while for a shared nonlinear subexpression
+// such as sin(x) used in several terms the linearisation error must stay one shared symbol.
+bool polynomial_tape(const expr::Tape& tape) {
+  for (const expr::Instruction& in : tape.instructions()) {
+    switch (in.op) {
+      case expr::Op::neg:
+      case expr::Op::add:
+      case expr::Op::sub:
+      case expr::Op::mul:
+      case expr::Op::sqr: break;
+      case expr::Op::pow_int:
+        if (in.immediate < 0) return false;
+        break;
+      default: return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
 BoxEvaluator::BoxEvaluator(const CompiledCondition& condition, EnclosureOptions options)
-    : condition_(condition), options_(options), constraint_ws_(condition.constraints.size()) {}
+    : condition_(condition),
+      options_(options),
+      constraint_ws_(condition.constraints.size()),
+      dense_affine_(condition.num_variables <= DenseAffine::kMaxSymbols && polynomial_tape(condition.value)) {}
 
 bool BoxEvaluator::defined_on(const Box& box) {
   return domain_holds(condition_.domain, box, guard_values_, guard_ws_);
@@ -69,6 +96,16 @@ BoxEnclosure& BoxEvaluator::enclose(const Box& box) {
 void BoxEvaluator::refine_with_affine(const Box& box, BoxEnclosure& e) {
   if (!options_.affine || condition_.single_use || is_empty(e.value) || e.value.upper() < 0) return;
   const std::size_t n = box.size();
+  if (dense_affine_ && n <= DenseAffine::kMaxSymbols) {
+    // One coefficient per variable and one accumulated error: O(n) per operation, no allocation.
+    dense_inputs_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) dense_inputs_[i] = DenseAffine::input(box[i], i);
+    DenseAffine out;
+    condition_.value.evaluate(dense_inputs_.data(), &out, dense_ws_);
+    const Interval a = out.to_interval();
+    if (!is_empty(a)) e.value = intersect(e.value, a);
+    return;
+  }
   AffineNoiseScope scope(n + 1);
   affine_inputs_.resize(n);
   for (std::size_t i = 0; i < n; ++i) affine_inputs_[i] = Affine::from_interval(box[i], i + 1);

@@ -1,12 +1,15 @@
 // Enclosures of the condition F over a box: the tightest of the natural interval extension, affine
 // arithmetic and the centered (mean-value) form with monotonicity, intersected. Also point values for
-// refutation and constraint enclosures.
+// refutation and constraint enclosures. The affine step uses sliver::DenseAffine (one coefficient per
+// variable, one accumulated error: O(n) per operation) when F is a polynomial in at most 16 variables,
+// and sliver::Affine (a fresh shared symbol per operation) otherwise.
 // Every result is a sound enclosure; call from inside an UpwardRounding scope. One evaluator per thread.
 #pragma once
 
 #include <vector>
 
 #include "numerics/affine.hpp"
+#include "numerics/affine_dense.hpp"
 #include "verify/box.hpp"
 #include "verify/ito_problem.hpp"
 
@@ -53,6 +56,9 @@ class BoxEvaluator {
   std::vector<Interval> guard_values_;
   std::vector<Interval> outputs_;
   std::vector<Affine> affine_inputs_;
+  expr::Workspace<DenseAffine> dense_ws_;
+  std::vector<DenseAffine> dense_inputs_;
+  bool dense_affine_ = false;  // a polynomial F: DenseAffine instead of Affine
   Box scratch_;
   BoxEnclosure enclosure_;
 };

@@ -20,16 +20,16 @@ class ErrorSum {
   double sub(double a, double b) { return note(a - b, -((-a) + b)); }
   double mul(double a, double b) { return note(a * b, -((-a) * b)); }
   double total() const { return error_; }
-  bool ok() const { return ok_ && std::isfinite(error_); }
+  // An overflow makes hi infinite (and hi - lo infinite or NaN), so one test at the end of an
+  // operation catches it; no branch per coefficient (the loops vectorise).
+  bool ok() const { return std::isfinite(error_); }
 
  private:
   double note(double hi, double lo) {
-    if (!std::isfinite(hi) || !std::isfinite(lo)) ok_ = false;
-    else error_ += hi - lo;
+    error_ += hi - lo;
     return hi;
   }
   double error_ = 0.0;
-  bool ok_ = true;
 };
 
 constexpr NoiseIndex kErrorX = DenseAffine::kMaxSymbols + 1;
@@ -96,10 +96,8 @@ struct DenseAffineOps {
     for (std::size_t i = 0; i < z.n_; ++i) {
       const double a = x.c_[i], b = y.c_[i];
       z.c_[i] = err.add(err.mul(y.center_, a), err.mul(x.center_, b));
-      if (a != 0.0 && b != 0.0) {
-        diagonal = err.add(diagonal, err.mul(a, b));
-        diagonal_abs = -((-diagonal_abs) - (-((-std::abs(a)) * std::abs(b))));
-      }
+      diagonal = err.add(diagonal, err.mul(a, b));
+      diagonal_abs = -((-diagonal_abs) - (-((-std::abs(a)) * std::abs(b))));
     }
     const double rx = radius(x), ry = radius(y);
     const double quadratic = std::max(rx * ry - (-((-diagonal_abs) * 0.5)), 0.0);

@@ -10,6 +10,7 @@
 #include "app/subcommands.hpp"
 #include "verify/spec_json.hpp"
 #include "numerics/decimal.hpp"
+#include "verify/distributed_cluster.hpp"
 #include "verify/memory_budget.hpp"
 #include "verify/paver.hpp"
 #include "runtime/output_set.hpp"
@@ -140,7 +141,9 @@ int run_pave(const PaveCliOptions& o) {
     std::cerr << "sliver pave: " << e.what() << "\n";
     return kExitBadInput;
   }
+  options.distributed = true;
   const verify::PaveResult r = verify::pave_parameters(problem, condition, options);
+  if (verify::distributed::worker_rank()) return kExitOk;  // rank 0 prints and writes the result
   verify::PositiveDefiniteOptions pd;
   pd.min_width = options.min_width;
   pd.threads = options.threads;

@@ -9,6 +9,7 @@
 #include "verify/spec_json.hpp"
 #include "numerics/decimal.hpp"
 #include "verify/branch_and_bound.hpp"
+#include "verify/distributed_cluster.hpp"
 #include "verify/memory_budget.hpp"
 #include "verify/result_json.hpp"
 
@@ -44,7 +45,9 @@ int run_verify(const VerifyOptions& o) {
   options.threads = o.threads;
   options.quiet = o.quiet;
   if (o.natural_only) options.enclosure = {false, false};
+  options.distributed = true;
   const verify::CertifyResult r = verify::certify_ito_condition(problem, condition, options);
+  if (verify::distributed::worker_rank()) return kExitOk;  // rank 0 prints the result
   if (o.json) {
     std::cout << dump_json(verify::certify_result_json(problem, r), -1) << "\n";
   } else {

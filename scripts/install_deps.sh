@@ -7,6 +7,7 @@ packages=(
   libboost-dev libeigen3-dev coinor-libipopt-dev libnlopt-cxx-dev catch2 libginac-dev
   nlohmann-json3-dev libcli11-dev libtbb-dev libmpfr-dev libgmp-dev gnuplot-nox
   libmpfi-dev libbenchmark-dev libslicot-dev libdsdp-dev libpagmo-dev
+  libopenmpi-dev openmpi-bin
   clang libclang-rt-14-dev
 )
 missing=()

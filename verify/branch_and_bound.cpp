@@ -1,6 +1,6 @@
 #include "verify/branch_and_bound.hpp"
 
-#include "verify/wave.hpp"
+#include "verify/distributed_wave.hpp"
 
 #include "numerics/interrupt.hpp"
 #include "verify/memory_budget.hpp"
@@ -224,9 +224,14 @@ CertifyResult certify_ito_condition(const ItoProblem& problem, const CompiledCon
   const Box root = initial_box(problem);
   const double total_volume = box_volume(root);
 
-  WaveExecutor executor(options.threads, 64, 16);
+  distributed::DistributedWaveExecutor executor(options.distributed, options.threads, 64, 16, 64, 16, "verify");
   tbb::enumerable_thread_specific<BoxProcessor> processors(
       [&] { return BoxProcessor(problem, condition, options.enclosure, options.min_width); });
+  auto decide = [](BoxProcessor& p, const Box& b) { return p.process(b); };
+  if (executor.is_worker()) {
+    executor.serve<BoxProcessor, BoxOutcome>(processors, decide);
+    return result;
+  }
 
   std::vector<Box> wave{root};
   std::vector<BoxOutcome> outcomes;
@@ -237,7 +242,7 @@ CertifyResult certify_ito_condition(const ItoProblem& problem, const CompiledCon
     const std::size_t budget = options.max_boxes > processed ? options.max_boxes - processed : 0;
     if (wave.size() > budget && result.budget_exhausted.empty()) result.budget_exhausted = "boxes";
     const std::vector<Box> over_budget = split_off_over_budget(wave, budget);
-    executor.run(wave, outcomes, processors, [](BoxProcessor& p, const Box& b) { return p.process(b); });
+    executor.run(wave, outcomes, processors, decide);
     throw_if_interrupted();
     processed += wave.size();
     std::vector<Box> next;
@@ -291,6 +296,7 @@ CertifyResult certify_ito_condition(const ItoProblem& problem, const CompiledCon
       last_report = now;
     }
   }
+  executor.finish(options.quiet);
   result.status = result.witness              ? CertificateStatus::refuted
                   : result.boxes.undecided > 0  ? CertificateStatus::unknown
                   : result.boxes.proved == 0    ? CertificateStatus::vacuous

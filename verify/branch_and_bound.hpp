@@ -39,6 +39,9 @@ struct CertifyOptions {
   std::size_t max_memory = default_memory_budget();
   bool prove_positive_definite = true;          // check V > 0 (sets CertifyResult::lyapunov)
   std::size_t positive_definite_boxes = 200'000;  // box budget of that check
+  // Under an MPI launcher, spread each wave over the ranks (verify/distributed_wave.hpp); rank 0 gets
+  // the result, the other ranks an empty one. No effect in a plain process.
+  bool distributed = false;
 };
 
 struct Witness {

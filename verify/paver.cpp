@@ -1,6 +1,6 @@
 #include "verify/paver.hpp"
 
-#include "verify/wave.hpp"
+#include "verify/distributed_wave.hpp"
 
 #include "numerics/interrupt.hpp"
 #include "verify/memory_budget.hpp"
@@ -32,6 +32,25 @@ struct InnerOutcome {
   std::optional<Witness> witness;
   bool whole = false;
 };
+
+// For the distributed executor (the fields above, bit for bit).
+void encode(distributed::ByteWriter& w, const InnerOutcome& o) {
+  w.put<std::uint8_t>(static_cast<std::uint8_t>(o.cls));
+  w.put<std::uint8_t>(o.split ? 1 : 0);
+  w.put<std::uint64_t>(o.split_side);
+  w.put(o.margin);
+  w.put_witness(o.witness);
+  w.put<std::uint8_t>(o.whole ? 1 : 0);
+}
+
+void decode(distributed::ByteReader& r, InnerOutcome& o) {
+  o.cls = static_cast<PaveClass>(r.get<std::uint8_t>());
+  o.split = r.get<std::uint8_t>() != 0;
+  o.split_side = r.get<std::uint64_t>();
+  o.margin = r.get<double>();
+  o.witness = r.get_witness();
+  o.whole = r.get<std::uint8_t>() != 0;
+}
 
 class InnerSolver {
  public:
@@ -139,10 +158,15 @@ PaveResult pave_parameters(const ItoProblem& problem, const CompiledCondition& c
   }
   const double total_volume = box_volume(paved_root);
 
-  WaveExecutor executor(options.threads, 16, 4);
+  distributed::DistributedWaveExecutor executor(options.distributed, options.threads, 16, 4, 4, 1, "pave");
   tbb::enumerable_thread_specific<InnerSolver> solvers([&] { return InnerSolver(problem, condition, options); });
+  auto decide = [](InnerSolver& s, const Box& b) { return s.run(b); };
 
   PaveResult result;
+  if (executor.is_worker()) {
+    executor.serve<InnerSolver, InnerOutcome>(solvers, decide);
+    return result;
+  }
   std::vector<Box> wave{paved_root};
   std::vector<InnerOutcome> outcomes;
   std::size_t processed = 0;
@@ -151,7 +175,7 @@ PaveResult pave_parameters(const ItoProblem& problem, const CompiledCondition& c
   while (!wave.empty()) {
     const std::size_t budget = options.max_paver_boxes > processed ? options.max_paver_boxes - processed : 0;
     std::vector<Box> over = split_off_over_budget(wave, budget);
-    executor.run(wave, outcomes, solvers, [](InnerSolver& s, const Box& b) { return s.run(b); });
+    executor.run(wave, outcomes, solvers, decide);
     throw_if_interrupted();
     processed += wave.size();
     std::vector<Box> next;
@@ -191,6 +215,7 @@ PaveResult pave_parameters(const ItoProblem& problem, const CompiledCondition& c
       last_report = now;
     }
   }
+  executor.finish(options.quiet);
   for (const PavedBox& b : result.boxes) {
     const double v = total_volume > 0 ? box_volume(b.box) / total_volume : 0.0;
     switch (b.cls) {

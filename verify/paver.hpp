@@ -29,6 +29,9 @@ struct PaveOptions {
   int threads = 0;                         // 0: all cores
   bool quiet = false;
   std::size_t max_memory = default_memory_budget();  // bytes for queued and finished paver boxes; 0: no limit
+  // Under an MPI launcher, spread each wave of paver boxes over the ranks (verify/distributed_wave.hpp);
+  // rank 0 gets the result, the other ranks an empty one. No effect in a plain process.
+  bool distributed = false;
 };
 
 enum class PaveClass { certified, refuted, undecided, vacuous };

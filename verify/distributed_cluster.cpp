@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <list>
 #include <thread>
 #include <stdexcept>
 
@@ -23,11 +24,38 @@ bool Cluster::launched_by_mpi() {
 #ifdef SLIVER_HAVE_MPI
 
 namespace {
+
+// Sends in flight, with the bytes they read. Sends never block: two ranks each sending a message
+// larger than MPI's eager limit to the other (rank 0 a chunk, a rank its result) would otherwise wait
+// for each other forever.
+struct PendingSend {
+  MPI_Request request;
+  std::vector<std::byte> data;
+};
+std::list<PendingSend>& pending_sends() {
+  // Never destroyed: finalize_at_exit (an atexit handler) still needs it after static destructors.
+  static auto* pending = new std::list<PendingSend>;
+  return *pending;
+}
+
+void complete_sends(bool wait) {
+  auto& pending = pending_sends();
+  for (auto it = pending.begin(); it != pending.end();) {
+    int done = 0;
+    if (wait) MPI_Wait(&it->request, MPI_STATUS_IGNORE), done = 1;
+    else MPI_Test(&it->request, &done, MPI_STATUS_IGNORE);
+    it = done ? pending.erase(it) : std::next(it);
+  }
+}
+
 void finalize_at_exit() {
   int finalized = 0;
   MPI_Finalized(&finalized);
-  if (!finalized) MPI_Finalize();
+  if (finalized) return;
+  complete_sends(true);
+  MPI_Finalize();
 }
+
 }  // namespace
 
 Cluster* Cluster::get() {
@@ -44,8 +72,11 @@ Cluster* Cluster::get() {
   return cluster;
 }
 
-void Cluster::send(int to, int tag, const std::vector<std::byte>& data) {
-  MPI_Send(data.data(), static_cast<int>(data.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD);
+void Cluster::send(int to, int tag, std::vector<std::byte> data) {
+  complete_sends(false);
+  auto& p = pending_sends().emplace_back();
+  p.data = std::move(data);
+  MPI_Isend(p.data.data(), static_cast<int>(p.data.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD, &p.request);
 }
 
 Message Cluster::receive(int from) {
@@ -56,6 +87,7 @@ Message Cluster::receive(int from) {
   for (int flag = 0;;) {
     MPI_Iprobe(from < 0 ? MPI_ANY_SOURCE : from, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
     if (flag) break;
+    complete_sends(false);
     std::this_thread::sleep_for(pause);
     pause = std::min(pause * 2, std::chrono::microseconds(500));
   }
@@ -70,6 +102,7 @@ Message Cluster::receive(int from) {
 }
 
 std::optional<Message> Cluster::poll() {
+  complete_sends(false);
   int flag = 0;
   MPI_Status status;
   MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
@@ -80,7 +113,7 @@ std::optional<Message> Cluster::poll() {
 #else
 
 Cluster* Cluster::get() { return nullptr; }
-void Cluster::send(int, int, const std::vector<std::byte>&) { throw std::logic_error("built without MPI"); }
+void Cluster::send(int, int, std::vector<std::byte>) { throw std::logic_error("built without MPI"); }
 Message Cluster::receive(int) { throw std::logic_error("built without MPI"); }
 std::optional<Message> Cluster::poll() { throw std::logic_error("built without MPI"); }
 

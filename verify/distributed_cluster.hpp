@@ -30,7 +30,7 @@ class Cluster {
 
   int rank() const { return rank_; }
   int size() const { return size_; }
-  void send(int to, int tag, const std::vector<std::byte>& data);
+  void send(int to, int tag, std::vector<std::byte> data);  // returns at once (completed in the background)
   Message receive(int from);            // blocking; from < 0: any rank
   std::optional<Message> poll();        // a message from any rank if one has arrived
 

@@ -78,7 +78,7 @@ class DistributedWaveExecutor {
       w.put<std::uint64_t>(next);
       w.put<std::uint64_t>(n);
       for (std::size_t i = next; i < next + n; ++i) w.put_box(wave[i]);
-      cluster_->send(to, kWork, bytes);
+      cluster_->send(to, kWork, std::move(bytes));
       next += n;
       ++outstanding;
     };
@@ -137,7 +137,7 @@ class DistributedWaveExecutor {
       w.put<std::uint64_t>(n);
       w.put(busy);
       for (const Outcome& o : chunk_outcomes) encode(w, o);
-      cluster_->send(0, kResult, bytes);
+      cluster_->send(0, kResult, std::move(bytes));
     }
   }
 

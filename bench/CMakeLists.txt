@@ -42,3 +42,8 @@ target_link_libraries(bench_hosm PRIVATE sliver_all)
 # bench_dnn: DNN observer steps per second and the paper-001 closed loops (docs/runtime.md).
 add_executable(bench_dnn bench_dnn.cpp)
 target_link_libraries(bench_dnn PRIVATE sliver_all)
+
+# bench_distributed: replay of a pave's per-box costs through the MPI scheduler, 1..64 ranks
+# (docs/verify.md, "Distributed runs"); bench_distributed.sh measures 1 and 2 real ranks.
+add_executable(bench_distributed bench_distributed.cpp)
+target_link_libraries(bench_distributed PRIVATE sliver_all)

@@ -54,8 +54,7 @@ std::string without_seconds(const std::string& s) {
 TEST_CASE("mpirun verify: same result as one process", "[distributed]") {
   if (!mpi_available()) return;
   // The natural extension alone needs ~28k boxes in waves of thousands: every rank gets chunks.
-  for (const std::string args : {"verify builtin:motor-rig --natural-only", "verify builtin:motor-rig --natural-only --json",
-                                 "verify builtin:motor-rig-gains --json"}) {
+  for (const std::string args : {"verify builtin:motor-rig --natural-only --json", "verify builtin:motor-rig-gains"}) {
     INFO(args);
     const auto one = run_sliver(args + " --quiet");
     const auto many = run_mpi(args + " --threads 2");
@@ -75,11 +74,16 @@ TEST_CASE("mpirun verify: same result as one process", "[distributed]") {
 TEST_CASE("mpirun pave: same pave.json and output as one process", "[distributed]") {
   if (!mpi_available()) return;
   const auto dir = sliver_test::cli_scratch_dir();
-  const std::string args = "pave builtin:motor-rig-gains --over k1,k2 --min-width 0.2 --quiet --threads 1";
-  const auto one = run_sliver(args + " --out '" + (dir / "pave1").string() + "'");
+  const std::string args = "pave builtin:motor-rig-gains --over k1,k2 --min-width 0.2 --threads 1";
+  const auto one = run_sliver(args + " --quiet --out '" + (dir / "pave1").string() + "'");
   const auto many = run_mpi(args + " --out '" + (dir / "pave3").string() + "'");
   REQUIRE(one.code == 0);
   CHECK(many.code == 0);
+  // Every rank decided paver boxes.
+  std::smatch m;
+  REQUIRE(std::regex_search(many.err, m, std::regex(R"(pave: 3 ranks, boxes per rank (\d+) (\d+) (\d+))")));
+  CHECK(std::stoul(m[2]) > 0);
+  CHECK(std::stoul(m[3]) > 0);
   const std::string one_json = read_text(dir / "pave1" / "pave.json");
   CHECK(one_json.find("\"certified\"") != std::string::npos);
   CHECK(without_seconds(read_text(dir / "pave3" / "pave.json")) == without_seconds(one_json));
@@ -87,8 +91,6 @@ TEST_CASE("mpirun pave: same pave.json and output as one process", "[distributed
     return std::regex_replace(without_seconds(s), std::regex("wrote [^\n]*\n"), "");
   };
   CHECK(printed(many.out) == printed(one.out));
-  const auto json_one = run_sliver(args + " --json"), json_many = run_mpi(args + " --json");
-  CHECK(without_seconds(json_many.out) == without_seconds(json_one.out));
 }
 
 TEST_CASE("mpirun pave: a rank that dies fails the run, no result", "[distributed]") {

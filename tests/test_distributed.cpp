@@ -4,12 +4,15 @@
 // build (Open MPI's own allocations at MPI_Init are reported as leaks there).
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <regex>
 #include <string>
 
 #include "cli_run.hpp"
+#include "verify/distributed_codec.hpp"
+#include "verify/distributed_schedule.hpp"
 
 using sliver_test::read_text;
 using sliver_test::run_sliver;
@@ -103,4 +106,65 @@ TEST_CASE("mpirun pave: a rank that dies fails the run, no result", "[distribute
   CHECK(r.out.empty());
   CHECK(!std::filesystem::exists(out_dir / "pave.json"));
   CHECK(std::regex_search(r.err, std::regex(R"(process rank 1 .* exited on signal 9)")));
+}
+
+TEST_CASE("distributed codec: outcomes round-trip bit for bit", "[distributed]") {
+  using namespace sliver;
+  using namespace sliver::verify;
+  BoxOutcome o;
+  o.verdict = BoxVerdict::split;
+  o.sup = -0.0;
+  o.split_dim = 3;
+  o.children = {{Interval(0.1, 0.30000000000000004, true), Interval(-kInf, 2, true)}, {Interval(1e-310, 1e308, true)}};
+  o.witness = Witness{{0.1, -0.0, 5e-324}, 0.0};
+  std::vector<std::byte> bytes;
+  distributed::ByteWriter w(bytes);
+  distributed::encode(w, o);
+  BoxOutcome back;
+  distributed::ByteReader r(bytes);
+  distributed::decode(r, back);
+  CHECK(back.verdict == BoxVerdict::split);
+  CHECK(std::signbit(back.sup));
+  CHECK(back.split_dim == 3);
+  REQUIRE(back.children.size() == 2);
+  CHECK(back.children[0][0].lower() == 0.1);
+  CHECK(back.children[0][0].upper() == 0.30000000000000004);
+  CHECK(back.children[0][1].lower() == -kInf);
+  CHECK(back.children[1][0].lower() == 1e-310);
+  REQUIRE(back.witness);
+  CHECK(back.witness->point == std::vector<double>{0.1, -0.0, 5e-324});
+  CHECK(std::signbit(back.witness->point[1]));
+  bytes.pop_back();  // a truncated message is an error, not a silently shorter box
+  distributed::ByteReader cut(bytes);
+  CHECK_THROWS(distributed::decode(cut, back));
+}
+
+TEST_CASE("distributed schedule: guided chunks, replay of unbalanced waves", "[distributed]") {
+  using namespace sliver::verify::distributed;
+  CHECK(next_chunk(1000, 2, 4) == 62);
+  CHECK(next_chunk(10, 2, 4) == 4);
+  CHECK(next_chunk(3, 2, 4) == 3);
+  CHECK(next_chunk(0, 64, 1) == 0);
+  SchedulePolicy policy;
+  policy.min_chunk = 1;
+  // One wave of 400 equal boxes: no latency, near perfect on 4 ranks.
+  const std::vector<std::vector<double>> even{std::vector<double>(400, 1e-3)};
+  const SimulatedRun e = simulate_schedule(even, 4, policy, 0.0);
+  CHECK(e.work == Approx(0.4));
+  CHECK(e.efficiency > 0.95);
+  CHECK(e.imbalance < 1.05);
+  CHECK(simulate_schedule(even, 1, policy, 0.0).makespan == Approx(0.4));
+  // The costly boxes all in the first quarter: a static split leaves 3 ranks idle, chunks on demand
+  // do not.
+  std::vector<double> skewed(400, 1e-4);
+  for (std::size_t i = 0; i < 100; ++i) skewed[i] = 1e-2;
+  const SimulatedRun s = simulate_schedule({skewed}, 4, policy, 1e-6);
+  CHECK(s.static_makespan == Approx(1.0));
+  CHECK(s.makespan < 0.5 * s.static_makespan);
+  CHECK(s.efficiency > 0.8);
+  // Waves shorter than the minimum chunk stay on rank 0.
+  policy.min_chunk = 8;
+  const SimulatedRun tiny = simulate_schedule({{1.0, 1.0}}, 4, policy, 0.0);
+  CHECK(tiny.busy[0] == Approx(2.0));
+  CHECK(tiny.efficiency == Approx(0.25));
 }

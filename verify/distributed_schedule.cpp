@@ -7,7 +7,7 @@
 namespace sliver::verify::distributed {
 
 std::size_t next_chunk(std::size_t remaining, int ranks, std::size_t min_chunk) {
-  const std::size_t guided = remaining / (4 * static_cast<std::size_t>(std::max(ranks, 1)));
+  const std::size_t guided = remaining / (8 * static_cast<std::size_t>(std::max(ranks, 1)));
   return std::min(remaining, std::max({min_chunk, guided, std::size_t{1}}));
 }
 

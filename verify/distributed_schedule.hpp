@@ -4,7 +4,7 @@
 // Policy (guided self-scheduling): rank 0 owns each wave; every other rank is sent `prefetch` chunks
 // up front and one more each time it returns a result, so it never waits for rank 0 between chunks;
 // rank 0 works on chunks itself and answers between them. A chunk takes max(min_chunk,
-// remaining / (4 ranks)) boxes: big chunks while much is left, small ones at the end of a wave so
+// remaining / (8 ranks)) boxes: big chunks while much is left, small ones at the end of a wave so
 // the ranks finish together. Waves of at most min_chunk boxes stay on rank 0.
 // Costs are seconds of one thread; latency is the one-way time of one message.
 #pragma once

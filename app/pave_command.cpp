@@ -10,6 +10,7 @@
 #include "app/subcommands.hpp"
 #include "verify/spec_json.hpp"
 #include "numerics/decimal.hpp"
+#include "verify/distributed_cluster.hpp"
 #include "verify/memory_budget.hpp"
 #include "verify/paver.hpp"
 #include "verify/certificate_json.hpp"
@@ -145,8 +146,18 @@ int run_pave(const PaveCliOptions& o) {
     return kExitBadInput;
   }
   verify::CertificateTree tree;
-  if (!o.certificate.empty()) options.tree = &tree;
+  if (!o.certificate.empty()) {
+    // The paver's per-box state trees are not sent between ranks: a certificate needs one process.
+    if (verify::distributed::Cluster::launched_by_mpi() && verify::distributed::Cluster::get() != nullptr &&
+        verify::distributed::Cluster::get()->size() > 1) {
+      std::cerr << "sliver pave: --certificate is not available under mpirun with more than one rank\n";
+      return kExitBadInput;
+    }
+    options.tree = &tree;
+  }
+  options.distributed = true;
   const verify::PaveResult r = verify::pave_parameters(problem, condition, options);
+  if (verify::distributed::worker_rank()) return kExitOk;  // rank 0 prints and writes the result
   if (!o.certificate.empty()) {
     try {
       verify::CertificateInfo info;

@@ -10,6 +10,7 @@
 #include "numerics/decimal.hpp"
 #include "verify/branch_and_bound.hpp"
 #include "verify/certificate_json.hpp"
+#include "verify/distributed_cluster.hpp"
 #include "verify/memory_budget.hpp"
 #include "verify/result_json.hpp"
 
@@ -50,7 +51,9 @@ int run_verify(const VerifyOptions& o) {
   if (o.natural_only) options.enclosure = {false, false};
   verify::CertificateTree tree;
   if (!o.certificate.empty()) options.tree = &tree;
+  options.distributed = true;
   const verify::CertifyResult r = verify::certify_ito_condition(problem, condition, options);
+  if (verify::distributed::worker_rank()) return kExitOk;  // rank 0 prints the result
   if (!o.certificate.empty()) {
     try {
       verify::CertificateInfo info;

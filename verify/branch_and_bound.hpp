@@ -42,6 +42,9 @@ struct CertifyOptions {
   std::size_t positive_definite_boxes = 200'000;  // box budget of that check
   // When set, every box's outcome is recorded there (verify/certificate_tree); null: no recording.
   CertificateTree* tree = nullptr;
+  // Under an MPI launcher, spread each wave over the ranks (verify/distributed_wave.hpp); rank 0 gets
+  // the result, the other ranks an empty one. No effect in a plain process.
+  bool distributed = false;
 };
 
 struct Witness {

@@ -32,6 +32,9 @@ struct PaveOptions {
   // When set, the paver tree and the state trees of the certified and vacuous paver boxes are recorded
   // there as one tree over all variables (verify/certificate_tree); null: no recording.
   CertificateTree* tree = nullptr;
+  // Under an MPI launcher, spread each wave of paver boxes over the ranks (verify/distributed_wave.hpp);
+  // rank 0 gets the result, the other ranks an empty one. No effect in a plain process.
+  bool distributed = false;
 };
 
 enum class PaveClass { certified, refuted, undecided, vacuous };

@@ -31,6 +31,8 @@ struct BoundStats {
   std::vector<double> x_last;  // the plant state at the last sample
   std::vector<double> sq;     // Σ (x_i − x̂_i)² per plant state, second half
   std::vector<double> state;  // Σ x_i², second half
+  Eigen::VectorXd residual;   // Σ (f − f_DNN)(x, u) at the true state, second half (observed coordinates)
+  Eigen::VectorXd error;      // Σ (z − ẑ), second half (observed coordinates)
 };
 
 // v to `digits` significant digits rounded up (up) or down: a bound printed as one (summary.json keeps
@@ -159,6 +161,12 @@ void run_dnn(ReproduceContext& ctx, const DnnSetup& s) {
         b.sum_norm += std::sqrt(q);
       }
       b.n += 1;
+      if (b.residual.size() == 0) {
+        b.residual = Eigen::VectorXd::Zero(z.size());
+        b.error = Eigen::VectorXd::Zero(z.size());
+      }
+      b.residual += f - d.nominal.rhs(z, applied);
+      b.error += z - z_hat;
       const Eigen::VectorXd xh = law->plant_estimate();
       for (Eigen::Index i = 0; i < n; ++i) {
         b.sq[static_cast<std::size_t>(i)] += (x[i] - xh(i)) * (x[i] - xh(i));
@@ -257,6 +265,31 @@ void run_dnn(ReproduceContext& ctx, const DnnSetup& s) {
                     "float SVD of the linearisations (central differences) at the end of the run, in the observed "
                     "coordinates; a small σmin/σmax: a direction the output sees only weakly"});
   }
+  const bool constant_neurons = d.l_sigma == 0 && sigmoid_lipschitz(d.nominal.phi) == 0;
+  if (b.n > 0 && constant_neurons) {
+    // With state-independent neurons and W = W* the error e = z − ẑ obeys exactly
+    // ė = A e + r − K1 Ce − K2 sign(Ce), r = (f − f_DNN)(x, u) at the true state (σ, φ constant, so
+    // f_DNN(x) − f_DNN(x̂) = A e): the modelling error drives e like an input, and a row the output
+    // hardly corrects settles near −r̄_i / A_ii.
+    const Eigen::Index m = d.nominal.A.rows();
+    const Eigen::VectorXd rbar = b.residual / b.n, ebar = b.error / b.n;
+    Eigen::VectorXd open_loop(m);
+    for (Eigen::Index i = 0; i < m; ++i) open_loop(i) = d.nominal.A(i, i) != 0 ? -rbar(i) / d.nominal.A(i, i) : kNaN;
+    auto vec = [](const Eigen::VectorXd& v) {
+      std::string t;
+      for (Eigen::Index i = 0; i < v.size(); ++i) t += (i ? ", " : "") + fmt(v(i));
+      return "[" + t + "]";
+    };
+    rows.push_back({"modelling error along the run: mean of r = f − f_DNN at the true state; −r̄_i/A_ii; measured "
+                    "mean of x − x̂",
+                    "—", vec(rbar) + "; " + vec(open_loop) + "; " + vec(ebar),
+                    "second half of the run; with bias neurons and W = W* (the learning law moves W little), ė = A e + r "
+                    "− K1 Ce − K2 sign(Ce): r drives the error, and a row the output hardly corrects settles near "
+                    "−r̄_i/A_ii (docs/runtime.md)"});
+    ctx.report.extra["mean_model_error"] = std::vector<double>(rbar.data(), rbar.data() + m);
+    ctx.report.extra["open_loop_offset"] = std::vector<double>(open_loop.data(), open_loop.data() + m);
+    ctx.report.extra["mean_estimation_error"] = std::vector<double>(ebar.data(), ebar.data() + m);
+  }
   json rms = json::array();
   for (Eigen::Index i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
@@ -265,8 +298,9 @@ void run_dnn(ReproduceContext& ctx, const DnnSetup& s) {
     rows.push_back({"estimation RMS after the transient, " + s.names[k] + " (" + s.units[k] + ")",
                     "estimates converge (figure)",
                     fmt(err) + (err > 0.1 * std::sqrt(b.state[k] / b.n)
-                                    ? " (not converged: above 10% of the state's RMS; weakly observable from y, "
-                                      "see the observability row)"
+                                    ? std::string(" (not converged: above 10% of the state's RMS; weakly observable from y, "
+                                                  "see the observability row") +
+                                          (constant_neurons ? " and the modelling-error row)" : ")")
                                     : ""),
                     "second half of the run (t ≥ " + fmt(s.horizon / 2) + " s); RMS of the state itself " +
                         fmt(std::sqrt(b.state[k] / b.n))});

@@ -14,6 +14,19 @@ option(SLIVER_BUILD_TESTS "Build the test suite" ON)
 option(SLIVER_BUILD_BENCH "Build the benchmarks" ON)
 option(SLIVER_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SLIVER_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+# The Python module (python/) needs pybind11 and NumPy; it is built when both are found unless
+# SLIVER_PYTHON is set OFF. Debian's interpreter is the default, so its packages are the ones used.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the sliver module")
+endif()
+find_package(Python3 3.9 COMPONENTS Interpreter Development.Module NumPy QUIET)
+find_package(pybind11 2.6 CONFIG QUIET)
+if(Python3_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND AND NOT SLIVER_FUZZ)
+  set(SLIVER_PYTHON_DEFAULT ON)
+else()
+  set(SLIVER_PYTHON_DEFAULT OFF)
+endif()
+option(SLIVER_PYTHON "Build the sliver Python module (pybind11, NumPy)" ${SLIVER_PYTHON_DEFAULT})
 
 # Interval code relies on the hardware rounding mode: the compiler must not assume round-to-nearest
 # nor reassociate. -ffast-math is never used anywhere.
@@ -58,9 +71,20 @@ foreach(layer verify synthesis plants runtime proofs_checks)
   add_subdirectory(${layer})
 endforeach()
 add_subdirectory(app)
+# The Python module is a shared object that links the static libraries: they must be PIC.
+if(SLIVER_PYTHON)
+  set_target_properties(sliver_numerics sliver_verify sliver_synthesis sliver_plants sliver_runtime sliver_all
+                        PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  add_subdirectory(python)
+endif()
+include(cmake/SliverInstall.cmake)
 
 if(SLIVER_BUILD_TESTS)
   add_subdirectory(tests)
+  # The consumer links the installed static libraries: not with sanitizer-instrumented ones.
+  if(NOT SLIVER_SANITIZE)
+    add_subdirectory(examples)
+  endif()
 endif()
 if(SLIVER_BUILD_BENCH)
   add_subdirectory(bench)

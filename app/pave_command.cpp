@@ -7,6 +7,7 @@
 #include "app/option_checks.hpp"
 #include "numerics/json_decimal.hpp"
 #include "app/pave_plot.hpp"
+#include "app/pave_request.hpp"
 #include "app/subcommands.hpp"
 #include "verify/spec_json.hpp"
 #include "numerics/decimal.hpp"
@@ -105,23 +106,7 @@ int run_pave(const PaveCliOptions& o) {
     problem = verify::problem_from_json(load_spec(o.spec));
     condition = verify::compile_condition(problem);
     over = split_names(o.over);
-    if (over.empty()) throw std::invalid_argument("--over needs at least one parameter");
-    const auto names = problem.variable_names();
-    double widest = 0;
-    for (const auto& name : over) {
-      const auto it = std::find(names.begin(), names.end(), name);
-      if (it == names.end()) throw std::invalid_argument("--over: unknown variable '" + name + "'");
-      const std::size_t index = static_cast<std::size_t>(it - names.begin());
-      if (index < problem.states.size()) throw std::invalid_argument("--over: '" + name + "' is a state, not a parameter");
-      if (std::find(options.paved.begin(), options.paved.end(), index) != options.paved.end())
-        throw std::invalid_argument("--over: '" + name + "' given twice");
-      options.paved.push_back(index);
-      const Interval& range = problem.params[index - problem.states.size()].outer;
-      if (!(std::nextafter(range.lower(), kInf) < range.upper()))
-        throw std::invalid_argument("--over: the range of '" + name +
-                                    "' has no double strictly inside, so it cannot be split");
-      widest = std::max(widest, width(range));
-    }
+    options = pave_options_for(problem, over, o.min_width, o.state_min_width);
     axes_names = o.axes.empty() ? std::vector<std::string>(over.begin(), over.begin() + std::min<std::size_t>(2, over.size()))
                                 : split_names(o.axes);
     if (axes_names.empty() || axes_names.size() > 2) throw std::invalid_argument("--axes takes one or two names");
@@ -130,8 +115,6 @@ int run_pave(const PaveCliOptions& o) {
       if (it == over.end()) throw std::invalid_argument("--axes: '" + a + "' is not among --over");
       axes.push_back(static_cast<std::size_t>(it - over.begin()));
     }
-    options.tolerance = o.min_width > 0 ? o.min_width : widest / 100;
-    options.min_width = o.state_min_width > 0 ? o.state_min_width : problem.min_width;
     options.threads = o.threads;
     options.quiet = o.quiet;
     options.max_memory = o.max_memory.empty() ? verify::default_memory_budget() : verify::parse_memory_size(o.max_memory);

@@ -122,7 +122,7 @@ std::string matrix_text(const Eigen::MatrixXd& m) {
 
 }  // namespace
 
-int run_synth_robust_lyap(const Json& spec, bool json) {
+RobustLyapSpecResult solve_robust_lyap_spec(const Json& spec) {
   require_known_keys(spec, {"A", "B", "C", "Q", "params", "constants", "gain_weight", "q_inflation", "name",
                             "description"});
   if (!spec.contains("A")) throw std::invalid_argument("missing field \"A\"");
@@ -159,7 +159,12 @@ int run_synth_robust_lyap(const Json& spec, bool json) {
   if (spec.contains("gain_weight")) options.gain_weight = nonnegative_number(spec.at("gain_weight"), "gain_weight");
   if (spec.contains("q_inflation")) options.q_inflation = nonnegative_number(spec.at("q_inflation"), "q_inflation");
   if (!(options.q_inflation > 0.0)) throw std::invalid_argument("q_inflation: must be > 0");
-  const RobustLyapunovResult r = robust_lyapunov(problem, options);
+  return {robust_lyapunov(problem, options), problem.a.size()};
+}
+
+int run_synth_robust_lyap(const Json& spec, bool json) {
+  const RobustLyapSpecResult solved = solve_robust_lyap_spec(spec);
+  const RobustLyapunovResult& r = solved.result;
 
   const char* gain_name = r.variant == RobustLyapunovVariant::state_feedback ? "k"
                           : r.variant == RobustLyapunovVariant::observer     ? "H_p"
@@ -173,7 +178,7 @@ int run_synth_robust_lyap(const Json& spec, bool json) {
     out["status"] = r.status;
     if (!r.reason.empty()) out["reason"] = r.reason;
     out["variant"] = variant;
-    out["vertices"] = problem.a.size();
+    out["vertices"] = solved.vertices;
     out["P"] = r.p.size() ? json_from_matrix(r.p) : Json::array();
     if (gain_name) out[gain_name] = r.gain.size() ? json_from_matrix(r.gain) : Json::array();
     out["margin"] = json_from_double(r.margin);
@@ -182,7 +187,7 @@ int run_synth_robust_lyap(const Json& spec, bool json) {
     out["solver"] = Json{{"name", "DSDP"}, {"status", r.solver_status}, {"iterations", r.solver_iterations}};
     std::cout << dump_json(out) << "\n";
   } else {
-    std::string s = std::string("robust-lyap (") + variant + ", " + std::to_string(problem.a.size()) +
+    std::string s = std::string("robust-lyap (") + variant + ", " + std::to_string(solved.vertices) +
                     " vertices): " + r.status + (r.reason.empty() ? "" : ": " + r.reason) + "\n";
     if (r.p.size()) s += "P =\n" + matrix_text(r.p);
     if (gain_name && r.gain.size()) s += std::string(gain_name) + " =\n" + matrix_text(r.gain);

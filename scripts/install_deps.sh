@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages sliver needs to build, test, fuzz (clang and its libFuzzer runtime)
-# and benchmark. Idempotent; run as root.
+# Installs the Debian 12 packages sliver needs to build, test, fuzz (clang and its libFuzzer runtime),
+# benchmark, and build and test the Python module (Debian's python3). Idempotent; run as root.
 set -euo pipefail
 packages=(
   cmake g++ make pkg-config
@@ -8,6 +8,8 @@ packages=(
   nlohmann-json3-dev libcli11-dev libtbb-dev libmpfr-dev libgmp-dev gnuplot-nox
   libmpfi-dev libbenchmark-dev libslicot-dev libdsdp-dev libpagmo-dev
   clang libclang-rt-14-dev
+  python3-dev pybind11-dev python3-numpy python3-pytest python3-mpmath python3-nbconvert python3-ipykernel
+  python3-matplotlib
 )
 missing=()
 for p in "${packages[@]}"; do

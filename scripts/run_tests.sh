@@ -28,8 +28,10 @@ end_phase "build"
 ctest --test-dir build --output-on-failure -j"$jobs"
 end_phase "tests"
 
+# No Python module there: an ASan-instrumented extension needs the sanitizer runtime preloaded
+# into the interpreter, and the module's code is the libraries' code the other tests already cover.
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release -DSLIVER_WERROR=ON -DSLIVER_SANITIZE=ON \
-  -DSLIVER_BUILD_BENCH=OFF "${launcher[@]}"
+  -DSLIVER_BUILD_BENCH=OFF -DSLIVER_PYTHON=OFF "${launcher[@]}"
 cmake --build build-asan -j"$jobs"
 end_phase "sanitizer build"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1"

@@ -35,11 +35,11 @@ def test_simulate_bad_input(scenario):
         sliver.simulate(scenario)
 
 
-def test_reproduce_ito_scalar():
-    assert "ito-scalar" in sliver.reproduce_names()
-    r = sliver.reproduce("ito-scalar", certify_boxes=20000)
+def test_reproduce_ismo_motor():
+    assert "ismo-motor" in sliver.reproduce_names()
+    r = sliver.reproduce("ismo-motor", certify_boxes=2000)
     assert r.rows and all({"quantity", "paper", "sliver", "note"} <= set(row) for row in r.rows)
-    assert "| quantity |" in r.table or "quantity" in r.table
+    assert r.rows[0]["quantity"] in r.table
     for columns in r.trajectories.values():
         assert all(isinstance(v, np.ndarray) for v in columns.values())
 

@@ -72,10 +72,16 @@ Interval to_range(const std::string& name, const py::handle& v) {
   return app::checked_range(name, x, x);
 }
 
-Interval make_interval(const py::object& lo, const py::object& hi) {
-  const Interval l = to_interval(lo, "lo"), h = to_interval(hi, "hi");
+// An interval is a set of reals: [inf, inf] and [-inf, -inf] contain none and are refused.
+Interval real_interval(const Interval& l, const Interval& h) {
   if (l.lower() > h.upper()) throw std::invalid_argument("Interval: lo > hi");
+  if (l.lower() == kInf || h.upper() == -kInf)
+    throw std::invalid_argument("Interval: [inf, inf] and [-inf, -inf] contain no real number");
   return Interval(l.lower(), h.upper(), true);
+}
+
+Interval make_interval(const py::object& lo, const py::object& hi) {
+  return real_interval(to_interval(lo, "lo"), to_interval(hi, "hi"));
 }
 
 template <typename F>
@@ -455,7 +461,10 @@ PYBIND11_MODULE(_sliver, m) {
   });
 
   py::class_<Interval>(m, "Interval", "Closed interval [inf, sup] of doubles; every operation rounds outward")
-      .def(py::init([](const py::object& x) { return to_interval(x, "Interval"); }), py::arg("x"))
+      .def(py::init([](const py::object& x) {
+             const Interval v = to_interval(x, "Interval");
+             return is_empty(v) ? v : real_interval(v, v);
+           }), py::arg("x"))
       .def(py::init(&make_interval), py::arg("lo"), py::arg("hi"))
       .def_property_readonly("inf", [](const Interval& x) { return x.lower(); })
       .def_property_readonly("sup", [](const Interval& x) { return x.upper(); })

@@ -79,3 +79,6 @@ def test_bad_input_raises_value_error():
         Interval(1) + "x"
     with pytest.raises(ValueError):
         Interval(True)
+    with pytest.raises(ValueError, match="no real number"):
+        Interval("inf")
+    assert Interval("-inf", 0).inf == -math.inf

@@ -281,7 +281,7 @@ std::string unscaled_margin(double margin, int a_exp) { return format_double(std
 // one, used in messages). A failure of the float method is an UndecidedAnswer; solve_care turns it
 // into NoStabilizingSolution when non-existence can be proved.
 CareResult solve_scaled_care(const IntervalMatrix& A, const IntervalMatrix& B, const IntervalMatrix& Q,
-                             const IntervalMatrix& R, const RiccatiOptions& options, int a_exp) {
+                             const IntervalMatrix& R, const RiccatiOptions& options, int a_exp, bool verify) {
   const Index n = A.rows();
   MatrixXd am, bm, qm, rm, gm;
   Eigen::LLT<MatrixXd> r_llt;
@@ -320,6 +320,17 @@ CareResult solve_scaled_care(const IntervalMatrix& A, const IntervalMatrix& B, c
     throw undecided("the floating-point solution is not stabilizing (max Re lambda(A - B R^-1 B^T X) = " +
                     unscaled_margin(closed_loop, a_exp) + ")");
 
+  if (!verify) {
+    NearestRounding nearest;
+    result.K = r_llt.solve(bm.transpose() * result.X);
+    result.enclosure = IntervalMatrix::Constant(n, n, entire_interval());
+    result.verified = false;
+    result.max_rel_width = kInf;
+    result.positive_definite = Certainty::unknown;
+    result.stabilizing = Certainty::unknown;
+    result.residual = relative_float_residual(am, gm, qm, result.X);
+    return result;
+  }
   const auto r_inv = verified_inverse(ball::to_ball(R));
   RiccatiVerification v;
   if (r_inv) {
@@ -370,8 +381,10 @@ int gain_exponent(const IntervalMatrix& B, const IntervalMatrix& R, int b_exp, i
 
 }  // namespace
 
-CareResult solve_care(const IntervalMatrix& A, const IntervalMatrix& B, const IntervalMatrix& Q,
-                      const IntervalMatrix& R, const RiccatiOptions& options) {
+namespace {
+
+CareResult solve_care_impl(const IntervalMatrix& A, const IntervalMatrix& B, const IntervalMatrix& Q,
+                           const IntervalMatrix& R, const RiccatiOptions& options, bool verify) {
   require_riccati_data(A, Q, "Q");
   const Index n = A.rows();
   if (B.rows() != n || B.cols() == 0)
@@ -397,7 +410,7 @@ CareResult solve_care(const IntervalMatrix& A, const IntervalMatrix& B, const In
   try {
     result = solve_scaled_care(scale_by_power_of_two(A, -sc.a_exp), scale_by_power_of_two(B, -b_exp),
                                scale_by_power_of_two(Q, -(sc.s_exp + sc.a_exp)),
-                               scale_by_power_of_two(R, sc.a_exp - sc.s_exp - 2 * b_exp), options, sc.a_exp);
+                               scale_by_power_of_two(R, sc.a_exp - sc.s_exp - 2 * b_exp), options, sc.a_exp, verify);
   } catch (const UndecidedAnswer&) {
     if (const auto why = prove_not_stabilizable(A, B)) throw NoStabilizingSolution(*why + ", so no stabilizing solution exists");
     if (const auto why = prove_imaginary_hamiltonian_mode(A, Q))
@@ -412,6 +425,18 @@ CareResult solve_care(const IntervalMatrix& A, const IntervalMatrix& B, const In
     throw UndecidedAnswer("the solution has entries beyond the double range (X = 2^" + std::to_string(sc.s_exp) +
                           " times a matrix of size about 1)");
   return result;
+}
+
+}  // namespace
+
+CareResult solve_care(const IntervalMatrix& A, const IntervalMatrix& B, const IntervalMatrix& Q,
+                      const IntervalMatrix& R, const RiccatiOptions& options) {
+  return solve_care_impl(A, B, Q, R, options, true);
+}
+
+CareResult solve_care_float(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, const MatrixXd& R,
+                            const RiccatiOptions& options) {
+  return solve_care_impl(to_interval(A), to_interval(B), to_interval(Q), to_interval(R), options, false);
 }
 
 CareResult solve_care_point(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, const MatrixXd& R,

@@ -80,6 +80,12 @@ CareResult solve_care(const IntervalMatrix& A, const IntervalMatrix& B, const In
 // Point data (doubles taken as exact); a template so that Eigen expressions are accepted.
 CareResult solve_care_point(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
                             const Eigen::MatrixXd& R, const RiccatiOptions& options = {});
+// The floating-point solve alone (Schur or sign-function solve, Newton refinement), for speed:
+// X, K and hamiltonian_margin as in solve_care; verified false, enclosure entire, the certainties
+// unknown, and residual the relative residual evaluated in floating point (an estimate, not a
+// bound). The same errors as solve_care, except that nothing is proved about the float solution.
+CareResult solve_care_float(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+                            const Eigen::MatrixXd& R, const RiccatiOptions& options = {});
 template <typename DA, typename DB, typename DQ, typename DR>
   requires(std::is_same_v<typename DA::Scalar, double> && std::is_same_v<typename DB::Scalar, double> &&
            std::is_same_v<typename DQ::Scalar, double> && std::is_same_v<typename DR::Scalar, double>)

@@ -65,6 +65,77 @@ std::vector<cdouble> block_eigenvalues(const MatrixXd& t, const std::vector<std:
   return ev;
 }
 
+
+// The bi x bj block Z of T_ii Z + Z T_jj^T = r (bi, bj in {1, 2}): closed form for 1 x 1, a
+// fixed-size LU otherwise (no heap allocation in the inner loop of the triangular solve).
+inline void solve_small(const double* tii, Index ldt, const double* tjj, Index bi, Index bj, double* r, Index ldr) {
+  if (bi == 1 && bj == 1) {
+    r[0] /= tii[0] + tjj[0];
+    return;
+  }
+  using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>;
+  using SmallVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1>;
+  const Index size = bi * bj;
+  Small k = Small::Zero(size, size);
+  // vec Z column-major: (I (x) T_ii + T_jj (x) I) vec Z = vec r.
+  for (Index q = 0; q < bj; ++q)
+    for (Index a = 0; a < bi; ++a) {
+      for (Index b = 0; b < bi; ++b) k(q * bi + a, q * bi + b) += tii[a + b * ldt];
+      for (Index p = 0; p < bj; ++p) k(q * bi + a, p * bi + a) += tjj[q + p * ldt];
+    }
+  SmallVec rhs(size);
+  for (Index q = 0; q < bj; ++q)
+    for (Index a = 0; a < bi; ++a) rhs(q * bi + a) = r[a + q * ldr];
+  const SmallVec z = Eigen::FullPivLU<Small>(k).solve(rhs);
+  for (Index q = 0; q < bj; ++q)
+    for (Index a = 0; a < bi; ++a) r[a + q * ldr] = z(q * bi + a);
+}
+
+// T Y + Y T^T = C for the quasi-triangular T, general C.
+MatrixXd solve_quasi_triangular(const MatrixXd& t, const std::vector<std::pair<Index, Index>>& blocks,
+                                const MatrixXd& ct) {
+  const Index n = t.rows();
+  MatrixXd y = ct;
+  for (auto jb = blocks.rbegin(); jb != blocks.rend(); ++jb) {
+    const auto [j0, bj] = *jb;
+    const Index right = n - j0 - bj;
+    if (right > 0) y.middleCols(j0, bj).noalias() -= y.rightCols(right) * t.block(j0, j0 + bj, bj, right).transpose();
+    // Column block j from the bottom: solve row block i, then remove it from the rows above.
+    for (auto ib = blocks.rbegin(); ib != blocks.rend(); ++ib) {
+      const auto [i0, bi] = *ib;
+      solve_small(&t(i0, i0), n, &t(j0, j0), bi, bj, &y(i0, j0), n);
+      if (i0 > 0) y.block(0, j0, i0, bj).noalias() -= t.block(0, i0, i0, bi) * y.block(i0, j0, bi, bj);
+    }
+  }
+  return y;
+}
+
+// The same for symmetric C: only the blocks on and above the diagonal are solved (the others are
+// their mirror images), which halves the work.
+MatrixXd solve_quasi_triangular_symmetric(const MatrixXd& t, const std::vector<std::pair<Index, Index>>& blocks,
+                                          const MatrixXd& ct) {
+  const Index n = t.rows();
+  MatrixXd y = ct;
+  for (auto jb = blocks.rbegin(); jb != blocks.rend(); ++jb) {
+    const auto [j0, bj] = *jb;
+    const Index right = n - j0 - bj, top = j0 + bj;
+    if (right > 0) {
+      // Rows 0..top of the block column: - Y(:, right) T(j, right)^T - T(:, right) Y(right, j),
+      // with Y(right, j) = Y(j, right)^T already known from the columns to the right.
+      y.block(0, j0, top, bj).noalias() -= y.block(0, top, top, right) * t.block(j0, top, bj, right).transpose();
+      y.block(0, j0, top, bj).noalias() -= t.block(0, top, top, right) * y.block(j0, top, bj, right).transpose();
+    }
+    for (auto ib = jb; ib != blocks.rend(); ++ib) {
+      const auto [i0, bi] = *ib;
+      solve_small(&t(i0, i0), n, &t(j0, j0), bi, bj, &y(i0, j0), n);
+      if (i0 > 0) y.block(0, j0, i0, bj).noalias() -= t.block(0, i0, i0, bi) * y.block(i0, j0, bi, bj);
+    }
+    if (j0 > 0) y.block(j0, 0, bj, j0) = y.block(0, j0, j0, bj).transpose();
+    if (bj == 2) y(j0 + 1, j0) = y(j0, j0 + 1) = 0.5 * (y(j0 + 1, j0) + y(j0, j0 + 1));
+  }
+  return y;
+}
+
 }  // namespace
 
 MatrixXd solve_mx_xmt(const MatrixXd& M, const MatrixXd& C, double singular_tolerance) {
@@ -91,31 +162,10 @@ MatrixXd solve_mx_xmt(const MatrixXd& M, const MatrixXd& C, double singular_tole
                                     " of A have lambda_i + lambda_j ~ 0 in floating point");
 
   // T Y + Y T^T = U^T C U, by block columns from the right and block rows from the bottom.
-  const MatrixXd ct = u.transpose() * C * u;
-  MatrixXd y = MatrixXd::Zero(n, n);
-  for (auto jb = blocks.rbegin(); jb != blocks.rend(); ++jb) {
-    const auto [j0, bj] = *jb;
-    const Index right = n - j0 - bj;
-    MatrixXd rhs = ct.middleCols(j0, bj);
-    if (right > 0) rhs.noalias() -= y.rightCols(right) * t.block(j0, j0 + bj, bj, right).transpose();
-    const MatrixXd tjj = t.block(j0, j0, bj, bj);
-    for (auto ib = blocks.rbegin(); ib != blocks.rend(); ++ib) {
-      const auto [i0, bi] = *ib;
-      const Index below = n - i0 - bi;
-      MatrixXd r = rhs.middleRows(i0, bi);
-      if (below > 0) r.noalias() -= t.block(i0, i0 + bi, bi, below) * y.block(i0 + bi, j0, below, bj);
-      // T_ii Z + Z T_jj^T = r  <=>  (I (x) T_ii + T_jj (x) I) vec Z = vec r.
-      const MatrixXd tii = t.block(i0, i0, bi, bi);
-      MatrixXd k = MatrixXd::Zero(bi * bj, bi * bj);
-      for (Index q = 0; q < bj; ++q) {
-        k.block(q * bi, q * bi, bi, bi) += tii;
-        for (Index p = 0; p < bj; ++p) k.block(q * bi, p * bi, bi, bi) += tjj(q, p) * MatrixXd::Identity(bi, bi);
-      }
-      const Eigen::VectorXd vr = Eigen::Map<const Eigen::VectorXd>(r.data(), bi * bj);
-      const Eigen::VectorXd z = k.fullPivLu().solve(vr);
-      y.block(i0, j0, bi, bj) = Eigen::Map<const MatrixXd>(z.data(), bi, bj);
-    }
-  }
+  const bool symmetric = C == C.transpose();
+  MatrixXd ct = u.transpose() * C * u;
+  if (symmetric) ct = symmetrized(ct);
+  const MatrixXd y = symmetric ? solve_quasi_triangular_symmetric(t, blocks, ct) : solve_quasi_triangular(t, blocks, ct);
   MatrixXd x = u * y * u.transpose();
   if (!x.allFinite()) throw std::invalid_argument("the floating-point Lyapunov solve overflowed");
   return x;

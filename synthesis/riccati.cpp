@@ -193,8 +193,71 @@ std::string pbh_hint(const MatrixXd& a, const MatrixXd& b, double tol) {
   return "";
 }
 
+// Largest singular value of m by power iteration on m^T m (a float estimate from below).
+double spectral_norm_estimate(const MatrixXd& m) {
+  Eigen::VectorXd v = Eigen::VectorXd::Ones(m.cols()) / std::sqrt(double(m.cols()));
+  double sigma = 0.0;
+  for (int k = 0; k < 30; ++k) {
+    const Eigen::VectorXd w = m.transpose() * (m * v);
+    const double norm = w.norm();
+    if (!(norm > 0.0) || !std::isfinite(norm)) break;
+    sigma = std::sqrt(norm);
+    v = w / norm;
+  }
+  return sigma;
+}
+
+// The condition number of the closed-loop Lyapunov operator L(E) = Ac^T E + E Ac on symmetric
+// matrices (spectral norm): ||L^-1|| = ||P||_2 for Ac^T P + P Ac = -I (Ac Hurwitz: -I <= C <= I
+// gives -P <= L^-1(C) <= P), ||L|| <= 2 ||Ac||_2. A float estimate (round to nearest), inf when
+// the solve fails; it bounds how much the residual is amplified in the enclosure.
+double closed_loop_condition(const MatrixXd& ac, const LyapunovOptions& options) {
+  NearestRounding nearest;
+  const Index n = ac.rows();
+  try {
+    const MatrixXd p = lyapunov_detail::solve_mx_xmt(ac.transpose(), -MatrixXd::Identity(n, n),
+                                                     options.singular_tolerance);
+    const double c = 2.0 * spectral_norm_estimate(ac) * spectral_norm_estimate(p);
+    return std::isfinite(c) ? std::max(c, 1.0) : kInf;
+  } catch (const std::invalid_argument&) {
+    return kInf;
+  }
+}
+
+// R^-1 = W1 + rest for every R in the ball r: W1 the float inverse of mid(R), rest an enclosure of
+// W1 E + W1 E^2 (I - E)^-1 with E = I - R W1 (R W1 = I - E, so R^-1 = W1 (I - E)^-1), whose radius
+// is about eps^2 |R^-1| for point R. nullopt when ||E||_inf < 1 is not proved. Any rounding mode.
+struct TwoTermInverse {
+  RealBall w1;  // a point matrix (rad 0)
+  RealBall rest;
+};
+
+std::optional<TwoTermInverse> two_term_inverse(const RealBall& r) {
+  const Index m = r.rows();
+  MatrixXd w1;
+  {
+    NearestRounding nearest;
+    w1 = Eigen::PartialPivLU<MatrixXd>(r.mid).inverse();
+  }
+  if (!w1.allFinite()) return std::nullopt;
+  const ball::SplitProduct rw = ball::split_product(r.mid, w1);
+  RealBall e = ball::exact_sum({MatrixXd::Identity(m, m), MatrixXd(-rw.exact)});
+  UpwardRounding up;
+  e = ball::subtract(e, rw.rest);
+  e.rad += ball::nonnegative_product(r.rad, w1.cwiseAbs());
+  const double e_norm = ball::infinity_norm_upper(ball::magnitude(e));
+  if (!(e_norm < 1.0)) return std::nullopt;
+  TwoTermInverse out{ball::point(w1), ball::multiply(w1, e)};
+  const Interval tail = Interval(ball::infinity_norm_upper(ball::magnitude(out.rest))) * Interval(e_norm) /
+                        (Interval(1.0) - Interval(e_norm));
+  out.rest.rad.array() += tail.upper();
+  if (!ball::is_finite(out.rest)) return std::nullopt;
+  return out;
+}
+
 struct RiccatiVerification {
   bool verified = false;
+  double lyapunov_condition = kInf;
   IntervalMatrix enclosure;
   Certainty stabilizing = Certainty::unknown;
   Certainty positive_definite = Certainty::unknown;
@@ -206,13 +269,28 @@ struct RiccatiVerification {
 // x is first refined by Newton steps on the accurately enclosed residual (the float Newton iteration
 // cannot see residuals below the rounding error of evaluating them), which keeps the Krawczyk
 // box small enough for the quadratic term to contract.
+// w_rest (optional): G = B (w + w_rest) B^T, with w a point matrix that the residual evaluates
+// error-free and w_rest a small ball (the second term of R^-1, see two_term_inverse); without it the
+// radius of an enclosed R^-1 (about eps |R^-1|) would bound the residual, and so the enclosure width,
+// from below.
 RiccatiVerification verify_riccati(const RealBall& a, const RealBall* b, const RealBall& w, const RealBall& g,
-                                   const RealBall& q, MatrixXd& x, const LyapunovOptions& options) {
+                                   const RealBall& q, MatrixXd& x, const LyapunovOptions& options,
+                                   const RealBall* w_rest = nullptr) {
   RiccatiVerification out;
   const Index n = a.rows();
   out.enclosure = IntervalMatrix::Constant(n, n, entire_interval());
   const RealBall at = ball::transpose(a);
-  RealBall f = lyapunov_detail::riccati_residual(at, x, q, b, &w);
+  const auto residual = [&](const MatrixXd& xp) {
+    RealBall f = lyapunov_detail::riccati_residual(at, xp, q, b, &w);
+    if (w_rest != nullptr && b != nullptr) {
+      // - X B w_rest B^T X for every B in the ball b (Z = B^T X enclosed as a ball).
+      UpwardRounding up;
+      const RealBall z = ball::multiply(ball::transpose(*b), xp);
+      f = ball::subtract(f, ball::multiply(ball::transpose(z), ball::multiply(*w_rest, z)));
+    }
+    return f;
+  };
+  RealBall f = residual(x);
   for (int step = 0; step < 2; ++step) {
     MatrixXd next;
     try {
@@ -224,7 +302,7 @@ RiccatiVerification verify_riccati(const RealBall& a, const RealBall* b, const R
       break;
     }
     if (!next.allFinite()) break;
-    const RealBall f_next = lyapunov_detail::riccati_residual(at, next, q, b, &w);
+    const RealBall f_next = residual(next);
     double before, after;
     {
       UpwardRounding up;
@@ -235,6 +313,7 @@ RiccatiVerification verify_riccati(const RealBall& a, const RealBall* b, const R
     x = std::move(next);
     f = f_next;
   }
+  out.lyapunov_condition = closed_loop_condition(MatrixXd(a.mid - g.mid * x), options);
   RealBall m;
   {
     UpwardRounding up;
@@ -246,11 +325,39 @@ RiccatiVerification verify_riccati(const RealBall& a, const RealBall* b, const R
     out.residual = den.lower() > 0 ? (num / den).upper() : num.upper();
     m = ball::subtract(at, ball::multiply(x, g));  // (A - G X)^T for symmetric G
   }
-  const auto correction = lyapunov_detail::enclose_correction(m, ball::negate(f), &g, options);
+  // The center X + X2 with X2 the float Newton correction from the accurate residual: the best
+  // double X still leaves a residual of about eps ||L|| |X|, which the eigenvector transformations
+  // of the Krawczyk test would amplify into the width; around X + X2 the residual is about eps^2.
+  //   F(X + X2) = F(X) + M X2 + X2 M^T - X2 G X2,   M = (A - G X)^T.
+  MatrixXd x2 = MatrixXd::Zero(n, n);
+  RealBall r0 = ball::negate(f);
+  RealBall m0 = m;
+  {
+    MatrixXd d;
+    bool ok = true;
+    try {
+      NearestRounding nearest;
+      d = lyapunov_detail::solve_mx_xmt(m.mid, -symmetrized(f.mid), options.singular_tolerance);
+    } catch (const std::invalid_argument&) {
+      ok = false;
+    }
+    if (ok && d.allFinite()) {
+      UpwardRounding up;
+      const RealBall md = ball::multiply(m, d);
+      const RealBall f2 = ball::subtract(ball::add(f, ball::add(md, ball::transpose(md))),
+                                         ball::multiply(d, ball::multiply(g, d)));
+      if (ball::is_finite(f2)) {
+        x2 = d;
+        r0 = ball::negate(f2);
+        m0 = ball::subtract(m, ball::multiply(d, g));
+      }
+    }
+  }
+  const auto correction = lyapunov_detail::enclose_correction(m0, r0, &g, options);
   if (!correction.verified) return out;
   out.verified = true;
   UpwardRounding up;
-  const RealBall xb = ball::add(ball::point(x), correction.E);
+  const RealBall xb = ball::add(ball::point(x), ball::add(ball::point(x2), correction.E));
   out.enclosure = ball::to_interval_matrix(xb);
   out.max_rel_width = max_relative_width(out.enclosure);
   const RealBall closed_loop = ball::subtract(a, ball::multiply(g, xb));
@@ -329,6 +436,7 @@ CareResult solve_scaled_care(const IntervalMatrix& A, const IntervalMatrix& B, c
     result.positive_definite = Certainty::unknown;
     result.stabilizing = Certainty::unknown;
     result.residual = relative_float_residual(am, gm, qm, result.X);
+    result.lyapunov_condition = closed_loop_condition(MatrixXd(am - gm * result.X), options.lyapunov);
     return result;
   }
   const auto r_inv = verified_inverse(ball::to_ball(R));
@@ -340,7 +448,11 @@ CareResult solve_scaled_care(const IntervalMatrix& A, const IntervalMatrix& B, c
       UpwardRounding up;
       g = ball::multiply(ball::multiply(b, *r_inv), ball::transpose(b));
     }
-    v = verify_riccati(ball::to_ball(A), &b, *r_inv, g, ball::to_ball(Q), result.X, options.lyapunov);
+    const auto split = two_term_inverse(ball::to_ball(R));
+    if (split)
+      v = verify_riccati(ball::to_ball(A), &b, split->w1, g, ball::to_ball(Q), result.X, options.lyapunov, &split->rest);
+    else
+      v = verify_riccati(ball::to_ball(A), &b, *r_inv, g, ball::to_ball(Q), result.X, options.lyapunov);
   } else {
     v.enclosure = IntervalMatrix::Constant(n, n, entire_interval());
   }
@@ -358,6 +470,7 @@ CareResult solve_scaled_care(const IntervalMatrix& A, const IntervalMatrix& B, c
   result.positive_definite = v.positive_definite;
   result.stabilizing = v.stabilizing;
   result.residual = v.residual;
+  result.lyapunov_condition = v.lyapunov_condition;
   if (!r_inv) {
     NearestRounding nearest;
     result.residual = relative_float_residual(am, gm, qm, result.X);

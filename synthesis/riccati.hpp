@@ -66,6 +66,10 @@ struct CareResult {
   double residual;
   Eigen::MatrixXd K;         // R^-1 B^T X (float), u = -K x
   double hamiltonian_margin; // min |Re lambda(H)| (float)
+  // Float estimate of the condition number ||L|| ||L^-1|| (spectral norm) of the closed-loop
+  // Lyapunov operator L(E) = (A - G X)^T E + E (A - G X), ||L^-1|| = ||P||_2 for L(P) = -I; the
+  // enclosure width is about this times the accuracy of the float solution (inf if unavailable).
+  double lyapunov_condition = kInf;
 };
 
 // Throws std::invalid_argument for malformed input (sizes, non-finite entries, Q or R not

@@ -183,6 +183,7 @@ int run_care(const Json& spec, bool json) {
     else
       out["K"] = json_from_matrix(c.K);
     out["hamiltonian_margin"] = json_from_double(c.hamiltonian_margin);
+    out["lyapunov_condition"] = json_from_double(c.lyapunov_condition);
     std::cout << dump_json(out) << "\n";
   } else {
     std::cout << (dual ? "Dual CARE (LQE) A X + X A^T - X C^T R^-1 C X + Q = 0\n"

@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <Eigen/QR>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
@@ -139,6 +140,58 @@ double relative_float_residual(const MatrixXd& a, const MatrixXd& g, const Matri
   const double den = q.norm() + 2.0 * a.norm() * xn + g.norm() * xn * xn;
   const double num = float_residual(a, g, q, x).norm();
   return den > 0 ? num / den : num;
+}
+
+// The same solution by the matrix sign function of H (Newton's iteration Z <- (c Z + (c Z)^-1) / 2
+// with determinant scaling c = |det Z|^(-1/2n)): W = sign(H) has W [I; X] = -[I; X] on the stable
+// subspace, so [W12; W22 + I] X = -[W11 + I; W21] (least squares). About ten 2n x 2n LU inverses
+// instead of a complex Schur form. nullopt when the iteration does not settle or the solution does
+// not look right (not stabilizing, near the axis, large residual): the caller then takes the Schur
+// route, which also produces the diagnostics. margin: min |Re lambda(A - G X)| (the stable
+// Hamiltonian eigenvalues are those of the closed loop). Round to nearest.
+std::optional<SchurSolve> sign_function_solution(const MatrixXd& a, const MatrixXd& g, const MatrixXd& q,
+                                                 const RiccatiOptions& options) {
+  NearestRounding nearest;
+  const Index n = a.rows();
+  MatrixXd z(2 * n, 2 * n);
+  z << a, -g, -q, -a.transpose();
+  const double h_norm = z.norm();
+  bool converged = false;
+  for (int k = 0; k < 60 && !converged; ++k) {
+    const Eigen::PartialPivLU<MatrixXd> lu(z);
+    const MatrixXd inv = lu.inverse();
+    if (!inv.allFinite()) return std::nullopt;
+    double c = 1.0;
+    if (k < 8) {
+      // |det Z|^(-1/2n) from the LU diagonal, in logarithms (no overflow).
+      double log_det = 0.0;
+      for (Index i = 0; i < 2 * n; ++i) log_det += std::log(std::abs(lu.matrixLU()(i, i)));
+      c = std::exp(-log_det / double(2 * n));
+      if (!std::isfinite(c) || !(c > 0.0)) c = 1.0;
+    }
+    MatrixXd next = 0.5 * (c * z + inv / c);
+    converged = (next - z).lpNorm<1>() <= 1e-13 * next.lpNorm<1>();
+    z = std::move(next);
+    if (!z.allFinite()) return std::nullopt;
+  }
+  if (!converged) return std::nullopt;
+  MatrixXd lhs(2 * n, n), rhs(2 * n, n);
+  lhs << z.topRightCorner(n, n), z.bottomRightCorner(n, n) + MatrixXd::Identity(n, n);
+  rhs << -(z.topLeftCorner(n, n) + MatrixXd::Identity(n, n)), -z.bottomLeftCorner(n, n);
+  const MatrixXd x = lhs.colPivHouseholderQr().solve(rhs);
+  SchurSolve out;
+  out.X = symmetrized(x);
+  if (!out.X.allFinite()) return std::nullopt;
+  const Eigen::EigenSolver<MatrixXd> es(a - g * out.X, false);
+  if (es.info() != Eigen::Success) return std::nullopt;
+  out.margin = kInf;
+  for (Index k = 0; k < n; ++k) {
+    if (!(es.eigenvalues()(k).real() < 0.0)) return std::nullopt;
+    out.margin = std::min(out.margin, std::abs(es.eigenvalues()(k).real()));
+  }
+  if (out.margin <= options.imaginary_axis_tolerance * h_norm) return std::nullopt;
+  out.status = SchurSolve::Status::ok;
+  return out;
 }
 
 // Kleinman's Newton iteration in correction form: (A - G X)^T D + D (A - G X) = -F(X).
@@ -404,7 +457,8 @@ CareResult solve_scaled_care(const IntervalMatrix& A, const IntervalMatrix& B, c
     gm = bm * r_llt.solve(bm.transpose());
     gm = symmetrized(gm);
   }
-  const SchurSolve s = stable_subspace_solution(am, gm, qm, options);
+  const std::optional<SchurSolve> fast = sign_function_solution(am, gm, qm, options);
+  const SchurSolve s = fast ? *fast : stable_subspace_solution(am, gm, qm, options);
   const auto undecided = [&](const std::string& what) {
     const std::string hint = pbh_hint(am, bm, options.stabilizability_tolerance);
     return UndecidedAnswer(what + (hint.empty() ? "" : "; " + hint) +

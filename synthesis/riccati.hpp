@@ -6,8 +6,9 @@
 //    Q > 0 (note the plus sign), feasible when it has a positive definite solution.
 // Both are the equation  A^T X + X A - X G X + Q = 0  (G = B R^-1 B^T, resp. G = -R) with the
 // Hamiltonian  H = [[A, -G], [-Q, -A^T]]: the float solution spans the stable invariant subspace of H
-// (complex Schur form reordered by Givens swaps, X = U21 U11^-1), refined by Newton's method
-// (Kleinman's iteration in correction form, each step a Lyapunov solve).
+// (for the CARE first from the matrix sign function of H; otherwise, and when that does not settle
+// on a stabilizing solution, the complex Schur form reordered by Givens swaps, X = U21 U11^-1),
+// refined by Newton's method (Kleinman's iteration in correction form, each step a Lyapunov solve).
 // Verification: interval Krawczyk on the residual map with the Lyapunov machinery for the Frechet
 // derivative E -> (A - G X)^T E + E (A - G X) (synthesis/lyapunov_operator.hpp), which proves a
 // unique solution inside the enclosure; then a verified Lyapunov certificate proves A - G X Hurwitz

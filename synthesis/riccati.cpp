@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <Eigen/QR>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
@@ -141,6 +142,58 @@ double relative_float_residual(const MatrixXd& a, const MatrixXd& g, const Matri
   return den > 0 ? num / den : num;
 }
 
+// The same solution by the matrix sign function of H (Newton's iteration Z <- (c Z + (c Z)^-1) / 2
+// with determinant scaling c = |det Z|^(-1/2n)): W = sign(H) has W [I; X] = -[I; X] on the stable
+// subspace, so [W12; W22 + I] X = -[W11 + I; W21] (least squares). About ten 2n x 2n LU inverses
+// instead of a complex Schur form. nullopt when the iteration does not settle or the solution does
+// not look right (not stabilizing, near the axis, large residual): the caller then takes the Schur
+// route, which also produces the diagnostics. margin: min |Re lambda(A - G X)| (the stable
+// Hamiltonian eigenvalues are those of the closed loop). Round to nearest.
+std::optional<SchurSolve> sign_function_solution(const MatrixXd& a, const MatrixXd& g, const MatrixXd& q,
+                                                 const RiccatiOptions& options) {
+  NearestRounding nearest;
+  const Index n = a.rows();
+  MatrixXd z(2 * n, 2 * n);
+  z << a, -g, -q, -a.transpose();
+  const double h_norm = z.norm();
+  bool converged = false;
+  for (int k = 0; k < 60 && !converged; ++k) {
+    const Eigen::PartialPivLU<MatrixXd> lu(z);
+    const MatrixXd inv = lu.inverse();
+    if (!inv.allFinite()) return std::nullopt;
+    double c = 1.0;
+    if (k < 8) {
+      // |det Z|^(-1/2n) from the LU diagonal, in logarithms (no overflow).
+      double log_det = 0.0;
+      for (Index i = 0; i < 2 * n; ++i) log_det += std::log(std::abs(lu.matrixLU()(i, i)));
+      c = std::exp(-log_det / double(2 * n));
+      if (!std::isfinite(c) || !(c > 0.0)) c = 1.0;
+    }
+    MatrixXd next = 0.5 * (c * z + inv / c);
+    converged = (next - z).lpNorm<1>() <= 1e-13 * next.lpNorm<1>();
+    z = std::move(next);
+    if (!z.allFinite()) return std::nullopt;
+  }
+  if (!converged) return std::nullopt;
+  MatrixXd lhs(2 * n, n), rhs(2 * n, n);
+  lhs << z.topRightCorner(n, n), z.bottomRightCorner(n, n) + MatrixXd::Identity(n, n);
+  rhs << -(z.topLeftCorner(n, n) + MatrixXd::Identity(n, n)), -z.bottomLeftCorner(n, n);
+  const MatrixXd x = lhs.colPivHouseholderQr().solve(rhs);
+  SchurSolve out;
+  out.X = symmetrized(x);
+  if (!out.X.allFinite()) return std::nullopt;
+  const Eigen::EigenSolver<MatrixXd> es(a - g * out.X, false);
+  if (es.info() != Eigen::Success) return std::nullopt;
+  out.margin = kInf;
+  for (Index k = 0; k < n; ++k) {
+    if (!(es.eigenvalues()(k).real() < 0.0)) return std::nullopt;
+    out.margin = std::min(out.margin, std::abs(es.eigenvalues()(k).real()));
+  }
+  if (out.margin <= options.imaginary_axis_tolerance * h_norm) return std::nullopt;
+  out.status = SchurSolve::Status::ok;
+  return out;
+}
+
 // Kleinman's Newton iteration in correction form: (A - G X)^T D + D (A - G X) = -F(X).
 MatrixXd newton_refine(const MatrixXd& a, const MatrixXd& g, const MatrixXd& q, MatrixXd x,
                        const RiccatiOptions& options) {
@@ -193,8 +246,71 @@ std::string pbh_hint(const MatrixXd& a, const MatrixXd& b, double tol) {
   return "";
 }
 
+// Largest singular value of m by power iteration on m^T m (a float estimate from below).
+double spectral_norm_estimate(const MatrixXd& m) {
+  Eigen::VectorXd v = Eigen::VectorXd::Ones(m.cols()) / std::sqrt(double(m.cols()));
+  double sigma = 0.0;
+  for (int k = 0; k < 30; ++k) {
+    const Eigen::VectorXd w = m.transpose() * (m * v);
+    const double norm = w.norm();
+    if (!(norm > 0.0) || !std::isfinite(norm)) break;
+    sigma = std::sqrt(norm);
+    v = w / norm;
+  }
+  return sigma;
+}
+
+// The condition number of the closed-loop Lyapunov operator L(E) = Ac^T E + E Ac on symmetric
+// matrices (spectral norm): ||L^-1|| = ||P||_2 for Ac^T P + P Ac = -I (Ac Hurwitz: -I <= C <= I
+// gives -P <= L^-1(C) <= P), ||L|| <= 2 ||Ac||_2. A float estimate (round to nearest), inf when
+// the solve fails; it bounds how much the residual is amplified in the enclosure.
+double closed_loop_condition(const MatrixXd& ac, const LyapunovOptions& options) {
+  NearestRounding nearest;
+  const Index n = ac.rows();
+  try {
+    const MatrixXd p = lyapunov_detail::solve_mx_xmt(ac.transpose(), -MatrixXd::Identity(n, n),
+                                                     options.singular_tolerance);
+    const double c = 2.0 * spectral_norm_estimate(ac) * spectral_norm_estimate(p);
+    return std::isfinite(c) ? std::max(c, 1.0) : kInf;
+  } catch (const std::invalid_argument&) {
+    return kInf;
+  }
+}
+
+// R^-1 = W1 + rest for every R in the ball r: W1 the float inverse of mid(R), rest an enclosure of
+// W1 E + W1 E^2 (I - E)^-1 with E = I - R W1 (R W1 = I - E, so R^-1 = W1 (I - E)^-1), whose radius
+// is about eps^2 |R^-1| for point R. nullopt when ||E||_inf < 1 is not proved. Any rounding mode.
+struct TwoTermInverse {
+  RealBall w1;  // a point matrix (rad 0)
+  RealBall rest;
+};
+
+std::optional<TwoTermInverse> two_term_inverse(const RealBall& r) {
+  const Index m = r.rows();
+  MatrixXd w1;
+  {
+    NearestRounding nearest;
+    w1 = Eigen::PartialPivLU<MatrixXd>(r.mid).inverse();
+  }
+  if (!w1.allFinite()) return std::nullopt;
+  const ball::SplitProduct rw = ball::split_product(r.mid, w1);
+  RealBall e = ball::exact_sum({MatrixXd::Identity(m, m), MatrixXd(-rw.exact)});
+  UpwardRounding up;
+  e = ball::subtract(e, rw.rest);
+  e.rad += ball::nonnegative_product(r.rad, w1.cwiseAbs());
+  const double e_norm = ball::infinity_norm_upper(ball::magnitude(e));
+  if (!(e_norm < 1.0)) return std::nullopt;
+  TwoTermInverse out{ball::point(w1), ball::multiply(w1, e)};
+  const Interval tail = Interval(ball::infinity_norm_upper(ball::magnitude(out.rest))) * Interval(e_norm) /
+                        (Interval(1.0) - Interval(e_norm));
+  out.rest.rad.array() += tail.upper();
+  if (!ball::is_finite(out.rest)) return std::nullopt;
+  return out;
+}
+
 struct RiccatiVerification {
   bool verified = false;
+  double lyapunov_condition = kInf;
   IntervalMatrix enclosure;
   Certainty stabilizing = Certainty::unknown;
   Certainty positive_definite = Certainty::unknown;
@@ -206,13 +322,28 @@ struct RiccatiVerification {
 // x is first refined by Newton steps on the accurately enclosed residual (the float Newton iteration
 // cannot see residuals below the rounding error of evaluating them), which keeps the Krawczyk
 // box small enough for the quadratic term to contract.
+// w_rest (optional): G = B (w + w_rest) B^T, with w a point matrix that the residual evaluates
+// error-free and w_rest a small ball (the second term of R^-1, see two_term_inverse); without it the
+// radius of an enclosed R^-1 (about eps |R^-1|) would bound the residual, and so the enclosure width,
+// from below.
 RiccatiVerification verify_riccati(const RealBall& a, const RealBall* b, const RealBall& w, const RealBall& g,
-                                   const RealBall& q, MatrixXd& x, const LyapunovOptions& options) {
+                                   const RealBall& q, MatrixXd& x, const LyapunovOptions& options,
+                                   const RealBall* w_rest = nullptr) {
   RiccatiVerification out;
   const Index n = a.rows();
   out.enclosure = IntervalMatrix::Constant(n, n, entire_interval());
   const RealBall at = ball::transpose(a);
-  RealBall f = lyapunov_detail::riccati_residual(at, x, q, b, &w);
+  const auto residual = [&](const MatrixXd& xp) {
+    RealBall f = lyapunov_detail::riccati_residual(at, xp, q, b, &w);
+    if (w_rest != nullptr && b != nullptr) {
+      // - X B w_rest B^T X for every B in the ball b (Z = B^T X enclosed as a ball).
+      UpwardRounding up;
+      const RealBall z = ball::multiply(ball::transpose(*b), xp);
+      f = ball::subtract(f, ball::multiply(ball::transpose(z), ball::multiply(*w_rest, z)));
+    }
+    return f;
+  };
+  RealBall f = residual(x);
   for (int step = 0; step < 2; ++step) {
     MatrixXd next;
     try {
@@ -224,7 +355,7 @@ RiccatiVerification verify_riccati(const RealBall& a, const RealBall* b, const R
       break;
     }
     if (!next.allFinite()) break;
-    const RealBall f_next = lyapunov_detail::riccati_residual(at, next, q, b, &w);
+    const RealBall f_next = residual(next);
     double before, after;
     {
       UpwardRounding up;
@@ -235,6 +366,7 @@ RiccatiVerification verify_riccati(const RealBall& a, const RealBall* b, const R
     x = std::move(next);
     f = f_next;
   }
+  out.lyapunov_condition = closed_loop_condition(MatrixXd(a.mid - g.mid * x), options);
   RealBall m;
   {
     UpwardRounding up;
@@ -246,11 +378,39 @@ RiccatiVerification verify_riccati(const RealBall& a, const RealBall* b, const R
     out.residual = den.lower() > 0 ? (num / den).upper() : num.upper();
     m = ball::subtract(at, ball::multiply(x, g));  // (A - G X)^T for symmetric G
   }
-  const auto correction = lyapunov_detail::enclose_correction(m, ball::negate(f), &g, options);
+  // The center X + X2 with X2 the float Newton correction from the accurate residual: the best
+  // double X still leaves a residual of about eps ||L|| |X|, which the eigenvector transformations
+  // of the Krawczyk test would amplify into the width; around X + X2 the residual is about eps^2.
+  //   F(X + X2) = F(X) + M X2 + X2 M^T - X2 G X2,   M = (A - G X)^T.
+  MatrixXd x2 = MatrixXd::Zero(n, n);
+  RealBall r0 = ball::negate(f);
+  RealBall m0 = m;
+  {
+    MatrixXd d;
+    bool ok = true;
+    try {
+      NearestRounding nearest;
+      d = lyapunov_detail::solve_mx_xmt(m.mid, -symmetrized(f.mid), options.singular_tolerance);
+    } catch (const std::invalid_argument&) {
+      ok = false;
+    }
+    if (ok && d.allFinite()) {
+      UpwardRounding up;
+      const RealBall md = ball::multiply(m, d);
+      const RealBall f2 = ball::subtract(ball::add(f, ball::add(md, ball::transpose(md))),
+                                         ball::multiply(d, ball::multiply(g, d)));
+      if (ball::is_finite(f2)) {
+        x2 = d;
+        r0 = ball::negate(f2);
+        m0 = ball::subtract(m, ball::multiply(d, g));
+      }
+    }
+  }
+  const auto correction = lyapunov_detail::enclose_correction(m0, r0, &g, options);
   if (!correction.verified) return out;
   out.verified = true;
   UpwardRounding up;
-  const RealBall xb = ball::add(ball::point(x), correction.E);
+  const RealBall xb = ball::add(ball::point(x), ball::add(ball::point(x2), correction.E));
   out.enclosure = ball::to_interval_matrix(xb);
   out.max_rel_width = max_relative_width(out.enclosure);
   const RealBall closed_loop = ball::subtract(a, ball::multiply(g, xb));
@@ -281,7 +441,7 @@ std::string unscaled_margin(double margin, int a_exp) { return format_double(std
 // one, used in messages). A failure of the float method is an UndecidedAnswer; solve_care turns it
 // into NoStabilizingSolution when non-existence can be proved.
 CareResult solve_scaled_care(const IntervalMatrix& A, const IntervalMatrix& B, const IntervalMatrix& Q,
-                             const IntervalMatrix& R, const RiccatiOptions& options, int a_exp) {
+                             const IntervalMatrix& R, const RiccatiOptions& options, int a_exp, bool verify) {
   const Index n = A.rows();
   MatrixXd am, bm, qm, rm, gm;
   Eigen::LLT<MatrixXd> r_llt;
@@ -297,7 +457,8 @@ CareResult solve_scaled_care(const IntervalMatrix& A, const IntervalMatrix& B, c
     gm = bm * r_llt.solve(bm.transpose());
     gm = symmetrized(gm);
   }
-  const SchurSolve s = stable_subspace_solution(am, gm, qm, options);
+  const std::optional<SchurSolve> fast = sign_function_solution(am, gm, qm, options);
+  const SchurSolve s = fast ? *fast : stable_subspace_solution(am, gm, qm, options);
   const auto undecided = [&](const std::string& what) {
     const std::string hint = pbh_hint(am, bm, options.stabilizability_tolerance);
     return UndecidedAnswer(what + (hint.empty() ? "" : "; " + hint) +
@@ -320,6 +481,18 @@ CareResult solve_scaled_care(const IntervalMatrix& A, const IntervalMatrix& B, c
     throw undecided("the floating-point solution is not stabilizing (max Re lambda(A - B R^-1 B^T X) = " +
                     unscaled_margin(closed_loop, a_exp) + ")");
 
+  if (!verify) {
+    NearestRounding nearest;
+    result.K = r_llt.solve(bm.transpose() * result.X);
+    result.enclosure = IntervalMatrix::Constant(n, n, entire_interval());
+    result.verified = false;
+    result.max_rel_width = kInf;
+    result.positive_definite = Certainty::unknown;
+    result.stabilizing = Certainty::unknown;
+    result.residual = relative_float_residual(am, gm, qm, result.X);
+    result.lyapunov_condition = closed_loop_condition(MatrixXd(am - gm * result.X), options.lyapunov);
+    return result;
+  }
   const auto r_inv = verified_inverse(ball::to_ball(R));
   RiccatiVerification v;
   if (r_inv) {
@@ -329,7 +502,11 @@ CareResult solve_scaled_care(const IntervalMatrix& A, const IntervalMatrix& B, c
       UpwardRounding up;
       g = ball::multiply(ball::multiply(b, *r_inv), ball::transpose(b));
     }
-    v = verify_riccati(ball::to_ball(A), &b, *r_inv, g, ball::to_ball(Q), result.X, options.lyapunov);
+    const auto split = two_term_inverse(ball::to_ball(R));
+    if (split)
+      v = verify_riccati(ball::to_ball(A), &b, split->w1, g, ball::to_ball(Q), result.X, options.lyapunov, &split->rest);
+    else
+      v = verify_riccati(ball::to_ball(A), &b, *r_inv, g, ball::to_ball(Q), result.X, options.lyapunov);
   } else {
     v.enclosure = IntervalMatrix::Constant(n, n, entire_interval());
   }
@@ -347,6 +524,7 @@ CareResult solve_scaled_care(const IntervalMatrix& A, const IntervalMatrix& B, c
   result.positive_definite = v.positive_definite;
   result.stabilizing = v.stabilizing;
   result.residual = v.residual;
+  result.lyapunov_condition = v.lyapunov_condition;
   if (!r_inv) {
     NearestRounding nearest;
     result.residual = relative_float_residual(am, gm, qm, result.X);
@@ -370,8 +548,10 @@ int gain_exponent(const IntervalMatrix& B, const IntervalMatrix& R, int b_exp, i
 
 }  // namespace
 
-CareResult solve_care(const IntervalMatrix& A, const IntervalMatrix& B, const IntervalMatrix& Q,
-                      const IntervalMatrix& R, const RiccatiOptions& options) {
+namespace {
+
+CareResult solve_care_impl(const IntervalMatrix& A, const IntervalMatrix& B, const IntervalMatrix& Q,
+                           const IntervalMatrix& R, const RiccatiOptions& options, bool verify) {
   require_riccati_data(A, Q, "Q");
   const Index n = A.rows();
   if (B.rows() != n || B.cols() == 0)
@@ -397,7 +577,7 @@ CareResult solve_care(const IntervalMatrix& A, const IntervalMatrix& B, const In
   try {
     result = solve_scaled_care(scale_by_power_of_two(A, -sc.a_exp), scale_by_power_of_two(B, -b_exp),
                                scale_by_power_of_two(Q, -(sc.s_exp + sc.a_exp)),
-                               scale_by_power_of_two(R, sc.a_exp - sc.s_exp - 2 * b_exp), options, sc.a_exp);
+                               scale_by_power_of_two(R, sc.a_exp - sc.s_exp - 2 * b_exp), options, sc.a_exp, verify);
   } catch (const UndecidedAnswer&) {
     if (const auto why = prove_not_stabilizable(A, B)) throw NoStabilizingSolution(*why + ", so no stabilizing solution exists");
     if (const auto why = prove_imaginary_hamiltonian_mode(A, Q))
@@ -412,6 +592,18 @@ CareResult solve_care(const IntervalMatrix& A, const IntervalMatrix& B, const In
     throw UndecidedAnswer("the solution has entries beyond the double range (X = 2^" + std::to_string(sc.s_exp) +
                           " times a matrix of size about 1)");
   return result;
+}
+
+}  // namespace
+
+CareResult solve_care(const IntervalMatrix& A, const IntervalMatrix& B, const IntervalMatrix& Q,
+                      const IntervalMatrix& R, const RiccatiOptions& options) {
+  return solve_care_impl(A, B, Q, R, options, true);
+}
+
+CareResult solve_care_float(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, const MatrixXd& R,
+                            const RiccatiOptions& options) {
+  return solve_care_impl(to_interval(A), to_interval(B), to_interval(Q), to_interval(R), options, false);
 }
 
 CareResult solve_care_point(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, const MatrixXd& R,

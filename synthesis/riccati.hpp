@@ -6,8 +6,9 @@
 //    Q > 0 (note the plus sign), feasible when it has a positive definite solution.
 // Both are the equation  A^T X + X A - X G X + Q = 0  (G = B R^-1 B^T, resp. G = -R) with the
 // Hamiltonian  H = [[A, -G], [-Q, -A^T]]: the float solution spans the stable invariant subspace of H
-// (complex Schur form reordered by Givens swaps, X = U21 U11^-1), refined by Newton's method
-// (Kleinman's iteration in correction form, each step a Lyapunov solve).
+// (for the CARE first from the matrix sign function of H; otherwise, and when that does not settle
+// on a stabilizing solution, the complex Schur form reordered by Givens swaps, X = U21 U11^-1),
+// refined by Newton's method (Kleinman's iteration in correction form, each step a Lyapunov solve).
 // Verification: interval Krawczyk on the residual map with the Lyapunov machinery for the Frechet
 // derivative E -> (A - G X)^T E + E (A - G X) (synthesis/lyapunov_operator.hpp), which proves a
 // unique solution inside the enclosure; then a verified Lyapunov certificate proves A - G X Hurwitz
@@ -66,6 +67,10 @@ struct CareResult {
   double residual;
   Eigen::MatrixXd K;         // R^-1 B^T X (float), u = -K x
   double hamiltonian_margin; // min |Re lambda(H)| (float)
+  // Float estimate of the condition number ||L|| ||L^-1|| (spectral norm) of the closed-loop
+  // Lyapunov operator L(E) = (A - G X)^T E + E (A - G X), ||L^-1|| = ||P||_2 for L(P) = -I; the
+  // enclosure width is about this times the accuracy of the float solution (inf if unavailable).
+  double lyapunov_condition = kInf;
 };
 
 // Throws std::invalid_argument for malformed input (sizes, non-finite entries, Q or R not
@@ -79,6 +84,12 @@ CareResult solve_care(const IntervalMatrix& A, const IntervalMatrix& B, const In
                       const IntervalMatrix& R, const RiccatiOptions& options = {});
 // Point data (doubles taken as exact); a template so that Eigen expressions are accepted.
 CareResult solve_care_point(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+                            const Eigen::MatrixXd& R, const RiccatiOptions& options = {});
+// The floating-point solve alone (Schur or sign-function solve, Newton refinement), for speed:
+// X, K and hamiltonian_margin as in solve_care; verified false, enclosure entire, the certainties
+// unknown, and residual the relative residual evaluated in floating point (an estimate, not a
+// bound). The same errors as solve_care, except that nothing is proved about the float solution.
+CareResult solve_care_float(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
                             const Eigen::MatrixXd& R, const RiccatiOptions& options = {});
 template <typename DA, typename DB, typename DQ, typename DR>
   requires(std::is_same_v<typename DA::Scalar, double> && std::is_same_v<typename DB::Scalar, double> &&

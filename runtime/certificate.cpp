@@ -4,6 +4,8 @@
 
 #include "numerics/decimal.hpp"
 #include "numerics/json_decimal.hpp"
+#include "numerics/json_input.hpp"
+#include "verify/certificate_json.hpp"
 #include "verify/result_json.hpp"
 #include "verify/spec_json.hpp"
 
@@ -16,7 +18,18 @@ Certificate certify_loop(const LoopProblem& loop, const CertificateOptions& o) {
   options.max_boxes = o.max_boxes;
   options.threads = o.threads;
   options.quiet = true;
+  verify::CertificateTree tree;
+  if (!o.replay_file.empty()) options.tree = &tree;
   Certificate c{loop, verify::certify_ito_condition(loop.problem, condition, options), o.max_boxes, {}, {}};
+  if (!o.replay_file.empty()) {
+    verify::CertificateInfo info;
+    info.command = "verify";
+    info.claim = Json{{"status", verify::to_string(c.result.status)}};
+    info.seconds = c.result.seconds;
+    const Json spec = parse_json_keeping_decimals(certificate_file_text(loop));
+    verify::write_file_atomically(o.replay_file,
+                                  dump_json(verify::certificate_json(spec, loop.problem, tree, info), 1) + "\n");
+  }
   if (loop.region) c.region = loop.region();
   if (loop.ismo_region) c.ismo_region = loop.ismo_region();
   return c;
@@ -78,6 +91,13 @@ std::string certificate_file_text(const LoopProblem& loop) {
   out["description"] = loop.covers;
   for (auto it = spec.begin(); it != spec.end(); ++it) out[it.key()] = it.value();
   return dump_json(out, 2) + "\n";
+}
+
+std::string replay_file_name(const std::string& problem_file) {
+  const std::string ext = ".json";
+  if (problem_file.size() > ext.size() && problem_file.compare(problem_file.size() - ext.size(), ext.size(), ext) == 0)
+    return problem_file.substr(0, problem_file.size() - ext.size()) + ".cert.json";
+  return problem_file + ".cert.json";
 }
 
 }  // namespace sliver::runtime

@@ -19,6 +19,10 @@ namespace sliver::runtime {
 struct CertificateOptions {
   std::size_t max_boxes = 20000;  // verifier budget
   int threads = 0;                // 0: all cores
+  // When not empty: the B&B records its box tree and certify_loop writes the replayable certificate
+  // (verify/certificate_json.hpp, `sliver check FILE`) of the problem file's spec to this path,
+  // atomically. Empty by default (no recording).
+  std::string replay_file;
 };
 
 struct Certificate {
@@ -42,5 +46,9 @@ std::string witness_text(const verify::ItoProblem& problem, const verify::Certif
 
 // The verify spec of the loop's problem, as the text of a JSON file.
 std::string certificate_file_text(const LoopProblem& loop);
+
+// The replayable certificate's name beside a problem file: "certificate_ismc.json" ->
+// "certificate_ismc.cert.json" (".cert.json" appended to any other name).
+std::string replay_file_name(const std::string& problem_file);
 
 }  // namespace sliver::runtime

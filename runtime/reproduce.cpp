@@ -74,10 +74,13 @@ void certificate_row(Context& ctx, const std::string& file, const std::string& q
   ctx.note("verifying " + file);
   CertificateOptions o;
   o.max_boxes = ctx.options.certify_boxes;
+  const std::string replay = replay_file_name(file);
+  o.replay_file = ctx.path(replay);
   const Certificate c = certify_loop(loop, o);
+  ctx.file(replay);
   ctx.report.extra[file] = certificate_json(c);
   ctx.report.rows.push_back({quantity, "— (the slides argue the design condition by construction)", verdict_text(c),
-                             "region: " + region + "; q = " + vector_text(loop.problem.rates) + "; file " + file});
+                             "region: " + region + "; q = " + vector_text(loop.problem.rates) + "; file " + file + "; replay: sliver check " + replay});
 }
 
 std::string state_feedback_region(const Scenario& sc) {
@@ -101,7 +104,10 @@ void ismc_certificate_row(Context& ctx, const Scenario& sc) {
   ctx.note("verifying " + file + " and paving the region");
   CertificateOptions o;
   o.max_boxes = ctx.options.certify_boxes;
+  const std::string replay = replay_file_name(file);
+  o.replay_file = ctx.path(replay);
   const Certificate c = certify_loop(loop, o);
+  ctx.file(replay);
   ctx.report.extra[file] = certificate_json(c);
   const IsmcRegion& region = *c.region;
   const IsmcRegionOptions ro;
@@ -131,7 +137,7 @@ void ismc_certificate_row(Context& ctx, const Scenario& sc) {
       "; continuous-time law (the simulation samples it every Ts)";
   ctx.report.rows.push_back({"certificate: ISMC as it runs (three-case rule, [Δx_c], friction mismatch, torque limit)",
                              "— (the slides argue the design condition by construction)", verdict,
-                             "region: " + region_text + "; q = " + vector_text(loop.problem.rates) + "; file " + file});
+                             "region: " + region_text + "; q = " + vector_text(loop.problem.rates) + "; file " + file + "; replay: sliver check " + replay});
 }
 
 void ismc_motor(Context& ctx) {
@@ -231,7 +237,10 @@ void ismo_certificate_row(Context& ctx, const Scenario& sc, const IsmoMonitor& i
   ctx.note("verifying " + file + " and paving the region");
   CertificateOptions o;
   o.max_boxes = ctx.options.certify_boxes;
+  const std::string replay = replay_file_name(file);
+  o.replay_file = ctx.path(replay);
   const Certificate c = certify_loop(loop, o);
+  ctx.file(replay);
   nlohmann::json j = certificate_json(c);
   j["H_p"] = vec_json(ismo.Hp());
   j["observer_margin"] = ismo.gains().margin;
@@ -262,7 +271,7 @@ void ismo_certificate_row(Context& ctx, const Scenario& sc, const IsmoMonitor& i
   ctx.report.rows.push_back({"certificate: ISMO as it runs (robust H_p, three-case rule for h_s with its clipping, "
                              "[Δy_m], [Δx_e,2], friction mismatch, G = [G_p, −H_p G_m])",
                              "— (the slides argue the design condition by construction)", verdict,
-                             "region: " + region_text + "; q = " + vector_text(loop.problem.rates) + "; file " + file});
+                             "region: " + region_text + "; q = " + vector_text(loop.problem.rates) + "; file " + file + "; replay: sliver check " + replay});
 }
 
 void ismo_motor(Context& ctx) {

@@ -84,7 +84,7 @@ SimulateOutcome simulate_to_directory(const nlohmann::json& scenario_json, const
       out.files.push_back("certify_spec.json");
       summary["certify_spec"] = {{"file", "certify_spec.json"}, {"covers", loop.covers}};
       if (certify_boxes > 0) {
-        const Certificate c = certify_loop(loop, {certify_boxes, 0});
+        const Certificate c = certify_loop(loop, {certify_boxes, 0, {}});
         summary["certified"] = c.certified();
         summary["certification"] = certificate_json(c);
       }

@@ -1,0 +1,76 @@
+// The replayable certificates that `sliver reproduce` commits beside its problem files
+// (docs/reproduce/NAME/certificate_*.cert.json): the independent checker confirms each one, with the
+// verdict the experiment's summary reports for the matching problem file.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "cli_run.hpp"
+#include "numerics/json_input.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Certificates left out of the replay, by file name (docs/verify.md, "Replayable certificates"): the
+// state-feedback problem's constraint |kᵀx| ≤ u_max and the sign(x2) term are enclosed more loosely
+// by the checker than by the branch and bound, so its replay needs about a million checker boxes
+// (`--max-boxes-per-leaf 1000000`, about 15 s): too slow for a unit test.
+const std::set<std::string> kTooSlow = {"certificate_state_feedback.cert.json"};
+
+const std::string kSuffix = ".cert.json";
+
+std::vector<fs::path> replay_files() {
+  std::vector<fs::path> out;
+  for (const auto& dir : fs::directory_iterator(fs::path(SLIVER_SOURCE_DIR) / "docs" / "reproduce")) {
+    if (!dir.is_directory()) continue;
+    for (const auto& f : fs::directory_iterator(dir.path())) {
+      const std::string name = f.path().filename().string();
+      if (name.size() > kSuffix.size() && name.compare(name.size() - kSuffix.size(), kSuffix.size(), kSuffix) == 0)
+        out.push_back(f.path());
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("every committed reproduce certificate names its problem file and the summary's verdict") {
+  const auto files = replay_files();
+  REQUIRE(files.size() >= 4);  // ismc-motor and ismo-motor write two each
+  for (const auto& f : files) {
+    INFO(f.string());
+    const std::string name = f.filename().string();
+    const std::string problem = name.substr(0, name.size() - kSuffix.size()) + ".json";
+    REQUIRE(fs::exists(f.parent_path() / problem));
+    const sliver::Json summary = sliver::read_json_file((f.parent_path() / "summary.json").string());
+    const sliver::Json cert = sliver::read_json_file(f.string());
+    // The row's note tells the reader how to replay it.
+    bool noted = false;
+    for (const auto& row : summary.at("rows"))
+      noted = noted || row.dump().find("replay: sliver check " + name) != std::string::npos;
+    CHECK(noted);
+    CHECK(cert.at("claim").at("status") == summary.at("details").at(problem).at("status"));
+  }
+}
+
+TEST_CASE("sliver check confirms the committed reproduce certificates") {
+  std::size_t replayed = 0;
+  for (const auto& f : replay_files()) {
+    const std::string name = f.filename().string();
+    if (kTooSlow.count(name)) continue;
+    INFO(f.string());
+    const sliver::Json cert = sliver::read_json_file(f.string());
+    const std::string status = cert.at("claim").at("status").get<std::string>();
+    const auto r = sliver_test::run_sliver("check '" + f.string() + "'");
+    CHECK(r.code == 0);
+    CHECK(r.out.find("certificate: confirmed (verify: " + status + ")") != std::string::npos);
+    ++replayed;
+  }
+  CHECK(replayed >= 2);
+}

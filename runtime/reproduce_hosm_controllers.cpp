@@ -123,7 +123,10 @@ void st_certificate_row(ReproduceContext& ctx, const std::string& file, const st
   ctx.note("verifying " + file);
   CertificateOptions o;
   o.max_boxes = ctx.options.certify_boxes;
+  const std::string replay = replay_file_name(file);
+  o.replay_file = ctx.path(replay);
   const Certificate c = certify_loop(loop, o);
+  ctx.file(replay);
   json details = certificate_json(c);
   std::string verdict = verdict_text(c);
   if (c.certified()) {
@@ -138,7 +141,8 @@ void st_certificate_row(ReproduceContext& ctx, const std::string& file, const st
                          format_double(form.P(1, 0)) + ", 1]], q = " + format_double(q(0));
   ctx.report.rows.push_back({quantity, paper, verdict,
                              "k1 = " + format_double(g.k1) + ", k2 = " + format_double(g.k2) + ", L = " + format_double(g.L) +
-                                 "; V = zeta^T P zeta / 2 on 1/2 ≤ |zeta|_inf ≤ 1, " + pv + "; " + note + "; file " + file});
+                                 "; V = zeta^T P zeta / 2 on 1/2 ≤ |zeta|_inf ≤ 1, " + pv + "; " + note + "; file " + file +
+                                 "; replay: sliver check " + replay});
 }
 
 // The quartic certificate (runtime/super_twisting_certificate.hpp): positivity and decrease, two
@@ -165,7 +169,16 @@ QuarticOutcome st_quartic_certificate(ReproduceContext& ctx, const std::string& 
   }
   CertificateOptions o;
   o.max_boxes = ctx.options.certify_boxes;
-  const Certificate cp = certify_loop(pos, o), cd = certify_loop(dec, o);
+  CertificateOptions op = o, od = o;
+  if (!stem.empty()) {
+    op.replay_file = ctx.path(replay_file_name(pos_file));
+    od.replay_file = ctx.path(replay_file_name(dec_file));
+  }
+  const Certificate cp = certify_loop(pos, op), cd = certify_loop(dec, od);
+  if (!stem.empty()) {
+    ctx.file(replay_file_name(pos_file));
+    ctx.file(replay_file_name(dec_file));
+  }
   using verify::CertificateStatus;
   json details = certificate_json(cd);
   details["positivity"] = certificate_json(cp);
@@ -197,7 +210,8 @@ void st_quartic_row(ReproduceContext& ctx, const std::string& stem, const std::s
   ctx.report.rows.push_back({quantity, paper, o.verdict,
                              "k1 = " + format_double(g.k1) + ", k2 = " + format_double(g.k2) + ", L = " + format_double(g.L) +
                                  "; W = " + v + " on 3/4 ≤ |zeta|_inf ≤ 1 (positivity and decrease, files " + stem +
-                                 "_positive.json and " + stem + ".json)"});
+                                 "_positive.json and " + stem + ".json; replay: sliver check " + stem +
+                                 "_positive.cert.json and " + stem + ".cert.json)"});
 }
 
 // The smallest k1 (on a 0.01 grid) where the quartic form's sampled margin is positive, by bisection

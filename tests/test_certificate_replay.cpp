@@ -19,7 +19,7 @@ namespace {
 // Certificates left out of the replay, by file name (docs/verify.md, "Replayable certificates"): the
 // state-feedback problem's constraint |kᵀx| ≤ u_max and the sign(x2) term are enclosed more loosely
 // by the checker than by the branch and bound, so its replay needs about a million checker boxes
-// (`--max-boxes-per-leaf 1000000`, about 15 s): too slow for a unit test.
+// (`--max-boxes-per-leaf 1000000`, 10 to 15 s): too slow for a unit test.
 const std::set<std::string> kTooSlow = {"certificate_state_feedback.cert.json"};
 
 const std::string kSuffix = ".cert.json";
@@ -42,7 +42,7 @@ std::vector<fs::path> replay_files() {
 
 TEST_CASE("every committed reproduce certificate names its problem file and the summary's verdict") {
   const auto files = replay_files();
-  REQUIRE(files.size() >= 4);  // ismc-motor and ismo-motor write two each
+  REQUIRE(files.size() >= 11);  // ismc-motor and ismo-motor write two each, hosm-controllers seven
   for (const auto& f : files) {
     INFO(f.string());
     const std::string name = f.filename().string();
@@ -50,12 +50,19 @@ TEST_CASE("every committed reproduce certificate names its problem file and the 
     REQUIRE(fs::exists(f.parent_path() / problem));
     const sliver::Json summary = sliver::read_json_file((f.parent_path() / "summary.json").string());
     const sliver::Json cert = sliver::read_json_file(f.string());
-    // The row's note tells the reader how to replay it.
+    // A row's note tells the reader how to replay it.
     bool noted = false;
-    for (const auto& row : summary.at("rows"))
-      noted = noted || row.dump().find("replay: sliver check " + name) != std::string::npos;
+    for (const auto& row : summary.at("rows")) {
+      const std::string note = row.at("note").get<std::string>();
+      const auto at = note.find("replay: sliver check ");
+      noted = noted || (at != std::string::npos && note.find(name, at) != std::string::npos);
+    }
     CHECK(noted);
-    CHECK(cert.at("claim").at("status") == summary.at("details").at(problem).at("status"));
+    // The verifier's verdict on that problem, where the summary keeps it alone (a quartic row's details
+    // combine its positivity and decrease files).
+    const auto& details = summary.at("details");
+    if (details.contains(problem) && !details.at(problem).contains("positivity"))
+      CHECK(cert.at("claim").at("status") == details.at(problem).at("status"));
   }
 }
 
@@ -72,5 +79,5 @@ TEST_CASE("sliver check confirms the committed reproduce certificates") {
     CHECK(r.out.find("certificate: confirmed (verify: " + status + ")") != std::string::npos);
     ++replayed;
   }
-  CHECK(replayed >= 2);
+  CHECK(replayed >= 9);
 }

@@ -78,7 +78,7 @@ int main() {
   {
     const Scenario s = build_scenario(sf);
     const auto t1 = Clock::now();
-    const Certificate c = certify_loop(s.certificate(), {200000, 1});
+    const Certificate c = certify_loop(s.certificate(), {200000, 1, {}});
     std::printf("certificate state-feedback on one core: %.2f s, %s\n", seconds_since(t1), verdict_text(c).c_str());
   }
   // The ISMC certificate of `reproduce ismc-motor` over the whole ê × t box, median of 3 runs: the strip
@@ -90,7 +90,7 @@ int main() {
     LoopProblem strip = rs.certificate();
     strip.region = nullptr;
     const auto t1 = Clock::now();
-    const Certificate c = certify_loop(strip, {200000, 1});
+    const Certificate c = certify_loop(strip, {200000, 1, {}});
     strip_s.push_back(seconds_since(t1));
     const auto t2 = Clock::now();
     const IsmcRegion region = pave_ismc_region(rlaw.design(), rlaw.params(), IsmcRegionOptions{});

@@ -77,8 +77,8 @@ TEST_CASE("one model: one plant parameter changes the simulation and the verifie
   const runtime::LoopProblem la = a.certificate(), lb = b.certificate();
   CHECK(la.problem.constants.at("g") != lb.problem.constants.at("g"));
   CHECK(la.problem.constants.at("g") == plants::exact_text(0.05));
-  const auto ca = runtime::certify_loop(la, {200000, 0});
-  const auto cb = runtime::certify_loop(lb, {200000, 0});
+  const auto ca = runtime::certify_loop(la, {200000, 0, {}});
+  const auto cb = runtime::certify_loop(lb, {200000, 0, {}});
   CHECK(ca.result.status == verify::CertificateStatus::proved);
   CHECK(cb.result.status != verify::CertificateStatus::proved);
 }

@@ -21,15 +21,7 @@ Certificate certify_loop(const LoopProblem& loop, const CertificateOptions& o) {
   verify::CertificateTree tree;
   if (!o.replay_file.empty()) options.tree = &tree;
   Certificate c{loop, verify::certify_ito_condition(loop.problem, condition, options), o.max_boxes, {}, {}};
-  if (!o.replay_file.empty()) {
-    verify::CertificateInfo info;
-    info.command = "verify";
-    info.claim = Json{{"status", verify::to_string(c.result.status)}};
-    info.seconds = c.result.seconds;
-    const Json spec = parse_json_keeping_decimals(certificate_file_text(loop));
-    verify::write_file_atomically(o.replay_file,
-                                  dump_json(verify::certificate_json(spec, loop.problem, tree, info), 1) + "\n");
-  }
+  if (!o.replay_file.empty()) write_replay_file(o.replay_file, loop, tree, c.result);
   if (loop.region) c.region = loop.region();
   if (loop.ismo_region) c.ismo_region = loop.ismo_region();
   return c;
@@ -91,6 +83,16 @@ std::string certificate_file_text(const LoopProblem& loop) {
   out["description"] = loop.covers;
   for (auto it = spec.begin(); it != spec.end(); ++it) out[it.key()] = it.value();
   return dump_json(out, 2) + "\n";
+}
+
+void write_replay_file(const std::string& path, const LoopProblem& loop, const verify::CertificateTree& tree,
+                       const verify::CertifyResult& result) {
+  verify::CertificateInfo info;
+  info.command = "verify";
+  info.claim = Json{{"status", verify::to_string(result.status)}};
+  info.seconds = result.seconds;
+  const Json spec = parse_json_keeping_decimals(certificate_file_text(loop));
+  verify::write_file_atomically(path, dump_json(verify::certificate_json(spec, loop.problem, tree, info), 1) + "\n");
 }
 
 std::string replay_file_name(const std::string& problem_file) {

@@ -13,6 +13,7 @@
 
 #include "runtime/motor_certificates.hpp"
 #include "verify/branch_and_bound.hpp"
+#include "verify/certificate_tree.hpp"
 
 namespace sliver::runtime {
 
@@ -46,6 +47,11 @@ std::string witness_text(const verify::ItoProblem& problem, const verify::Certif
 
 // The verify spec of the loop's problem, as the text of a JSON file.
 std::string certificate_file_text(const LoopProblem& loop);
+
+// Writes the replayable certificate of a run on loop.problem whose box tree is `tree` (the spec is the
+// problem file's, certificate_file_text) to `path`, atomically. Throws std::runtime_error on I/O failure.
+void write_replay_file(const std::string& path, const LoopProblem& loop, const verify::CertificateTree& tree,
+                       const verify::CertifyResult& result);
 
 // The replayable certificate's name beside a problem file: "certificate_ismc.json" ->
 // "certificate_ismc.cert.json" (".cert.json" appended to any other name).

@@ -76,7 +76,8 @@ LoopProblem pendulum_reaching_problem(const PendulumSmcParams& law, const Reachi
   return out;
 }
 
-ReachingCertificate certify_reaching(const LoopProblem& loop, std::size_t max_boxes, int threads) {
+ReachingCertificate certify_reaching(const LoopProblem& loop, std::size_t max_boxes, int threads,
+                                     const std::string& replay_file) {
   const verify::CompiledCondition condition = verify::compile_condition(loop.problem);
   verify::CertifyOptions options;
   options.min_width = loop.problem.min_width;
@@ -84,7 +85,11 @@ ReachingCertificate certify_reaching(const LoopProblem& loop, std::size_t max_bo
   options.threads = threads;
   options.quiet = true;
   options.prove_positive_definite = false;
-  return {loop, verify::certify_ito_condition(loop.problem, condition, options)};
+  verify::CertificateTree tree;
+  if (!replay_file.empty()) options.tree = &tree;
+  ReachingCertificate c{loop, verify::certify_ito_condition(loop.problem, condition, options)};
+  if (!replay_file.empty()) write_replay_file(replay_file, loop, tree, c.result);
+  return c;
 }
 
 std::string reaching_verdict(const ReachingCertificate& positive, const ReachingCertificate& negative) {

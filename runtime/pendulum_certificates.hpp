@@ -38,7 +38,9 @@ struct ReachingCertificate {
 };
 
 // Runs the verifier (V's positive definiteness is not asked: V = ½σ² is only a reaching function).
-ReachingCertificate certify_reaching(const LoopProblem& loop, std::size_t max_boxes, int threads = 0);
+// `replay_file` not empty: also writes the run's replayable certificate there (write_replay_file).
+ReachingCertificate certify_reaching(const LoopProblem& loop, std::size_t max_boxes, int threads = 0,
+                                     const std::string& replay_file = "");
 
 // "proved (sup F = ..., N boxes)", "refuted (witness e1 = ..., ...)" or "unknown (P % of the volume proved, N boxes)".
 std::string reaching_verdict(const ReachingCertificate& certificate);

@@ -189,7 +189,8 @@ void reproduce_ftsmc_pendulum(ReproduceContext& ctx) {
       write_file_atomic(ctx.path(file), certificate_file_text(loop));
       ctx.file(file);
       ctx.note("verifying " + file);
-      sides.push_back(certify_reaching(loop, ctx.options.certify_boxes));
+      sides.push_back(certify_reaching(loop, ctx.options.certify_boxes, 0, ctx.path(replay_file_name(file))));
+      ctx.file(replay_file_name(file));
       ctx.report.extra[file] = verify_result_json(sides.back());
     }
     const bool proved = sides[0].result.status == verify::CertificateStatus::proved &&
@@ -199,7 +200,8 @@ void reproduce_ftsmc_pendulum(ReproduceContext& ctx) {
                        fmt(rco.sigma_min) + " ≤ |σ| ≤ " + fmt(rco.sigma_half_width) + ", t over one period, |d| ≤ " +
                        fmt(lp.disturbance_bound) + ", true Θ within ±" + percent(rco.theta_spread) + " of Θ̂ = " +
                        theta_text(de.theta) + ", K = L_d + δ = " + fmt(lp.disturbance_bound + lp.delta) +
-                       ", exact state; files certificate_" + name + "_{positive,negative}.json";
+                       ", exact state; files certificate_" + name + "_{positive,negative}.json; replay: sliver check certificate_" +
+                       name + "_positive.cert.json and certificate_" + name + "_negative.cert.json";
     if (bound)
       note += proved ? "; certified reaching-time bound (|σ(0)| − σ_min)/η = " + fmt((std::abs(sigma0) - rco.sigma_min) / rco.eta) +
                            " s from σ(0) = " + fmt(sigma0) + " (x(0) = (0.5, 0)) while the state stays in the region"

@@ -20,7 +20,10 @@ namespace {
 // state-feedback problem's constraint |kᵀx| ≤ u_max and the sign(x2) term are enclosed more loosely
 // by the checker than by the branch and bound, so its replay needs about a million checker boxes
 // (`--max-boxes-per-leaf 1000000`, 10 to 15 s): too slow for a unit test.
-const std::set<std::string> kTooSlow = {"certificate_state_feedback.cert.json"};
+// certificate_ftsm_reaching_negative.cert.json is the mirror image (e1 < 0) of the positive side,
+// which is replayed; it takes 2.5 s more, left out to keep this test under 10 s.
+const std::set<std::string> kTooSlow = {"certificate_state_feedback.cert.json",
+                                        "certificate_ftsm_reaching_negative.cert.json"};
 
 const std::string kSuffix = ".cert.json";
 
@@ -42,7 +45,7 @@ std::vector<fs::path> replay_files() {
 
 TEST_CASE("every committed reproduce certificate names its problem file and the summary's verdict") {
   const auto files = replay_files();
-  REQUIRE(files.size() >= 11);  // ismc-motor and ismo-motor write two each, hosm-controllers seven
+  REQUIRE(files.size() >= 15);  // ismc-motor, ismo-motor: two each; hosm-controllers: seven; ftsmc-pendulum: four
   for (const auto& f : files) {
     INFO(f.string());
     const std::string name = f.filename().string();
@@ -79,5 +82,5 @@ TEST_CASE("sliver check confirms the committed reproduce certificates") {
     CHECK(r.out.find("certificate: confirmed (verify: " + status + ")") != std::string::npos);
     ++replayed;
   }
-  CHECK(replayed >= 9);
+  CHECK(replayed >= 12);
 }

@@ -13,12 +13,17 @@
 
 #include "runtime/motor_certificates.hpp"
 #include "verify/branch_and_bound.hpp"
+#include "verify/certificate_tree.hpp"
 
 namespace sliver::runtime {
 
 struct CertificateOptions {
   std::size_t max_boxes = 20000;  // verifier budget
   int threads = 0;                // 0: all cores
+  // When not empty: the B&B records its box tree and certify_loop writes the replayable certificate
+  // (verify/certificate_json.hpp, `sliver check FILE`) of the problem file's spec to this path,
+  // atomically. Empty by default (no recording).
+  std::string replay_file;
 };
 
 struct Certificate {
@@ -42,5 +47,14 @@ std::string witness_text(const verify::ItoProblem& problem, const verify::Certif
 
 // The verify spec of the loop's problem, as the text of a JSON file.
 std::string certificate_file_text(const LoopProblem& loop);
+
+// Writes the replayable certificate of a run on loop.problem whose box tree is `tree` (the spec is the
+// problem file's, certificate_file_text) to `path`, atomically. Throws std::runtime_error on I/O failure.
+void write_replay_file(const std::string& path, const LoopProblem& loop, const verify::CertificateTree& tree,
+                       const verify::CertifyResult& result);
+
+// The replayable certificate's name beside a problem file: "certificate_ismc.json" ->
+// "certificate_ismc.cert.json" (".cert.json" appended to any other name).
+std::string replay_file_name(const std::string& problem_file);
 
 }  // namespace sliver::runtime

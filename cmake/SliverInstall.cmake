@@ -17,6 +17,13 @@ foreach(layer ${SLIVER_EXPORTED_LAYERS})
 endforeach()
 install(TARGETS sliver RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(EXPORT sliverTargets NAMESPACE sliver:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sliver)
+# The config finds MPI only when this build linked it (verify/CMakeLists.txt finds it optionally).
+get_target_property(SLIVER_VERIFY_LINKS sliver_verify LINK_LIBRARIES)
+if("MPI::MPI_CXX" IN_LIST SLIVER_VERIFY_LINKS)
+  set(SLIVER_CONFIG_FIND_MPI "find_dependency(MPI COMPONENTS CXX)")
+else()
+  set(SLIVER_CONFIG_FIND_MPI "")
+endif()
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/sliverConfig.cmake.in
                               ${PROJECT_BINARY_DIR}/sliverConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sliver)

@@ -38,6 +38,22 @@ double sampled_worst(const SuperTwistingGains& k, double p11, double p12, int sa
   return worst;
 }
 
+// The zeta plane's annulus inner_radius <= |zeta|_inf <= 1: the states z1, z2 and the excluded box.
+// Homogeneity reduces every super-twisting certificate here to this compact set.
+std::pair<Expr, Expr> zeta_annulus(ModelProblem& mp, double inner_radius) {
+  const Expr z1 = mp.state("z1", -1.0, 1.0);
+  const Expr z2 = mp.state("z2", -1.0, 1.0);
+  mp.exclude({{-inner_radius, inner_radius}, {-inner_radius, inner_radius}});
+  return {z1, z2};
+}
+
+// The super-twisting loop in zeta after the time change dt' = dt/|zeta1| (k1, k2 constants or
+// parameters): zeta1' = (-k1 zeta1 + zeta2)/2, zeta2' = -k2 zeta1 + |zeta1| rho.
+std::vector<Expr> zeta_field(const Expr& z1, const Expr& z2, const Expr& k1, const Expr& k2, const Expr& rho) {
+  const Expr half = plants::exact_constant(0.5);
+  return {-(half * k1 * z1) + half * z2, -(k2 * z1) + abs(z1) * rho};
+}
+
 }  // namespace
 
 SuperTwistingForm super_twisting_form(const SuperTwistingGains& k) {
@@ -77,17 +93,12 @@ Eigen::Vector2d super_twisting_rates(const SuperTwistingForm& form) {
 LoopProblem super_twisting_problem(const SuperTwistingGains& k, const Eigen::Matrix2d& P, const Eigen::Vector2d& q) {
   if (!(k.L >= 0) || !(k.k1 > 0) || !(k.k2 > 0)) throw std::invalid_argument("super-twisting: k1, k2 > 0, L >= 0");
   ModelProblem mp;
-  const Expr z1 = mp.state("z1", -1.0, 1.0);
-  const Expr z2 = mp.state("z2", -1.0, 1.0);
-  const double r = kSuperTwistingInnerRadius;
-  mp.exclude({{-r, r}, {-r, r}});
+  const auto [z1, z2] = zeta_annulus(mp, kSuperTwistingInnerRadius);
   const Expr rho = mp.param("rho", -k.L, k.L);
   auto& sym = mp.symbols();
-  const Expr half = plants::exact_constant(0.5);
-  const Expr g1 = -(half * sym("k1", k.k1) * z1) + half * z2;
-  const Expr g2 = -(sym("k2", k.k2) * z1) + abs(z1) * rho;
+  const std::vector<Expr> field = zeta_field(z1, z2, sym("k1", k.k1), sym("k2", k.k2), rho);
   LoopProblem out;
-  out.problem = mp.finish({g1, g2}, {}, P, q, 1e-3);
+  out.problem = mp.finish(field, {}, P, q, 1e-3);
   out.covers =
       "super-twisting loop x1' = -k1 |x1|^(1/2) sign x1 + x2, x2' = -k2 sign x1 + rho, |rho| <= L, in zeta = "
       "(|x1|^(1/2) sign x1, x2) after the time change dt' = dt/|zeta1|: V = zeta^T P zeta / 2 decreases at the "
@@ -99,17 +110,12 @@ verify::ItoProblem super_twisting_gain_problem(double L, double k1_lo, double k1
   if (!(k2_lo > 0) || !(k1_lo >= 0) || !(k1_lo < k1_hi) || !(k2_lo < k2_hi) || !(L >= 0))
     throw std::invalid_argument("super-twisting gain paving: 0 <= k1_lo < k1_hi, 0 < k2_lo < k2_hi, L >= 0");
   ModelProblem mp;
-  const Expr z1 = mp.state("z1", -1.0, 1.0);
-  const Expr z2 = mp.state("z2", -1.0, 1.0);
-  const double r = kSuperTwistingInnerRadius;
-  mp.exclude({{-r, r}, {-r, r}});
+  const auto [z1, z2] = zeta_annulus(mp, kSuperTwistingInnerRadius);
   const Expr k1 = mp.param("k1", k1_lo, k1_hi);
   const Expr k2 = mp.param("k2", k2_lo, k2_hi);
   const Expr rho = mp.param("rho", -L, L);
   const Expr half = plants::exact_constant(0.5);
-  const Expr g1 = -(half * k1 * z1) + half * z2;
-  const Expr g2 = -(k2 * z1) + abs(z1) * rho;
-  verify::ItoProblem p = mp.finish({g1, g2}, {}, Eigen::Matrix2d::Identity(), Eigen::Vector2d::Zero(), 1e-3);
+  verify::ItoProblem p = mp.finish(zeta_field(z1, z2, k1, k2, rho), {}, Eigen::Matrix2d::Identity(), Eigen::Vector2d::Zero(), 1e-3);
   const Expr four = plants::integer<Expr>(4), two = plants::integer<Expr>(2);
   const Expr v = half * ((four * k2 + k1 * k1) * z1 * z1 - two * k1 * z1 * z2 + two * z2 * z2);
   p.lyapunov_matrix.clear();
@@ -297,18 +303,13 @@ Expr quartic_expr(plants::SymbolTable<Expr>& sym, const SuperTwistingQuartic& fo
 LoopProblem super_twisting_quartic_problem(const SuperTwistingGains& k, const SuperTwistingQuartic& form, double q) {
   if (!(k.L >= 0) || !(k.k1 > 0) || !(k.k2 > 0)) throw std::invalid_argument("super-twisting: k1, k2 > 0, L >= 0");
   ModelProblem mp;
-  const Expr z1 = mp.state("z1", -1.0, 1.0);
-  const Expr z2 = mp.state("z2", -1.0, 1.0);
-  const double r = kSuperTwistingQuarticInnerRadius;
-  mp.exclude({{-r, r}, {-r, r}});
+  const auto [z1, z2] = zeta_annulus(mp, kSuperTwistingQuarticInnerRadius);
   const Expr rho = mp.param("rho", -k.L, k.L);
   auto& sym = mp.symbols();
-  const Expr half = plants::exact_constant(0.5);
-  const Expr g1 = -(half * sym("k1", k.k1) * z1) + half * z2;
-  const Expr g2 = -(sym("k2", k.k2) * z1) + abs(z1) * rho;
+  const std::vector<Expr> field = zeta_field(z1, z2, sym("k1", k.k1), sym("k2", k.k2), rho);
   const Expr w = quartic_expr(sym, form, z1, z2);
   LoopProblem out;
-  out.problem = mp.finish({g1, g2}, {}, Eigen::Matrix2d::Identity(), Eigen::Vector2d(q, q), 1e-3);
+  out.problem = mp.finish(field, {}, Eigen::Matrix2d::Identity(), Eigen::Vector2d(q, q), 1e-3);
   out.problem.lyapunov_matrix.clear();
   out.problem.lyapunov = expr::to_string(w);
   out.covers =
@@ -326,10 +327,7 @@ double super_twisting_quartic_positivity_rate(const SuperTwistingQuartic& form) 
 
 LoopProblem super_twisting_quartic_positivity(const SuperTwistingQuartic& form, double q) {
   ModelProblem mp;
-  const Expr z1 = mp.state("z1", -1.0, 1.0);
-  const Expr z2 = mp.state("z2", -1.0, 1.0);
-  const double r = kSuperTwistingQuarticInnerRadius;
-  mp.exclude({{-r, r}, {-r, r}});
+  const auto [z1, z2] = zeta_annulus(mp, kSuperTwistingQuarticInnerRadius);
   const Expr quarter = plants::exact_constant(0.25);
   const Expr w = quartic_expr(mp.symbols(), form, z1, z2);
   LoopProblem out;
@@ -346,16 +344,12 @@ verify::ItoProblem super_twisting_quartic_gain_problem(const SuperTwistingQuarti
   if (!(k2_lo > 0) || !(k1_lo > 0) || !(k1_lo < k1_hi) || !(k2_lo < k2_hi) || !(L >= 0))
     throw std::invalid_argument("super-twisting quartic gain box: 0 < k1_lo < k1_hi, 0 < k2_lo < k2_hi, L >= 0");
   ModelProblem mp;
-  const Expr z1 = mp.state("z1", -1.0, 1.0);
-  const Expr z2 = mp.state("z2", -1.0, 1.0);
-  const double r = kSuperTwistingQuarticInnerRadius;
-  mp.exclude({{-r, r}, {-r, r}});
+  const auto [z1, z2] = zeta_annulus(mp, kSuperTwistingQuarticInnerRadius);
   const Expr k1 = mp.param("k1", k1_lo, k1_hi);
   const Expr k2 = mp.param("k2", k2_lo, k2_hi);
   const Expr rho = mp.param("rho", -L, L);
-  const Expr half = plants::exact_constant(0.5);
   const Expr w = quartic_expr(mp.symbols(), form, z1, z2);
-  verify::ItoProblem p = mp.finish({-(half * k1 * z1) + half * z2, -(k2 * z1) + abs(z1) * rho}, {},
+  verify::ItoProblem p = mp.finish(zeta_field(z1, z2, k1, k2, rho), {},
                                    Eigen::Matrix2d::Identity(), Eigen::Vector2d::Zero(), 1e-3);
   p.lyapunov_matrix.clear();
   p.lyapunov = expr::to_string(w);

@@ -11,6 +11,7 @@
 #include "numerics/eigen_interval.hpp"
 #include "synthesis/riccati.hpp"
 #include "synthesis/verified_matrix.hpp"
+#include "random_matrices.hpp"
 
 using Eigen::MatrixXd;
 using sliver::CareResult;
@@ -18,13 +19,7 @@ using sliver::Certainty;
 
 namespace {
 
-MatrixXd random_normal(std::mt19937& gen, Eigen::Index rows, Eigen::Index cols) {
-  std::normal_distribution<double> d;
-  MatrixXd m(rows, cols);
-  for (Eigen::Index j = 0; j < cols; ++j)
-    for (Eigen::Index i = 0; i < rows; ++i) m(i, j) = d(gen);
-  return m;
-}
+using sliver::test::random_normal;
 
 bool contains(const sliver::IntervalMatrix& box, const MatrixXd& x) {
   for (Eigen::Index j = 0; j < x.cols(); ++j)

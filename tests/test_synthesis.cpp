@@ -9,6 +9,7 @@
 #include <random>
 
 #include "numerics/decimal.hpp"
+#include "random_matrices.hpp"
 #include "numerics/eigen_interval.hpp"
 #include "synthesis/ball_matrix.hpp"
 #include "synthesis/dnn_observer.hpp"
@@ -40,22 +41,8 @@ bool subset(const IntervalMatrix& inner, const IntervalMatrix& outer) {
   return true;
 }
 
-// Random integer matrix with entries in [-k, k].
-MatrixXd random_integers(std::mt19937& gen, Eigen::Index rows, Eigen::Index cols, int k) {
-  std::uniform_int_distribution<int> d(-k, k);
-  MatrixXd m(rows, cols);
-  for (Eigen::Index j = 0; j < cols; ++j)
-    for (Eigen::Index i = 0; i < rows; ++i) m(i, j) = d(gen);
-  return m;
-}
-
-MatrixXd random_normal(std::mt19937& gen, Eigen::Index rows, Eigen::Index cols) {
-  std::normal_distribution<double> d;
-  MatrixXd m(rows, cols);
-  for (Eigen::Index j = 0; j < cols; ++j)
-    for (Eigen::Index i = 0; i < rows; ++i) m(i, j) = d(gen);
-  return m;
-}
+using sliver::test::random_integers;
+using sliver::test::random_normal;
 
 IntervalMatrix decimal_matrix(const std::vector<std::vector<const char*>>& rows) {
   IntervalMatrix m(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(rows[0].size()));

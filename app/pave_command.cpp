@@ -11,6 +11,7 @@
 #include "app/subcommands.hpp"
 #include "verify/spec_json.hpp"
 #include "numerics/decimal.hpp"
+#include "numerics/interrupt.hpp"
 #include "verify/distributed_cluster.hpp"
 #include "verify/memory_budget.hpp"
 #include "verify/paver.hpp"
@@ -141,6 +142,7 @@ int run_pave(const PaveCliOptions& o) {
   options.distributed = true;
   const verify::PaveResult r = verify::pave_parameters(problem, condition, options);
   if (verify::distributed::worker_rank()) return kExitOk;  // rank 0 prints and writes the result
+  throw_if_interrupted();  // an interrupted run writes and prints nothing
   if (!o.certificate.empty()) {
     try {
       verify::CertificateInfo info;
@@ -160,6 +162,7 @@ int run_pave(const PaveCliOptions& o) {
   pd.threads = options.threads;
   const verify::PositiveDefiniteResult lyapunov = verify::prove_positive_definite(problem, pd);
   const Json j = pave_json(problem, over, r, lyapunov);
+  throw_if_interrupted();
   if (!o.out.empty()) {
     try {
       // The whole set (pave.json, data, script, pictures) appears at once, or not at all.
@@ -173,7 +176,10 @@ int run_pave(const PaveCliOptions& o) {
     }
   }
   if (o.json) {
-    std::cout << dump_json(j, -1) << "\n";
+    // A large paving takes a while to serialise: a signal meanwhile still leaves stdout empty.
+    const std::string text = dump_json(j, -1);
+    throw_if_interrupted();
+    std::cout << text << "\n";
   } else {
     std::cout << "paved " << o.over << ": " << r.certified << " certified, " << r.refuted << " refuted, "
               << r.undecided << " undecided, " << r.vacuous << " vacuous boxes\n"

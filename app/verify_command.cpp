@@ -9,6 +9,7 @@
 #include "verify/spec_json.hpp"
 #include "numerics/decimal.hpp"
 #include "verify/branch_and_bound.hpp"
+#include "numerics/interrupt.hpp"
 #include "verify/certificate_json.hpp"
 #include "verify/distributed_cluster.hpp"
 #include "verify/memory_budget.hpp"
@@ -54,6 +55,7 @@ int run_verify(const VerifyOptions& o) {
   options.distributed = true;
   const verify::CertifyResult r = verify::certify_ito_condition(problem, condition, options);
   if (verify::distributed::worker_rank()) return kExitOk;  // rank 0 prints the result
+  throw_if_interrupted();  // an interrupted run writes and prints nothing
   if (!o.certificate.empty()) {
     try {
       verify::CertificateInfo info;
@@ -67,7 +69,9 @@ int run_verify(const VerifyOptions& o) {
     }
   }
   if (o.json) {
-    std::cout << dump_json(verify::certify_result_json(problem, r), -1) << "\n";
+    const std::string text = dump_json(verify::certify_result_json(problem, r), -1);
+    throw_if_interrupted();
+    std::cout << text << "\n";
   } else {
     std::cout << "status: " << verify::to_string(r.status) << "\n";
     if (r.status == verify::CertificateStatus::proved)

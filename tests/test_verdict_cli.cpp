@@ -132,7 +132,7 @@ TEST_CASE("simulate: a diverging state feedback with an indefinite P is not cert
 TEST_CASE("SIGINT stops a run with exit 130 and no output") {
   const std::string spec = write_scratch_file(kSlowPave);
   const Killed k = run_and_signal({"pave", spec, "--over", "a,b", "--min-width", "0.002", "--quiet", "--json"}, SIGINT,
-                                  std::chrono::milliseconds(700));
+                                  std::chrono::milliseconds(300));
   CHECK(k.code == 130);
   CHECK(k.out.empty());
 }

@@ -44,9 +44,7 @@ void enclose_text(mpfi_ptr out, const std::string& text) {
 }
 
 MpfiEvaluator::MpfiEvaluator(const std::vector<expr::Expr>& outputs, unsigned long precision)
-    : precision_(precision), t1_(precision), t2_(precision) {
-  mpfr_init2(a_, static_cast<mpfr_prec_t>(precision));
-  mpfr_init2(b_, static_cast<mpfr_prec_t>(precision));
+    : precision_(precision), t1_(precision), t2_(precision), a_(precision), b_(precision) {
   std::unordered_map<const expr::detail::Node*, int> index;
   for (const expr::detail::Node* n : expr::topological_order(outputs)) {
     Step s;
@@ -136,9 +134,9 @@ void MpfiEvaluator::evaluate(const std::vector<Mpfi>& inputs) {
       case Op::min:
       case Op::max: {
         const bool is_min = s.op == Op::min;
-        (is_min ? mpfr_min : mpfr_max)(a_, &x->left, &y->left, MPFR_RNDD);
-        (is_min ? mpfr_min : mpfr_max)(b_, &x->right, &y->right, MPFR_RNDU);
-        mpfi_interv_fr(r, a_, b_);
+        (is_min ? mpfr_min : mpfr_max)(a_.get(), &x->left, &y->left, MPFR_RNDD);
+        (is_min ? mpfr_min : mpfr_max)(b_.get(), &x->right, &y->right, MPFR_RNDU);
+        mpfi_interv_fr(r, a_.get(), b_.get());
         break;
       }
       case Op::pow_int: {
@@ -148,13 +146,13 @@ void MpfiEvaluator::evaluate(const std::vector<Mpfi>& inputs) {
         } else if (n % 2 == 0) {
           // Even power: of |x|, whose range is [mig, mag].
           mpfi_abs(t1_.get(), x);
-          mpfr_pow_ui(a_, &t1_.get()->left, static_cast<unsigned long>(n > 0 ? n : -n), MPFR_RNDD);
-          mpfr_pow_ui(b_, &t1_.get()->right, static_cast<unsigned long>(n > 0 ? n : -n), MPFR_RNDU);
-          mpfi_interv_fr(r, a_, b_);
+          mpfr_pow_ui(a_.get(), &t1_.get()->left, static_cast<unsigned long>(n > 0 ? n : -n), MPFR_RNDD);
+          mpfr_pow_ui(b_.get(), &t1_.get()->right, static_cast<unsigned long>(n > 0 ? n : -n), MPFR_RNDU);
+          mpfi_interv_fr(r, a_.get(), b_.get());
         } else {
-          mpfr_pow_ui(a_, &x->left, static_cast<unsigned long>(n > 0 ? n : -n), MPFR_RNDD);
-          mpfr_pow_ui(b_, &x->right, static_cast<unsigned long>(n > 0 ? n : -n), MPFR_RNDU);
-          mpfi_interv_fr(r, a_, b_);
+          mpfr_pow_ui(a_.get(), &x->left, static_cast<unsigned long>(n > 0 ? n : -n), MPFR_RNDD);
+          mpfr_pow_ui(b_.get(), &x->right, static_cast<unsigned long>(n > 0 ? n : -n), MPFR_RNDU);
+          mpfi_interv_fr(r, a_.get(), b_.get());
         }
         if (n < 0) {
           defined = !mpfi_has_zero(x);
@@ -186,15 +184,15 @@ void MpfiEvaluator::evaluate(const std::vector<Mpfi>& inputs) {
             pow_abs(t2_.get(), t2_.get(), y, t1_.get());
             if (mpfr_sgn(&x->left) < 0) mpfi_neg(t2_.get(), t2_.get());
           }
-          mpfr_set(a_, &t2_.get()->left, MPFR_RNDD);
+          mpfr_set(a_.get(), &t2_.get()->left, MPFR_RNDD);
           mpfi_set_fr(t2_.get(), &x->right);
           if (mpfr_zero_p(&x->right)) mpfi_set_ui(t2_.get(), 0);
           else {
             pow_abs(t2_.get(), t2_.get(), y, t1_.get());
             if (mpfr_sgn(&x->right) < 0) mpfi_neg(t2_.get(), t2_.get());
           }
-          mpfr_set(b_, &t2_.get()->right, MPFR_RNDU);
-          mpfi_interv_fr(r, a_, b_);
+          mpfr_set(b_.get(), &t2_.get()->right, MPFR_RNDU);
+          mpfi_interv_fr(r, a_.get(), b_.get());
         } else {
           defined = false;
         }
@@ -205,14 +203,14 @@ void MpfiEvaluator::evaluate(const std::vector<Mpfi>& inputs) {
           pow_abs(r, x, y, t1_.get());
         } else if (mpfi_is_strictly_pos(y)) {
           mpfi_abs(t2_.get(), x);
-          mpfr_set_ui(a_, 0, MPFR_RNDD);
-          if (mpfr_zero_p(&t2_.get()->right)) mpfr_set_ui(b_, 0, MPFR_RNDU);
+          mpfr_set_ui(a_.get(), 0, MPFR_RNDD);
+          if (mpfr_zero_p(&t2_.get()->right)) mpfr_set_ui(b_.get(), 0, MPFR_RNDU);
           else {
             mpfi_set_fr(t2_.get(), &t2_.get()->right);
             pow_abs(t2_.get(), t2_.get(), y, t1_.get());
-            mpfr_set(b_, &t2_.get()->right, MPFR_RNDU);
+            mpfr_set(b_.get(), &t2_.get()->right, MPFR_RNDU);
           }
-          mpfi_interv_fr(r, a_, b_);
+          mpfi_interv_fr(r, a_.get(), b_.get());
         } else if (mpfi_is_zero(y)) {
           mpfi_set_ui(r, 1);
         } else {

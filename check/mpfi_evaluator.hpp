@@ -39,6 +39,28 @@ class Mpfi {
   mpfi_t v_;
 };
 
+// An owned MPFR number (scratch endpoints of the evaluator; copies own their own limbs).
+class Mpfr {
+ public:
+  explicit Mpfr(unsigned long precision = 128) { mpfr_init2(v_, static_cast<mpfr_prec_t>(precision)); }
+  Mpfr(const Mpfr& o) {
+    mpfr_init2(v_, mpfr_get_prec(o.v_));
+    mpfr_set(v_, o.v_, MPFR_RNDN);
+  }
+  Mpfr& operator=(const Mpfr& o) {
+    if (this != &o) {
+      mpfr_set_prec(v_, mpfr_get_prec(o.v_));
+      mpfr_set(v_, o.v_, MPFR_RNDN);
+    }
+    return *this;
+  }
+  ~Mpfr() { mpfr_clear(v_); }
+  mpfr_ptr get() { return v_; }
+
+ private:
+  mpfr_t v_;
+};
+
 // Encloses the number written in `text` (decimal, C99 hex float, "pi", "-pi"); throws
 // std::invalid_argument if it is not a number.
 void enclose_text(mpfi_ptr out, const std::string& text);
@@ -64,7 +86,7 @@ class MpfiEvaluator {
   std::vector<std::size_t> out_;
   unsigned long precision_;
   Mpfi t1_, t2_;
-  mpfr_t a_, b_;
+  Mpfr a_, b_;
 };
 
 }  // namespace sliver::check

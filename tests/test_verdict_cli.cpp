@@ -132,7 +132,7 @@ TEST_CASE("simulate: a diverging state feedback with an indefinite P is not cert
 TEST_CASE("SIGINT stops a run with exit 130 and no output") {
   const std::string spec = write_scratch_file(kSlowPave);
   const Killed k = run_and_signal({"pave", spec, "--over", "a,b", "--min-width", "0.002", "--quiet", "--json"}, SIGINT,
-                                  std::chrono::milliseconds(300));
+                                  std::chrono::milliseconds(700));
   CHECK(k.code == 130);
   CHECK(k.out.empty());
 }
@@ -188,7 +188,9 @@ TEST_CASE("an interrupted simulate writes no files and a finished one writes the
       R"J({"plant": "motor-rig", "law": {"name": "state-feedback", "k": [1, 1]}, "Ts": 0.001, "horizon": 20})J");
   const Killed k = run_and_signal({"simulate", scenario, "--out", out.string(), "--quiet"}, SIGINT,
                                   std::chrono::milliseconds(150));
-  if (k.code == 130) {
+  // 130: the handler stopped it; -1: the signal came before the handler was installed (a slow
+  // start-up, as under the sanitizers) and killed it. Either way nothing may be written.
+  if (k.code == 130 || k.code == -1) {
     CHECK((!fs::exists(out) || fs::is_empty(out)));
   } else {
     WARN("simulate finished before SIGINT arrived (exit " << k.code << ")");

@@ -52,10 +52,11 @@ int main(int argc, char** argv) {
   std::printf("motor-rig-gains pave, tolerance %g: %zu paver boxes in %zu waves (widest %g), %zu leaves "
               "(%zu certified), %.2f s on one thread, costliest box %.2f ms\n",
               tolerance, boxes, waves.size(), widest, r.boxes.size(), r.certified, seconds, costliest * 1e3);
-  std::printf("simulated, one thread per rank, latency %g s per message (pave chunks of at least 4 boxes)\n", latency);
+  std::printf("simulated, one thread per rank, latency %g s per message (pave: chunks of at least one box, rank 0 one box at a time)\n", latency);
   std::printf("%6s %12s %11s %10s %17s\n", "ranks", "makespan s", "efficiency", "imbalance", "static efficiency");
   verify::distributed::SchedulePolicy policy;
-  policy.min_chunk = 4;  // pave's (verify/paver.cpp)
+  policy.min_chunk = 1;   // pave's (verify/paver.cpp)
+  policy.root_chunk = 1;  // one thread on rank 0 (verify/distributed_wave.hpp)
   for (int ranks : {1, 2, 4, 8, 16, 32, 64}) {
     const auto s = verify::distributed::simulate_schedule(waves, ranks, policy, latency);
     std::printf("%6d %12.3f %11.3f %10.3f %17.3f\n", ranks, s.makespan, s.efficiency, s.imbalance,

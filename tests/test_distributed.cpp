@@ -162,6 +162,20 @@ TEST_CASE("distributed schedule: guided chunks, replay of unbalanced waves", "[d
   CHECK(s.static_makespan == Approx(1.0));
   CHECK(s.makespan < 0.5 * s.static_makespan);
   CHECK(s.efficiency > 0.8);
+  // Rank 0 deciding a big chunk of its own leaves the others idle once their queues run dry; one box
+  // at a time between looks at its messages keeps them served.
+  // With 160 boxes the other rank is sent boxes 0..18 first and rank 0's guided chunk would be 19..26:
+  // make those the costly ones.
+  std::vector<double> wave(160, 1e-2);
+  for (std::size_t i = 0; i < 19; ++i) wave[i] = 1e-3;
+  for (std::size_t i = 19; i < 27; ++i) wave[i] = 0.1;
+  const std::vector<std::vector<double>> costly{wave};
+  SchedulePolicy greedy = policy;
+  greedy.root_chunk = 1000;
+  const SimulatedRun g = simulate_schedule(costly, 2, greedy, 1e-6);
+  const SimulatedRun b = simulate_schedule(costly, 2, policy, 1e-6);
+  CHECK(g.efficiency < 0.8);
+  CHECK(b.efficiency > 0.9);
   // Waves shorter than the minimum chunk stay on rank 0.
   policy.min_chunk = 8;
   const SimulatedRun tiny = simulate_schedule({{1.0, 1.0}}, 4, policy, 0.0);

@@ -41,8 +41,8 @@ SimulatedRun simulate_schedule(const std::vector<std::vector<double>>& wave_cost
       continue;
     }
     std::size_t next = 0;
-    auto take = [&] {
-      const std::size_t c = next_chunk(n - next, ranks, policy.min_chunk);
+    auto take = [&](std::size_t most) {
+      const std::size_t c = std::min(next_chunk(n - next, ranks, policy.min_chunk), most);
       const double cost = prefix[next + c] - prefix[next];
       next += c;
       return cost;
@@ -53,7 +53,7 @@ SimulatedRun simulate_schedule(const std::vector<std::vector<double>>& wave_cost
     std::priority_queue<Arrival, std::vector<Arrival>, std::greater<>> results;
     std::size_t outstanding = 0;
     auto assign = [&](int r, double sent) {
-      const double cost = take();
+      const double cost = take(n);
       const double start = std::max(free_at[static_cast<std::size_t>(r)], sent + latency);
       free_at[static_cast<std::size_t>(r)] = start + cost;
       run.busy[static_cast<std::size_t>(r)] += cost;
@@ -71,7 +71,7 @@ SimulatedRun simulate_schedule(const std::vector<std::vector<double>>& wave_cost
         if (next < n) assign(r, master);
       }
       if (next >= n) break;
-      const double cost = take();
+      const double cost = take(std::max<std::size_t>(policy.root_chunk, 1));
       master += cost;
       run.busy[0] += cost;
     }

@@ -3,9 +3,11 @@
 //
 // Policy (guided self-scheduling): rank 0 owns each wave; every other rank is sent `prefetch` chunks
 // up front and one more each time it returns a result, so it never waits for rank 0 between chunks;
-// rank 0 works on chunks itself and answers between them. A chunk takes max(min_chunk,
-// remaining / (8 ranks)) boxes: big chunks while much is left, small ones at the end of a wave so
-// the ranks finish together. Waves of at most min_chunk boxes stay on rank 0.
+// rank 0 works on chunks itself and answers between them. A chunk sent to another rank takes
+// max(min_chunk, remaining / (8 ranks)) boxes: big chunks while much is left, small ones at the end of a
+// wave so the ranks finish together. Rank 0's own chunks take at most root_chunk boxes, so that it
+// answers the others often: a rank whose queue runs dry while rank 0 is busy deciding waits idle.
+// Waves of at most min_chunk boxes stay on rank 0.
 // Costs are seconds of one thread; latency is the one-way time of one message.
 #pragma once
 
@@ -16,7 +18,8 @@ namespace sliver::verify::distributed {
 
 struct SchedulePolicy {
   std::size_t min_chunk = 1;
-  int prefetch = 2;  // chunks queued at each non-root rank
+  std::size_t root_chunk = 1;  // most boxes rank 0 decides between two looks at its messages
+  int prefetch = 2;            // chunks queued at each non-root rank
 };
 
 // Boxes in the next chunk when `remaining` boxes of the wave are not handed out yet.

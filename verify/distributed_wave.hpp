@@ -44,6 +44,8 @@ class DistributedWaveExecutor {
       : local_(threads, parallel_from, grain), chunks_(threads, std::min(parallel_from, min_chunk), chunk_grain),
         label_(std::move(label)) {
     policy_.min_chunk = min_chunk;
+    // One box per thread of rank 0, at least min_chunk, between two looks at the other ranks' results.
+    policy_.root_chunk = std::max<std::size_t>(min_chunk, static_cast<std::size_t>(std::max(threads, 1)));
     Cluster* c = distribute ? Cluster::get() : nullptr;
     if (c != nullptr && c->size() > 1) cluster_ = c;
     if (cluster_) load_.assign(static_cast<std::size_t>(cluster_->size()), RankLoad{});
@@ -98,7 +100,8 @@ class DistributedWaveExecutor {
     while (next < wave.size()) {
       while (auto m = cluster_->poll()) take_result(*m);
       if (next >= wave.size()) break;
-      const std::size_t begin = next, n = next_chunk(wave.size() - next, ranks, policy_.min_chunk);
+      const std::size_t begin = next;
+      const std::size_t n = std::min(next_chunk(wave.size() - next, ranks, policy_.min_chunk), policy_.root_chunk);
       next += n;
       chunk.assign(wave.begin() + static_cast<std::ptrdiff_t>(begin), wave.begin() + static_cast<std::ptrdiff_t>(begin + n));
       const auto t0 = Clock::now();

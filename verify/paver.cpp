@@ -184,7 +184,7 @@ PaveResult pave_parameters(const ItoProblem& problem, const CompiledCondition& c
   }
   const double total_volume = box_volume(paved_root);
 
-  distributed::DistributedWaveExecutor executor(options.distributed, options.threads, 16, 4, 4, 1, "pave");
+  distributed::DistributedWaveExecutor executor(options.distributed, options.threads, 16, 4, 1, 1, "pave");
   tbb::enumerable_thread_specific<InnerSolver> solvers([&] { return InnerSolver(problem, condition, options); });
   auto decide = [](InnerSolver& s, const Box& b) { return s.run(b); };
 

@@ -168,11 +168,15 @@ DnnExperiment ozonation_experiment(double horizon) {
       rhs, [two_pi](double t) { return 1.0 + 0.5 * std::sin(two_pi * t / 50) + 0.3 * std::sin(two_pi * t / 13); },
       Eigen::Vector4d(0.0, 0.0, 1.0, 1.0), 0.01, 600.0);
   DnnDesignOptions& o = e.design;
-  // A = the reactor's linearisation at the operating point z = (1, 4, 0, 0), v = 1 (inlet at its
-  // nominal value, dissolved ozone at Q_max, contaminants consumed): Hurwitz (−0.05, −0.02, −0.0050,
-  // −0.0102 1/s) and, unlike a diagonal A, observable from y = x1 as the theorem assumes.
+  // A = the reactor's linearisation at the mean state of the training record (z ≈ (0.97, 2.76, 0.49,
+  // 0.31), v = 1): Hurwitz (−0.05, −0.030, −0.0058, −0.0028 1/s), observable from y = x1, and the
+  // point about which the record's bilinear kinetics deviate least on average, so the trained bias
+  // neurons leave the smallest mean residual r (the linearisation at the consumed state z = (1, 4, 0, 0)
+  // left r̄ 10 to 80 times larger in x2..x4 and x3, x4 estimates 3 to 5 times worse; docs/runtime.md).
+  Eigen::Vector4d z_op = Eigen::Vector4d::Zero();
+  for (const auto& x : e.record.x) z_op += x;
+  z_op /= static_cast<double>(e.record.x.size());
   Eigen::MatrixXd A_lin(4, 4);
-  const Eigen::Vector4d z_op(1.0, 4.0, 0.0, 0.0);
   for (int j = 0; j < 4; ++j) {
     Eigen::VectorXd a = z_op, b = z_op;
     a(j) += 1e-6;
@@ -189,14 +193,17 @@ DnnExperiment ozonation_experiment(double horizon) {
   o.K1 = Eigen::Vector4d(0.01, 0.0, 0.0, 0.0);
   common_weights(o);
   // A coarse search (factors of 10) with both conditions proved: a large Λσ (R1's W1* Λσ⁻¹ W1*ᵀ; l_σ = 0
-  // leaves Q free of it), a large Λ_K1 with a small K1 (Q1's Λ_K1⁻¹ against R2's K1 Λ_K1 K1ᵀ), and
-  // the largest Q0 that keeps them proved (the bound shrinks with Q0).
-  o.least_squares.ridge = 0.1;
-  o.ism.ridge = 0.1;
-  o.lambda_f = 1e2;
+  // leaves Q free of it), a large Λ_K1 with a small K1 (Q1's Λ_K1⁻¹ against R2's K1 Λ_K1 K1ᵀ), Λf
+  // large enough for the slow modes of this A (Λf = 100 was refuted at ω = 0) and the largest Q0 that
+  // keeps them proved (the bound shrinks with Q0 and grows with Λf). Ridge 1e-4: the bias weights
+  // need no shrinking (ridge 0.1 left a mean residual 0.0014 in the measured row, twice the effect
+  // that all of x3 has on dx1/dt).
+  o.least_squares.ridge = 1e-4;
+  o.ism.ridge = 1e-4;
+  o.lambda_f = 1e4;
   o.lambda_K1 = 1e4;
   o.lambda_sigma = 1e3;
-  o.q0 = 1e-4;
+  o.q0 = 1e-5;
   o.k = 0.01;
   o.delta = 0.01;
   e.law.c = e.c;
@@ -206,6 +213,11 @@ DnnExperiment ozonation_experiment(double horizon) {
   e.law.u_hi = 5.0;
   e.law.band = 0.01;
   e.xhat0 = Eigen::Vector4d(0.0, 0.0, 1.0, 1.0);
+  // Learning steps k_{j,0} = 0.01 (1e-5 leaves W at W*): the learning law absorbs part of the residual
+  // left in the x4 row (x4's RMS error 0.049 -> 0.028, x3's 0.022 -> 0.017, x2's 0.062 -> 0.15); 0.1
+  // and above make x4 worse again (docs/runtime.md).
+  e.learning_k1 = 1e-2;
+  e.learning_k2 = 1e-2;
   return e;
 }
 

@@ -5,7 +5,7 @@
 //    by u*(t) = 2 sin(1.5 t) V, S = (θ̂ − θ*) + (θ̂̇ − θ̇*), u = −(5 ∫ sign S + 2 |S|^{1/2} sign S).
 //  * Ozonation: y = x1, the reference is the same reactor with k*_c1 = 1123, k*_c2 = 1878 and
 //    Q*_max(t) = Q_max (1 + 0.5 sin(2π t / 300)) fed C*_gas; S = x̂1 − x1*; A the reactor's
-//    linearisation at its operating point, σ and φ one bias neuron each.
+//    linearisation at the training record's mean state, σ and φ one bias neuron each.
 //    States are scaled (x = D z, D = diag of typical magnitudes) inside the DNN so that the sigmoids
 //    see numbers of order one; the observer runs on z.
 // Every number is documented in docs/runtime.md.

@@ -283,7 +283,7 @@ void run_dnn(ReproduceContext& ctx, const DnnSetup& s) {
     rows.push_back({"modelling error along the run: mean of r = f − f_DNN at the true state; −r̄_i/A_ii; measured "
                     "mean of x − x̂",
                     "—", vec(rbar) + "; " + vec(open_loop) + "; " + vec(ebar),
-                    "second half of the run; with bias neurons and W = W* (the learning law moves W little), ė = A e + r "
+                    "second half of the run; with bias neurons and W = W* (W − W* from the learning law adds to r), ė = A e + r "
                     "− K1 Ce − K2 sign(Ce): r drives the error, and a row the output hardly corrects settles near "
                     "−r̄_i/A_ii (docs/runtime.md)"});
     ctx.report.extra["mean_model_error"] = std::vector<double>(rbar.data(), rbar.data() + m);

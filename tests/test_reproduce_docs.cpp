@@ -147,19 +147,18 @@ TEST_CASE("docs/reproduce: dnn-ozonation table matches the binary", "[reproduce-
   const auto s = check_experiment("dnn-ozonation");
   check_certificates(s, 2);
   CHECK(s["details"]["mean_error_sq_P1"].get<double>() <= s["details"]["bound_mean_sq"].get<double>());
-  // Estimation RMS over the second half (scaled units): x1, x2 converge (below 10% of their RMS of
-  // about 1 and 3.4); x3, x4 keep the offset their modelling error forces (once about 5 off).
+  // Estimation RMS over the second half (scaled units; the states' RMS there are about 1, 3.4, 0.26
+  // and 0.063): x1, x2, x3 converge (below 10% of their RMS); x4 does not (documented) but stays
+  // below half of its RMS.
   const auto& rms = s["details"]["estimation_rms"];
   REQUIRE(rms.size() == 4);
   CHECK(rms[0].get<double>() < 0.01);
-  CHECK(rms[1].get<double>() < 0.1);
-  CHECK(rms[2].get<double>() < 0.15);
-  CHECK(rms[3].get<double>() < 0.15);
-  // The documented reason for x4's offset: its mean error is within a factor 2 of −r̄4/A44, the offset
-  // its own row's mean modelling error forces when the output does not correct it.
-  const double offset = s["details"]["open_loop_offset"][3].get<double>();
-  const double mean_error = s["details"]["mean_estimation_error"][3].get<double>();
-  CHECK(offset * mean_error > 0);
-  CHECK(std::abs(mean_error) > 0.5 * std::abs(offset));
-  CHECK(std::abs(mean_error) < 2 * std::abs(offset));
+  CHECK(rms[1].get<double>() < 0.3);
+  CHECK(rms[2].get<double>() < 0.025);
+  CHECK(rms[3].get<double>() < 0.035);
+  // A at the record's mean state with lightly regularised bias weights: the mean modelling error of
+  // every row along the run stays below 1e-3 (it was up to 7e-3 with A at the consumed state).
+  const auto& rbar = s["details"]["mean_model_error"];
+  REQUIRE(rbar.size() == 4);
+  for (const auto& r : rbar) CHECK(std::abs(r.get<double>()) < 1e-3);
 }

@@ -172,7 +172,8 @@ DnnExperiment ozonation_experiment(double horizon) {
   // 0.31), v = 1): Hurwitz (−0.05, −0.030, −0.0058, −0.0028 1/s), observable from y = x1, and the
   // point about which the record's bilinear kinetics deviate least on average, so the trained bias
   // neurons leave the smallest mean residual r (the linearisation at the consumed state z = (1, 4, 0, 0)
-  // left r̄ 10 to 80 times larger in x2..x4 and x3, x4 estimates 3 to 5 times worse; docs/runtime.md).
+  // left r̄ 16 to 55 times larger in x2..x4 and the x3, x4 errors 2.4 to 3.2 times larger, with the
+  // same ridge and frozen weights; docs/runtime.md).
   Eigen::Vector4d z_op = Eigen::Vector4d::Zero();
   for (const auto& x : e.record.x) z_op += x;
   z_op /= static_cast<double>(e.record.x.size());
@@ -184,9 +185,10 @@ DnnExperiment ozonation_experiment(double horizon) {
     A_lin.col(j) = (rhs(a, 1.0) - rhs(b, 1.0)) / 2e-6;
   }
   o.structure.A = A_lin;
-  // One bias neuron in each layer: the modes at −0.005 1/s leave (17) no room for the Lipschitz term
-  // λmax(Λσ) l_σ of state-dependent neurons (with any of them both conditions were refuted at
-  // ω = 0), so W1* σ is a trained offset and W2* φ u the trained input gain.
+  // One bias neuron in each layer: the slow modes leave (17) little room for the Lipschitz term
+  // λmax(Λσ) l_σ of state-dependent neurons (with them a condition was refuted at ω = 0, or, where
+  // both were proved, the estimates got no better), so W1* σ is a trained offset and W2* φ u the
+  // trained input gain.
   o.structure.sigma = SigmoidLayer::uniform(2.0, 1.0, sigmoid_rows({{0, 0, 0, 0}}));
   o.structure.phi = SigmoidLayer::uniform(2.0, 1.0, sigmoid_rows({{0, 0, 0, 0}}));
   o.C = Eigen::RowVector4d(1, 0, 0, 0);
@@ -194,10 +196,10 @@ DnnExperiment ozonation_experiment(double horizon) {
   common_weights(o);
   // A coarse search (factors of 10) with both conditions proved: a large Λσ (R1's W1* Λσ⁻¹ W1*ᵀ; l_σ = 0
   // leaves Q free of it), a large Λ_K1 with a small K1 (Q1's Λ_K1⁻¹ against R2's K1 Λ_K1 K1ᵀ), Λf
-  // large enough for the slow modes of this A (Λf = 100 was refuted at ω = 0) and the largest Q0 that
+  // large enough for the slow modes of this A (Λf = 100 with Q0 = 1e-4 was refuted at ω = 0) and the largest Q0 that
   // keeps them proved (the bound shrinks with Q0 and grows with Λf). Ridge 1e-4: the bias weights
-  // need no shrinking (ridge 0.1 left a mean residual 0.0014 in the measured row, twice the effect
-  // that all of x3 has on dx1/dt).
+  // need no shrinking (ridge 0.1 left a mean residual 0.0014 in the measured row, ten times what x3
+  // adds to dx1/dt over the run's second half).
   o.least_squares.ridge = 1e-4;
   o.ism.ridge = 1e-4;
   o.lambda_f = 1e4;

@@ -234,3 +234,19 @@ TEST_CASE("dnn: Theorem 1's bound from the enclosure of P1 bounds the float eval
   unproved.proved = false;
   CHECK(std::isnan(theorem1_bound(unproved, e.design, in).mean_square));
 }
+
+TEST_CASE("dnn: the ozonation design proves both conditions with a small modelling residual") {
+  const DnnExperiment e = ozonation_experiment(1.0);
+  const DnnDesign d = design_dnn_observer(e.design, e.record);
+  CHECK(d.proved);
+  // A linearised at the record's mean state with lightly regularised bias weights: the residual of
+  // the measured row and of the contaminant rows on the record (scaled per s) is several times below
+  // that of the linearisation at the consumed state with ridge 0.1 (0.0063, 0.0011, 0.0021).
+  REQUIRE(d.residual_rms.size() == 4);
+  CHECK(d.residual_rms(0) < 1e-3);
+  CHECK(d.residual_rms(2) < 5e-4);
+  CHECK(d.residual_rms(3) < 1e-3);
+  // The record's mean state has contaminants left, so the linearisation couples x2 to their rows.
+  CHECK(e.design.structure.A(2, 1) < 0);
+  CHECK(e.design.structure.A(3, 1) < 0);
+}

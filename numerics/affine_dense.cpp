@@ -91,6 +91,25 @@ struct DenseAffineOps {
     // A = sum |x_i y_i|), the rest in +-(Rx Ry - A); together D/2 +- (Rx Ry - A/2).
     ErrorSum err;
     DenseAffine z;
+    if (x.n_ == 0 || y.n_ == 0) {
+      // One factor has no input symbol (a coefficient of an expanded polynomial, typically): half the
+      // products in such an F. The general formula with the zero coefficients and the zero diagonal
+      // substituted, evaluated in the same order, so the result is bit for bit the general one.
+      const bool y_constant = y.n_ == 0;
+      const DenseAffine& f = y_constant ? x : y;
+      const double k = y_constant ? y.center_ : x.center_;
+      const double zero = f.center_ * 0.0;  // the general formula's (other center) * 0, with its sign
+      z.n_ = f.n_;
+      for (std::size_t i = 0; i < z.n_; ++i) z.c_[i] = err.mul(k, f.c_[i]) + zero;
+      const double rx = y_constant ? radius(x) : 0.0, ry = y_constant ? 0.0 : radius(y);
+      const double quadratic = std::max(rx * ry - 0.0, 0.0);
+      const double cross = (std::abs(x.center_) + rx) * y.error_ + (std::abs(y.center_) + ry) * x.error_ +
+                           x.error_ * y.error_;
+      z.center_ = err.add(err.mul(x.center_, y.center_), 0.0);
+      z.error_ = err.total() + quadratic + cross;
+      if (!err.ok() || !std::isfinite(z.error_)) return DenseAffine::from_interval(x.to_interval() * y.to_interval());
+      return z;
+    }
     z.n_ = std::max(x.n_, y.n_);
     double diagonal = 0.0, diagonal_abs = 0.0;  // D (error in err), A rounded down
     for (std::size_t i = 0; i < z.n_; ++i) {

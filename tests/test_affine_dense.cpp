@@ -143,3 +143,40 @@ TEST_CASE("DenseAffine states: empty, unbounded, out-of-range symbols") {
   const Interval hh = (h * h).to_interval();
   CHECK(hh.upper() == kInf);
 }
+
+// A product with a factor that has no input symbol takes a shorter path; it must give the very
+// numbers of the general formula (the same factor carrying explicit zero coefficients), so that
+// verification results do not depend on which path ran.
+TEST_CASE("DenseAffine product by a constant equals the general product bit for bit") {
+  UpwardRounding up;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-3.0, 3.0), w(0.0, 0.5);
+  const DenseAffine zero_slot = DenseAffine::input(Interval(-1.0, 1.0), 5) - DenseAffine::input(Interval(-1.0, 1.0), 5);
+  REQUIRE(zero_slot.size() == 6);
+  int compared = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const double lo = u(rng);
+    const DenseAffine a = DenseAffine::input(Interval(lo, lo + 0.01 + w(rng)), 0);
+    const DenseAffine b = DenseAffine::input(Interval(-w(rng) - 0.1, w(rng) + 0.1), 2);
+    const DenseAffine x = trial % 3 == 0 ? a : (trial % 3 == 1 ? a * b + a : sqr(a) * b - b);
+    const double c = u(rng);
+    // An exact constant, one with an error term (a decimal's enclosure), and a zero.
+    const DenseAffine k = trial % 4 == 3 ? DenseAffine(0.0)
+                          : trial % 2 ? DenseAffine(c)
+                                      : DenseAffine::from_interval(Interval(c, c + w(rng) * 1e-9, true));
+    const DenseAffine k_general = k + zero_slot;  // same center and error, six coefficient slots
+    REQUIRE(k.size() == 0);
+    REQUIRE(k_general.size() == 6);
+    REQUIRE(k_general.center() == k.center());
+    REQUIRE(k_general.error() == k.error());
+    REQUIRE(x.is_bounded());
+    for (const auto& [fast, general] : {std::pair{x * k, x * k_general}, std::pair{k * x, k_general * x}}) {
+      REQUIRE(fast.is_bounded());
+      CHECK(fast.center() == general.center());
+      CHECK(fast.error() == general.error());
+      for (std::size_t i = 0; i < DenseAffine::kMaxSymbols; ++i) CHECK(fast.coefficient(i) == general.coefficient(i));
+      ++compared;
+    }
+  }
+  CHECK(compared == 600);
+}

@@ -93,8 +93,25 @@ BoxEnclosure& BoxEvaluator::enclose(const Box& box) {
   return e;
 }
 
+bool BoxEvaluator::affine_can_decide(const BoxEnclosure& e) const {
+  if (is_empty(e.center_value)) return true;
+  const double at_center = e.center_value.upper();
+  // F(c) >= 0 for sure: no enclosure can show F < 0 on a box that contains c.
+  if (e.center_value.lower() >= 0) return false;
+  // The reach rule below was measured on polynomial F only; elsewhere (sin, sign, ...) the shared
+  // error symbols of sliver::Affine can narrow the gap much more, so every box gets the affine step.
+  if (!dense_affine_ || !(at_center < 0)) return true;
+  // The affine upper bound u_a lies above F(c) too. On the polynomial conditions measured (the
+  // scaling family n = 2..6, Van der Pol) (u_a - F(c)) / (u - F(c)) never fell below 0.32, with u
+  // the bound already known; an affine step that must shrink that excess more than kAffineReach-fold
+  // to reach 0 is skipped (the box is split as it would be after a failed affine step).
+  const double excess = e.value.upper() - at_center;
+  return !(excess > kAffineReach * -at_center);
+}
+
 void BoxEvaluator::refine_with_affine(const Box& box, BoxEnclosure& e) {
   if (!options_.affine || condition_.single_use || is_empty(e.value) || e.value.upper() < 0) return;
+  if (!affine_can_decide(e)) return;
   const std::size_t n = box.size();
   if (dense_affine_ && n <= DenseAffine::kMaxSymbols) {
     // One coefficient per variable and one accumulated error: O(n) per operation, no allocation.

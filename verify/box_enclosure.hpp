@@ -37,10 +37,17 @@ class BoxEvaluator {
   // The result lives in the evaluator (its vectors are reused: no allocation per box) and is valid
   // until the next call.
   BoxEnclosure& enclose(const Box& box);
-  // Intersects e.value with the affine enclosure (if enabled).
+  // Intersects e.value with the affine enclosure (if enabled), unless the affine step cannot
+  // reach sup F < 0: skipped when F at the midpoint c is >= 0 (exact), or, for polynomial F, when a
+  // proof would need the affine bound to shrink the gap u - F(c) (u the bound known so far) more than
+  // kAffineReach-fold (measured on polynomial F: at most about 3-fold). A skip only leaves the box
+  // to be split; it never decides anything.
   void refine_with_affine(const Box& box, BoxEnclosure& e);
+  static constexpr double kAffineReach = 4.0;
   // F over a (usually degenerate) box with no refinement: the natural extension.
   Interval natural(const Box& box);
+  // Whether the affine step may still prove the box (see refine_with_affine).
+  bool affine_can_decide(const BoxEnclosure& e) const;
   // Enclosure of constraint h_k over the box.
   Interval constraint(std::size_t k, const Box& box);
   // Is F defined on the whole box (every partial operation inside its domain)?

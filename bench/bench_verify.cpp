@@ -2,7 +2,8 @@
 // counted), boxes processed, with all enclosures versus the natural interval extension only, and with
 // 1 versus 2 threads; the largest certified Van der Pol level c by bisection; the Itô paving; the
 // scaling family bench/scaling/family_nN.json (N = 2..8 states): boxes, seconds per box, and the growth
-// of the box count per added state (boxes(N) / boxes(N - 1)), on 1 and 2 threads.
+// of the box count per added state (boxes(N) / boxes(N - 1)), on 1 and 2 threads; and, for N = 5,
+// the box count and cost per box with each enclosure switched off.
 // Run: build/bench/bench_verify --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -40,13 +41,13 @@ std::string vanderpol_at_level(const std::string& c) {
   return text;
 }
 
-void certify(benchmark::State& state, const std::string& text, bool natural_only, int threads) {
+void certify(benchmark::State& state, const std::string& text, verify::EnclosureOptions enclosure, int threads) {
   const Problem p = load(text);
   verify::CertifyOptions o;
   o.min_width = p.problem.min_width;
   o.quiet = true;
   o.threads = threads;
-  if (natural_only) o.enclosure = {false, false};
+  o.enclosure = enclosure;
   verify::CertifyResult r;
   for (auto _ : state) {
     r = verify::certify_ito_condition(p.problem, p.condition, o);
@@ -56,6 +57,10 @@ void certify(benchmark::State& state, const std::string& text, bool natural_only
   state.counters["boxes"] = boxes;
   state.counters["proved"] = r.status == verify::CertificateStatus::proved ? 1 : 0;
   state.counters["boxes_per_s"] = benchmark::Counter(boxes, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void certify(benchmark::State& state, const std::string& text, bool natural_only, int threads) {
+  certify(state, text, natural_only ? verify::EnclosureOptions{false, false} : verify::EnclosureOptions{}, threads);
 }
 
 void BM_VanDerPol_c2(benchmark::State& s) { certify(s, app::builtin_spec_text("vanderpol"), false, 1); }
@@ -116,6 +121,16 @@ void BM_Family(benchmark::State& state) {
     state.counters["growth"] = boxes / it->second;
 }
 
+// What each enclosure buys: family n = range(0) on one thread with the affine step (range(1) bit 0)
+// and the mean-value form (bit 1) switched on or off; the natural extension is always on.
+void BM_Family_enclosures(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const auto mask = state.range(1);
+  certify(state, family_text(n), verify::EnclosureOptions{(mask & 1) != 0, (mask & 2) != 0}, 1);
+  state.counters["s_per_box"] =
+      benchmark::Counter(state.counters["boxes"], benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
 void BM_ItoPaving_1e4(benchmark::State& state) {
   const Problem p = load(app::builtin_spec_text("ito-scalar-pave"));
   verify::PaveOptions o;
@@ -146,4 +161,5 @@ BENCHMARK(BM_ItoPaving_1e4)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_VanDerPol_largest_c)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Family)->ArgNames({"n", "threads"})->ArgsProduct({{2, 3, 4, 5, 6}, {1, 2}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Family)->ArgNames({"n", "threads"})->ArgsProduct({{7, 8}, {1, 2}})->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_Family_enclosures)->ArgNames({"n", "affine_centered"})->ArgsProduct({{5}, {0, 1, 2, 3}})->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -1,5 +1,6 @@
 // sliver check: replays a certificate written by `sliver verify --certificate` or `sliver pave
-// --certificate` with the independent checker (check/): exit 0 when every claim is confirmed, 1 when
+// --certificate` (or a matrix-equation certificate of `sliver synth ... --certificate`) with the
+// independent checker (check/): exit 0 when every claim is confirmed, 1 when
 // one is not (the first failing item is named), 2 for a file that is not a certificate.
 #include <fstream>
 #include <iostream>
@@ -7,6 +8,7 @@
 
 #include "app/subcommands.hpp"
 #include "check/replay.hpp"
+#include "check/riccati_replay.hpp"
 #include "numerics/decimal.hpp"
 
 namespace sliver::app {
@@ -31,7 +33,10 @@ int run_check(const CheckOptions& o) {
   try {
     check::ReplayOptions options;
     options.max_boxes_per_leaf = o.max_boxes_per_leaf;
-    r = check::replay_certificate(Json::parse(text), options);
+    const Json document = Json::parse(text);
+    // Matrix-equation certificates (synth lyap|care|dnn-riccati) have their own checker.
+    if (check::is_matrix_certificate(document)) return check::check_matrix_certificate(o.file, document, std::cout, std::cerr);
+    r = check::replay_certificate(document, options);
   } catch (const std::exception& e) {
     std::cerr << "sliver check: " << o.file << ": " << e.what() << "\n";
     return kExitBadInput;

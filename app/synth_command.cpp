@@ -7,8 +7,10 @@
 // solution; 20 when neither the answer nor its negation could be proved ("status": "unknown").
 #include <CLI/CLI.hpp>
 
+#include <chrono>
 #include <complex>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -21,6 +23,7 @@
 #include "app/subcommands.hpp"
 #include "app/synth_robust_lyap.hpp"
 #include "numerics/decimal.hpp"
+#include "runtime/riccati_certificate.hpp"
 #include "synthesis/dnn_observer.hpp"
 #include "synthesis/gains.hpp"
 #include "synthesis/lyapunov.hpp"
@@ -37,7 +40,22 @@ constexpr int kExitUnknown = 20;
 struct SynthOptions {
   std::string spec;
   bool json = false;
+  std::string certificate;  // --certificate FILE (lyap, care, dnn-riccati): the replayable certificate
 };
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Writes the certificate when one was asked for and the enclosures are verified; otherwise says why not.
+void write_certificate_if(const std::string& path, bool verified, const std::function<Json()>& build) {
+  if (path.empty()) return;
+  if (!verified) {
+    std::cerr << "sliver synth: no certificate written to " << path << ": the solution is not verified\n";
+    return;
+  }
+  write_matrix_certificate(path, build());
+}
 
 Json read_spec(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -139,12 +157,19 @@ std::string solution_text(const char* name, const Eigen::MatrixXd& x, bool verif
   return s;
 }
 
-int run_lyap(const Json& spec, bool json) {
+int run_lyap(const Json& spec, bool json, const std::string& certificate) {
   require_known_keys(spec, {"A", "Q", "form"}, "spec");
   const IntervalMatrix a = matrix_field(spec, "A");
   const IntervalMatrix q = matrix_field(spec, "Q");
   const LyapunovForm form = form_field(spec);
+  const auto start = std::chrono::steady_clock::now();
   const LyapunovResult r = solve_lyapunov(a, q, form);
+  const double seconds = seconds_since(start);
+  write_certificate_if(certificate, r.verified, [&] {
+    return matrix_certificate("lyap", form == LyapunovForm::AtP_PA ? "AtP+PA" : "AP+PAt",
+                              Json{{"A", certificate_data(spec.at("A"), "A")}, {"Q", certificate_data(spec.at("Q"), "Q")}},
+                              {{"P", r.enclosure, r.positive_definite}}, seconds);
+  });
   if (json) {
     Json out = Json::object();
     out["form"] = form == LyapunovForm::AtP_PA ? "AtP+PA" : "AP+PAt";
@@ -157,7 +182,7 @@ int run_lyap(const Json& spec, bool json) {
   return kExitOk;
 }
 
-int run_care(const Json& spec, bool json) {
+int run_care(const Json& spec, bool json, const std::string& certificate) {
   require_known_keys(spec, {"A", "B", "C", "Q", "R"}, "spec");
   if (spec.contains("B") && spec.contains("C"))
     throw std::invalid_argument("give \"B\" (LQR) or \"C\" (the dual LQE form), not both");
@@ -167,6 +192,7 @@ int run_care(const Json& spec, bool json) {
   const bool dual = !spec.contains("B") && spec.contains("C");
   CareResult c;
   Eigen::MatrixXd l;
+  const auto start = std::chrono::steady_clock::now();
   if (dual) {
     const LqeResult e = lqe_gain(a, matrix_field(spec, "C"), q, r);
     c = e.care;
@@ -174,6 +200,14 @@ int run_care(const Json& spec, bool json) {
   } else {
     c = solve_care(a, matrix_field(spec, "B"), q, r);
   }
+  const double seconds = seconds_since(start);
+  write_certificate_if(certificate, c.verified, [&] {
+    const char* b = dual ? "C" : "B";
+    Json data{{"A", certificate_data(spec.at("A"), "A")}, {b, certificate_data(spec.at(b), b)},
+              {"Q", certificate_data(spec.at("Q"), "Q")}, {"R", certificate_data(spec.at("R"), "R")}};
+    return matrix_certificate("care", dual ? "lqe" : "lqr", std::move(data),
+                              {{"X", c.enclosure, c.positive_definite, c.stabilizing}}, seconds);
+  });
   if (json) {
     Json out = Json::object();
     add_solution(out, "X", c.X, c.enclosure, c.verified, c.max_rel_width, c.positive_definite, c.residual);
@@ -253,10 +287,23 @@ DnnObserverData observer_data(const Json& spec) {
   return d;
 }
 
-int run_dnn_riccati(const Json& spec, bool json) {
+// A proved DNN condition: its enclosure, P > 0 and stabilizing proved, and A_j Hurwitz (implied by
+// P > 0 with Q_j > 0, and for j = 2 a hypothesis proved before the solve).
+MatrixCertificateEquation dnn_equation(const std::string& name, const DnnRiccatiResult& d) {
+  return {name, d.enclosure, d.positive_definite, d.stabilizing, Certainty::proved};
+}
+
+int run_dnn_riccati(const Json& spec, bool json, const std::string& certificate) {
   if (spec.contains("R")) {
     require_known_keys(spec, {"A", "R", "Q"}, "spec");
+    const auto start = std::chrono::steady_clock::now();
     const DnnRiccatiResult d = solve_dnn_riccati(matrix_field(spec, "A"), matrix_field(spec, "R"), matrix_field(spec, "Q"));
+    const double seconds = seconds_since(start);
+    write_certificate_if(certificate, d.feasible == Certainty::proved, [&] {
+      Json data{{"A", certificate_data(spec.at("A"), "A")}, {"R", certificate_data(spec.at("R"), "R")},
+                {"Q", certificate_data(spec.at("Q"), "Q")}};
+      return matrix_certificate("dnn-riccati", "direct", std::move(data), {dnn_equation("P", d)}, seconds);
+    });
     if (json)
       std::cout << dump_json(dnn_json(d)) << "\n";
     else
@@ -268,13 +315,16 @@ int run_dnn_riccati(const Json& spec, bool json) {
                       "Lambda_1", "Lambda_2", "Lambda_fbar", "Lambda_ftilde", "Lambda_K1", "Lambda_K2", "Lambda_u", "Q0",
                       "delta", "f1", "f2", "l_sigma", "phi_plus", "v1"},
                      "spec");
-  const auto data = dnn_riccati_data(observer_data(spec));
+  const auto start = std::chrono::steady_clock::now();
+  const DnnObserverData observer = observer_data(spec);
+  const auto data = dnn_riccati_data(observer);
   // R_j >= 0 and Q_j >= 0 hold by construction once dnn_riccati_data has proved the hypotheses.
   DnnRiccatiAssumptions assumed;
   assumed.q_positive_semidefinite = true;
   assumed.r_positive_semidefinite = true;
   DnnRiccatiResult results[2];
   for (int j = 0; j < 2; ++j) results[j] = solve_dnn_riccati(data[j].A, data[j].R, data[j].Q, {}, assumed);
+  const double seconds = seconds_since(start);
   Certainty feasible = Certainty::proved;
   for (const auto& r : results)
     if (r.feasible == Certainty::refuted)
@@ -286,6 +336,19 @@ int run_dnn_riccati(const Json& spec, bool json) {
     if (results[j].feasible != Certainty::proved)
       reason += std::string(reason.empty() ? "" : "; ") + "j = " + std::to_string(j + 1) + " " +
                 feasibility(results[j].feasible) + ": " + results[j].reason;
+  write_certificate_if(certificate, feasible == Certainty::proved, [&] {
+    // Every field as written; a number s for a square weight is s I.
+    const Eigen::Index n = observer.A.rows(), p = observer.C.rows();
+    const std::pair<const char*, Eigen::Index> fields[] = {
+        {"A", 0}, {"C", 0}, {"K1", 0}, {"W1", 0}, {"W2", 0}, {"Lambda_sigma", observer.W1.cols()},
+        {"Lambda_phi", observer.W2.cols()}, {"Lambda_f", n}, {"Lambda_xi1", n}, {"Lambda_xi2", p}, {"Lambda_1", n},
+        {"Lambda_2", n}, {"Lambda_fbar", n}, {"Lambda_ftilde", n}, {"Lambda_K1", n}, {"Lambda_K2", n}, {"Lambda_u", n},
+        {"Q0", n}, {"delta", 0}, {"f1", 0}, {"f2", 0}, {"l_sigma", 0}, {"phi_plus", 0}, {"v1", 0}};
+    Json d = Json::object();
+    for (const auto& [name, size] : fields) d[name] = certificate_data(spec.at(name), name, size);
+    return matrix_certificate("dnn-riccati", "observer", std::move(d),
+                              {dnn_equation("riccati_1", results[0]), dnn_equation("riccati_2", results[1])}, seconds);
+  });
   if (json) {
     Json out = Json::object();
     out["status"] = feasibility(feasible);
@@ -360,9 +423,9 @@ int run_place(const Json& spec, bool json) {
 int run(const std::string& kind, const SynthOptions& o) {
   try {
     const Json spec = read_spec(o.spec);
-    if (kind == "lyap") return run_lyap(spec, o.json);
-    if (kind == "care") return run_care(spec, o.json);
-    if (kind == "dnn-riccati") return run_dnn_riccati(spec, o.json);
+    if (kind == "lyap") return run_lyap(spec, o.json, o.certificate);
+    if (kind == "care") return run_care(spec, o.json, o.certificate);
+    if (kind == "dnn-riccati") return run_dnn_riccati(spec, o.json, o.certificate);
     if (kind == "robust-lyap") return run_synth_robust_lyap(spec, o.json);
     return run_place(spec, o.json);
   } catch (const NoStabilizingSolution& e) {
@@ -404,6 +467,9 @@ void add_synth_command(CLI::App& cli, Action& action) {
     CLI::App* sub = synth->add_subcommand(k.name, k.help);
     sub->add_option("spec", options->spec, "SPEC.json")->required();
     sub->add_flag("--json", options->json, "print the result as JSON");
+    if (std::string(k.name) == "lyap" || std::string(k.name) == "care" || std::string(k.name) == "dnn-riccati")
+      sub->add_option("--certificate", options->certificate,
+                      "write the replayable certificate (checked by `sliver check FILE`) to FILE");
     const std::string name = k.name;
     sub->callback([&action, options, name]() { action = [options, name]() { return run(name, *options); }; });
   }

@@ -373,6 +373,7 @@ MatrixReplayReport replay_matrix_certificate(const Json& c) {
   if (!version.is_number_integer() || version.get<long long>() != 1) malformed("version: only version 1 is known");
   r.kind = as_string(member(c, "kind", "certificate"), "kind");
   const std::string form = as_string(member(c, "form", "certificate"), "form");
+  r.proof_seconds = -1;
   if (c.contains("proof_seconds")) r.proof_seconds = as_double(c.at("proof_seconds"), "proof_seconds");
   const Json& data = member(c, "data", "certificate");
   const Json empty = Json::object();
@@ -410,7 +411,8 @@ int check_matrix_certificate(const std::string& file, const Json& certificate, s
   }
   out << "certificate: confirmed (synth " << r.kind << ": " << r.equations << (r.equations == 1 ? " equation, " : " equations, ")
       << r.claims_confirmed << " claims confirmed)\n"
-      << "replay seconds: " << format_double(r.seconds) << " (proof: " << format_double(r.proof_seconds) << ")\n";
+      << "replay seconds: " << format_double(r.seconds) << " (proof: "
+      << (r.proof_seconds >= 0 ? format_double(r.proof_seconds) : std::string("not recorded")) << ")\n";
   return 0;
 }
 

@@ -3,11 +3,13 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "numerics/decimal.hpp"
 #include "numerics/rounding.hpp"
 #include "runtime/dnn_experiments.hpp"
 #include "runtime/output_set.hpp"
+#include "runtime/riccati_certificate.hpp"
 #include "synthesis/certainty.hpp"
 
 namespace sliver::runtime {
@@ -196,12 +198,24 @@ void run_dnn(ReproduceContext& ctx, const DnnSetup& s) {
   }
   write_file_atomic(ctx.path("certificate_riccati.json"), riccati_spec(d, e.design).dump(2) + "\n");
   ctx.file("certificate_riccati.json");
+  // The replayable certificate of the design's own data and enclosures, when both are proved.
+  std::string replay = "; re-check: sliver synth dnn-riccati certificate_riccati.json";
+  if (d.proved) {
+    std::vector<MatrixCertificateEquation> eqs;
+    for (int j = 0; j < 2; ++j)
+      eqs.push_back({"riccati_" + std::to_string(j + 1), d.riccati[j].enclosure, d.riccati[j].positive_definite,
+                     d.riccati[j].stabilizing, Certainty::proved});
+    write_matrix_certificate(ctx.path("certificate_riccati.cert.json"),
+                             matrix_certificate("dnn-riccati", "observer", certificate_data(d.data), eqs, -1));
+    ctx.file("certificate_riccati.cert.json");
+    replay = "; replay: sliver check certificate_riccati.cert.json";
+  }
   for (int j = 0; j < 2; ++j)
     rows.push_back({"certificate: Riccati condition (17), j = " + std::to_string(j + 1) +
                         (j == 0 ? " (A1 = A − K1 C)" : " (A2 = A)"),
                     "assumed solvable (Theorem 1)", riccati_verdict(d.riccati[j]),
                     "verified solver on the trained W*, every Λ = value·I (docs/runtime.md); Hamiltonian margin " +
-                        fmt(d.riccati[j].margin) + "; re-check: sliver synth dnn-riccati certificate_riccati.json"});
+                        fmt(d.riccati[j].margin) + replay});
   double mean_sq = kNaN, mean_norm = kNaN;
   if (b.n > 0) {
     UpwardRounding up;

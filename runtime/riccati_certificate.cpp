@@ -115,7 +115,7 @@ Json matrix_certificate(const std::string& kind, const std::string& form, Json d
     eqs.push_back(Json{{"name", e.name}, {"solution", certificate_data(x)}, {"claims", std::move(claims)}});
   }
   c["equations"] = std::move(eqs);
-  c["proof_seconds"] = json_from_double(proof_seconds);
+  if (proof_seconds >= 0) c["proof_seconds"] = json_from_double(proof_seconds);
   return c;
 }
 

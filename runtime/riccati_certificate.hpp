@@ -33,7 +33,8 @@ struct MatrixCertificateEquation {
 };
 
 // kind "lyap" (form "AtP+PA" | "AP+PAt"), "care" ("lqr" | "lqe"), "dnn-riccati" ("direct" |
-// "observer"; the observer form also records the Theorem 1 hypotheses as proved).
+// "observer"; the observer form also records the Theorem 1 hypotheses as proved). proof_seconds < 0:
+// not recorded.
 Json matrix_certificate(const std::string& kind, const std::string& form, Json data,
                         const std::vector<MatrixCertificateEquation>& equations, double proof_seconds);
 

@@ -53,6 +53,14 @@ void check_certificates(const nlohmann::json& summary, std::size_t expected) {
   CHECK(found == expected);
 }
 
+// The experiment's replayable matrix-equation certificate is confirmed by `sliver check`.
+void check_replays(const std::string& name, const std::string& file) {
+  const fs::path cert = sliver_test::cli_scratch_dir() / ("reproduce_" + name) / file;
+  const auto r = run_sliver("check '" + cert.string() + "'");
+  CHECK(r.code == 0);
+  CHECK(r.out.rfind("certificate: confirmed", 0) == 0);
+}
+
 }  // namespace
 
 TEST_CASE("docs/reproduce: ismc-motor table matches the binary", "[reproduce-docs]") {
@@ -137,6 +145,7 @@ TEST_CASE("docs/reproduce: hosm-controllers table matches the binary", "[reprodu
 TEST_CASE("docs/reproduce: dnn-furuta table matches the binary", "[reproduce-docs]") {
   const auto s = check_experiment("dnn-furuta");
   check_certificates(s, 2);
+  check_replays("dnn-furuta", "certificate_riccati.cert.json");
   // Both Riccati conditions proved: the Theorem-1 bound is computed and holds on the run.
   CHECK(s["details"]["mean_error_sq_P1"].get<double>() <= s["details"]["bound_mean_sq"].get<double>());
   // The estimates converge: RMS errors over the second half (rad, rad/s) below 0.01.
@@ -146,6 +155,7 @@ TEST_CASE("docs/reproduce: dnn-furuta table matches the binary", "[reproduce-doc
 TEST_CASE("docs/reproduce: dnn-ozonation table matches the binary", "[reproduce-docs]") {
   const auto s = check_experiment("dnn-ozonation");
   check_certificates(s, 2);
+  check_replays("dnn-ozonation", "certificate_riccati.cert.json");
   CHECK(s["details"]["mean_error_sq_P1"].get<double>() <= s["details"]["bound_mean_sq"].get<double>());
   // Estimation RMS over the second half (scaled units): x1, x2 converge (below 10% of their RMS of
   // about 1 and 3.4); x3, x4 keep the offset their modelling error forces (once about 5 off).

@@ -198,17 +198,18 @@ void run_dnn(ReproduceContext& ctx, const DnnSetup& s) {
   }
   write_file_atomic(ctx.path("certificate_riccati.json"), riccati_spec(d, e.design).dump(2) + "\n");
   ctx.file("certificate_riccati.json");
-  // The replayable certificate of the design's own data and enclosures, when both are proved.
+  // The replayable matrix-equation certificate of the design's own data and enclosures, when both are
+  // proved (not "*.cert.json": that suffix is the branch-and-bound certificates' of a problem file).
   std::string replay = "; re-check: sliver synth dnn-riccati certificate_riccati.json";
   if (d.proved) {
     std::vector<MatrixCertificateEquation> eqs;
     for (int j = 0; j < 2; ++j)
       eqs.push_back({"riccati_" + std::to_string(j + 1), d.riccati[j].enclosure, d.riccati[j].positive_definite,
                      d.riccati[j].stabilizing, Certainty::proved});
-    write_matrix_certificate(ctx.path("certificate_riccati.cert.json"),
+    write_matrix_certificate(ctx.path("certificate_riccati.replay.json"),
                              matrix_certificate("dnn-riccati", "observer", certificate_data(d.data), eqs, -1));
-    ctx.file("certificate_riccati.cert.json");
-    replay = "; replay: sliver check certificate_riccati.cert.json";
+    ctx.file("certificate_riccati.replay.json");
+    replay = "; replay: sliver check certificate_riccati.replay.json";
   }
   for (int j = 0; j < 2; ++j)
     rows.push_back({"certificate: Riccati condition (17), j = " + std::to_string(j + 1) +

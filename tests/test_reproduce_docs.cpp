@@ -145,7 +145,7 @@ TEST_CASE("docs/reproduce: hosm-controllers table matches the binary", "[reprodu
 TEST_CASE("docs/reproduce: dnn-furuta table matches the binary", "[reproduce-docs]") {
   const auto s = check_experiment("dnn-furuta");
   check_certificates(s, 2);
-  check_replays("dnn-furuta", "certificate_riccati.cert.json");
+  check_replays("dnn-furuta", "certificate_riccati.replay.json");
   // Both Riccati conditions proved: the Theorem-1 bound is computed and holds on the run.
   CHECK(s["details"]["mean_error_sq_P1"].get<double>() <= s["details"]["bound_mean_sq"].get<double>());
   // The estimates converge: RMS errors over the second half (rad, rad/s) below 0.01.
@@ -155,7 +155,7 @@ TEST_CASE("docs/reproduce: dnn-furuta table matches the binary", "[reproduce-doc
 TEST_CASE("docs/reproduce: dnn-ozonation table matches the binary", "[reproduce-docs]") {
   const auto s = check_experiment("dnn-ozonation");
   check_certificates(s, 2);
-  check_replays("dnn-ozonation", "certificate_riccati.cert.json");
+  check_replays("dnn-ozonation", "certificate_riccati.replay.json");
   CHECK(s["details"]["mean_error_sq_P1"].get<double>() <= s["details"]["bound_mean_sq"].get<double>());
   // Estimation RMS over the second half (scaled units): x1, x2 converge (below 10% of their RMS of
   // about 1 and 3.4); x3, x4 keep the offset their modelling error forces (once about 5 off).

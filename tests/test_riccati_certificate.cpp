@@ -208,3 +208,30 @@ TEST_CASE("riccati certificate: no certificate for an unproved answer", "[riccat
   CHECK_FALSE(fs::exists(cert));
   CHECK(r.err.find("no certificate written") != std::string::npos);
 }
+
+TEST_CASE("riccati certificate: the anti-stabilizing solution is not confirmed stabilizing", "[riccati-certificate]") {
+  // 2x - x^2 + 1 = 0 (A = B = Q = R = 1): x = 1 + sqrt 2 is the stabilizing solution, 1 - sqrt 2 the other.
+  const Json c = synth_certificate("care", write_scratch_file(R"({"A": [[1]], "B": [[1]], "Q": [[1]], "R": [[1]]})"));
+  REQUIRE(replay(c).confirmed);
+  Json t = c;
+  t["equations"][0]["solution"] = Json::array({Json::array({Json::array({-0.4142135623731, -0.4142135623730})})});
+  t["equations"][0]["claims"]["positive_definite"] = "refuted";
+  const auto v = replay(t);
+  CHECK_FALSE(v.confirmed);
+  CHECK(v.failure.find("X stabilizing: the closed-loop matrix could not be proved Hurwitz") != std::string::npos);
+  // The same enclosure without the stabilizing claim: a solution, not positive definite.
+  t["equations"][0]["claims"]["stabilizing"] = "unknown";
+  CHECK(replay(t).confirmed);
+}
+
+TEST_CASE("riccati certificate: dnn-riccati with R and Q given directly", "[riccati-certificate]") {
+  const Json c = synth_certificate(
+      "dnn-riccati", write_scratch_file(R"({"A": [[-1, 0.5], [0, -2]], "R": [[1, 0], [0, 0.5]], "Q": [[0.5, 0.1], [0.1, 0.3]]})"));
+  CHECK(c["form"] == "direct");
+  const auto ok = replay(c);
+  CHECK(ok.confirmed);
+  CHECK(ok.claims_confirmed == 4);
+  Json t = c;
+  t["data"]["R"][0][0] = Json::array({"2", 2, 2});  // P R P grows: the enclosure no longer solves it
+  CHECK(replay(t).failure.find("P symmetric_solution") != std::string::npos);
+}

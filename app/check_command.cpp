@@ -61,7 +61,8 @@ int run_check(const CheckOptions& o) {
 void add_check_command(CLI::App& cli, Action& action) {
   auto o = std::make_shared<CheckOptions>();
   CLI::App* cmd = cli.add_subcommand("check", "Replay a certificate with the independent checker (exit 0 confirmed, 1 rejected)");
-  cmd->add_option("file", o->file, "Certificate file written by verify/pave --certificate")->required();
+  cmd->add_option("file", o->file, "Certificate file written by verify/pave or synth lyap/care/dnn-riccati --certificate")
+      ->required();
   cmd->add_option("--max-boxes-per-leaf", o->max_boxes_per_leaf,
                   "Boxes the checker may bisect a leaf into when its enclosures do not confirm it at once")
       ->default_val(4096)

@@ -7,7 +7,7 @@
 // solution; 20 when neither the answer nor its negation could be proved ("status": "unknown").
 #include <CLI/CLI.hpp>
 
-#include <chrono>
+#include <ctime>
 #include <complex>
 #include <fstream>
 #include <functional>
@@ -43,8 +43,10 @@ struct SynthOptions {
   std::string certificate;  // --certificate FILE (lyap, care, dnn-riccati): the replayable certificate
 };
 
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+// CPU seconds of the process since `start` (std::clock), the certificate's proof time: the solvers
+// run on one thread, and CPU time is steadier than wall time on a shared machine.
+double seconds_since(std::clock_t start) {
+  return static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
 }
 
 // Writes the certificate when one was asked for and the enclosures are verified; otherwise says why not.
@@ -162,7 +164,7 @@ int run_lyap(const Json& spec, bool json, const std::string& certificate) {
   const IntervalMatrix a = matrix_field(spec, "A");
   const IntervalMatrix q = matrix_field(spec, "Q");
   const LyapunovForm form = form_field(spec);
-  const auto start = std::chrono::steady_clock::now();
+  const std::clock_t start = std::clock();
   const LyapunovResult r = solve_lyapunov(a, q, form);
   const double seconds = seconds_since(start);
   write_certificate_if(certificate, r.verified, [&] {
@@ -192,7 +194,7 @@ int run_care(const Json& spec, bool json, const std::string& certificate) {
   const bool dual = !spec.contains("B") && spec.contains("C");
   CareResult c;
   Eigen::MatrixXd l;
-  const auto start = std::chrono::steady_clock::now();
+  const std::clock_t start = std::clock();
   if (dual) {
     const LqeResult e = lqe_gain(a, matrix_field(spec, "C"), q, r);
     c = e.care;
@@ -296,7 +298,7 @@ MatrixCertificateEquation dnn_equation(const std::string& name, const DnnRiccati
 int run_dnn_riccati(const Json& spec, bool json, const std::string& certificate) {
   if (spec.contains("R")) {
     require_known_keys(spec, {"A", "R", "Q"}, "spec");
-    const auto start = std::chrono::steady_clock::now();
+    const std::clock_t start = std::clock();
     const DnnRiccatiResult d = solve_dnn_riccati(matrix_field(spec, "A"), matrix_field(spec, "R"), matrix_field(spec, "Q"));
     const double seconds = seconds_since(start);
     write_certificate_if(certificate, d.feasible == Certainty::proved, [&] {
@@ -315,7 +317,7 @@ int run_dnn_riccati(const Json& spec, bool json, const std::string& certificate)
                       "Lambda_1", "Lambda_2", "Lambda_fbar", "Lambda_ftilde", "Lambda_K1", "Lambda_K2", "Lambda_u", "Q0",
                       "delta", "f1", "f2", "l_sigma", "phi_plus", "v1"},
                      "spec");
-  const auto start = std::chrono::steady_clock::now();
+  const std::clock_t start = std::clock();
   const DnnObserverData observer = observer_data(spec);
   const auto data = dnn_riccati_data(observer);
   // R_j >= 0 and Q_j >= 0 hold by construction once dnn_riccati_data has proved the hypotheses.

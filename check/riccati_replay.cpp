@@ -2,7 +2,7 @@
 
 #include <mpfr.h>
 
-#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <ostream>
 #include <set>
@@ -365,7 +365,7 @@ bool is_matrix_certificate(const Json& document) {
 }
 
 MatrixReplayReport replay_matrix_certificate(const Json& c) {
-  const auto start = std::chrono::steady_clock::now();
+  const std::clock_t start = std::clock();
   MatrixReplayReport r;
   if (!is_matrix_certificate(c)) malformed("not a sliver-matrix-certificate");
   require_known(c, {"format", "version", "kind", "form", "data", "claims", "equations", "proof_seconds"}, "certificate");
@@ -392,7 +392,7 @@ MatrixReplayReport replay_matrix_certificate(const Json& c) {
     r.confirmed = false;
     r.failure = e.what();
   }
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.seconds = static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
   return r;
 }
 

@@ -33,8 +33,8 @@ struct MatrixReplayReport {
   std::string kind;      // "lyap", "care", "dnn-riccati"
   std::size_t equations = 0;
   std::size_t claims_confirmed = 0;
-  double seconds = 0;         // wall time of the replay
-  double proof_seconds = -1;  // as recorded (-1: not recorded)
+  double seconds = 0;         // CPU time of the replay (std::clock)
+  double proof_seconds = -1;  // as recorded: the solver's CPU time (-1: not recorded)
 };
 
 bool is_matrix_certificate(const Json& document);

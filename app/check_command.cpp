@@ -1,5 +1,6 @@
 // sliver check: replays a certificate written by `sliver verify --certificate` or `sliver pave
-// --certificate` with the independent checker (check/): exit 0 when every claim is confirmed, 1 when
+// --certificate` (or a matrix-equation certificate of `sliver synth ... --certificate`) with the
+// independent checker (check/): exit 0 when every claim is confirmed, 1 when
 // one is not (the first failing item is named), 2 for a file that is not a certificate.
 #include <fstream>
 #include <iostream>
@@ -7,6 +8,7 @@
 
 #include "app/subcommands.hpp"
 #include "check/replay.hpp"
+#include "check/riccati_replay.hpp"
 #include "numerics/decimal.hpp"
 
 namespace sliver::app {
@@ -31,7 +33,10 @@ int run_check(const CheckOptions& o) {
   try {
     check::ReplayOptions options;
     options.max_boxes_per_leaf = o.max_boxes_per_leaf;
-    r = check::replay_certificate(Json::parse(text), options);
+    const Json document = Json::parse(text);
+    // Matrix-equation certificates (synth lyap|care|dnn-riccati) have their own checker.
+    if (check::is_matrix_certificate(document)) return check::check_matrix_certificate(o.file, document, std::cout, std::cerr);
+    r = check::replay_certificate(document, options);
   } catch (const std::exception& e) {
     std::cerr << "sliver check: " << o.file << ": " << e.what() << "\n";
     return kExitBadInput;
@@ -56,7 +61,8 @@ int run_check(const CheckOptions& o) {
 void add_check_command(CLI::App& cli, Action& action) {
   auto o = std::make_shared<CheckOptions>();
   CLI::App* cmd = cli.add_subcommand("check", "Replay a certificate with the independent checker (exit 0 confirmed, 1 rejected)");
-  cmd->add_option("file", o->file, "Certificate file written by verify/pave --certificate")->required();
+  cmd->add_option("file", o->file, "Certificate file written by verify/pave or synth lyap/care/dnn-riccati --certificate")
+      ->required();
   cmd->add_option("--max-boxes-per-leaf", o->max_boxes_per_leaf,
                   "Boxes the checker may bisect a leaf into when its enclosures do not confirm it at once")
       ->default_val(4096)

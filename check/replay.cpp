@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "check/mpfi_evaluator.hpp"
+#include "check/polynomial_form.hpp"
 #include "numerics/expression.hpp"
 
 namespace sliver::check {
@@ -202,6 +203,11 @@ class Checker {
   bool confirm(const CBox& leaf, bool need_outside, std::size_t& boxes_used);
   // Decides one box: 1 confirmed, 0 not, and the side to split in `split`.
   int decide(const CBox& box, bool need_outside, std::size_t& split);
+  // Enclosures of F and grad F over a box: the expression tree's and the regrouped polynomial's,
+  // intersected; false when neither is proved defined there.
+  bool enclose_value(const std::vector<Mpfi>& in, Mpfi& out);
+  bool enclose_gradient(const std::vector<Mpfi>& in, std::vector<Mpfi>& g, std::vector<char>& ok);
+  bool mean_value_negative(const std::vector<Mpfi>& in, const std::vector<Mpfi>& g, const std::vector<char>& ok);
   void check_witness(std::size_t leaf, const CBox& box, const std::vector<double>& point, bool whole,
                      const std::vector<bool>& kept);
 
@@ -215,6 +221,9 @@ class Checker {
   std::vector<std::string> names_;
   std::vector<std::size_t> paved_;
   std::optional<MpfiEvaluator> value_, gradient_;
+  std::optional<PolynomialForm> poly_;
+  std::vector<Mpfi> poly_gradient_;
+  std::vector<char> poly_valid_;
   std::vector<MpfiEvaluator> constraints_;
   std::size_t num_vars_ = 0;
   std::size_t checker_boxes_ = 0;
@@ -366,59 +375,131 @@ void Checker::read_problem(const Json& cert) {
   std::vector<Expr> grad{F};
   for (std::size_t k = 0; k < num_vars_; ++k) grad.push_back(expr::differentiate(F, static_cast<int>(k)));
   gradient_.emplace(grad, prec_);
+  poly_.emplace(F, num_vars_, prec_);
+  // The regrouped form pays for its atoms' derivatives on every box; where the atoms are most of F
+  // (trigonometric plants, divisions) it encloses little better than the tree and only costs time.
+  if (!poly_->ok() || 2 * poly_->atom_nodes() > expr::topological_order({F}).size()) poly_.reset();
   for (const Expr& c : constraint_exprs) constraints_.emplace_back(std::vector<Expr>{c}, prec_);
+}
+
+bool Checker::enclose_value(const std::vector<Mpfi>& in, Mpfi& out) {
+  value_->evaluate(in);
+  const bool tree_ok = value_->valid(0);
+  if (tree_ok) mpfi_set(out.get(), value_->output(0).get());
+  if (!poly_ || !poly_->ok()) return tree_ok;
+  Mpfi p(prec_);
+  if (!poly_->evaluate(in, p)) return tree_ok;
+  if (!tree_ok) {
+    mpfi_set(out.get(), p.get());
+    return true;
+  }
+  // Both enclose F over the box, so their intersection does; an empty one would mean a bug in one.
+  Mpfi both(prec_);
+  mpfi_intersect(both.get(), out.get(), p.get());
+  if (!mpfi_is_empty(both.get())) mpfi_set(out.get(), both.get());
+  return true;
+}
+
+bool Checker::enclose_gradient(const std::vector<Mpfi>& in, std::vector<Mpfi>& g, std::vector<char>& ok) {
+  const std::size_t nv = in.size();
+  gradient_->evaluate(in);
+  g.assign(nv, Mpfi(prec_));
+  ok.assign(nv, 0);
+  bool any = false;
+  for (std::size_t i = 0; i < nv; ++i)
+    if (gradient_->valid(i + 1)) {
+      mpfi_set(g[i].get(), gradient_->output(i + 1).get());
+      ok[i] = 1;
+      any = true;
+    }
+  if (!poly_ || !poly_->ok() || !poly_->evaluate_gradient(in, poly_gradient_, poly_valid_)) return any;
+  Mpfi both(prec_);
+  for (std::size_t i = 0; i < nv; ++i) {
+    if (!poly_valid_[i]) continue;
+    if (!ok[i]) {
+      mpfi_set(g[i].get(), poly_gradient_[i].get());
+      ok[i] = 1;
+      continue;
+    }
+    mpfi_intersect(both.get(), g[i].get(), poly_gradient_[i].get());
+    if (!mpfi_is_empty(both.get())) mpfi_set(g[i].get(), both.get());
+  }
+  return true;
+}
+
+// The mean-value form in the variables S whose derivative is enclosed, the others kept whole:
+// F(x) in F(c_S, B_rest) + sum_{i in S} G_i(B) (B_i - c_i). For each fixed value of the other
+// variables F is Lipschitz in x_S with its derivatives in G, which is all the form needs (a sign(x2)
+// jumping inside the box leaves x2 out of S, not the whole form).
+bool Checker::mean_value_negative(const std::vector<Mpfi>& in, const std::vector<Mpfi>& g, const std::vector<char>& ok) {
+  const std::size_t nv = in.size();
+  std::vector<Mpfi> c = in;
+  for (std::size_t i = 0; i < nv; ++i) {
+    if (!ok[i]) continue;
+    const double lo = mpfr_get_d(&in[i].get()->left, MPFR_RNDD), hi = mpfr_get_d(&in[i].get()->right, MPFR_RNDU);
+    mpfi_set_d(c[i].get(), 0.5 * lo + 0.5 * hi);
+  }
+  Mpfi mv(prec_), d(prec_);
+  if (!enclose_value(c, mv)) return false;
+  for (std::size_t i = 0; i < nv; ++i) {
+    if (!ok[i]) continue;
+    mpfi_sub(d.get(), in[i].get(), c[i].get());
+    mpfi_mul(d.get(), d.get(), g[i].get());
+    mpfi_add(mv.get(), mv.get(), d.get());
+  }
+  return mpfr_sgn(&mv.get()->right) < 0;
 }
 
 int Checker::decide(const CBox& box, bool need_outside, std::size_t& split) {
   ++checker_boxes_;
   if (excluded(box) || violates_constraint(box)) return 1;
   const std::size_t nv = box.size();
+  const auto in = to_mpfi(box);
+  Mpfi value(prec_);
+  // The cheap natural extensions first: most leaves are confirmed by them.
+  const bool defined = !need_outside && enclose_value(in, value);
+  if (defined && mpfr_sgn(&value.get()->right) < 0) return 1;
+  std::vector<Mpfi> g;
+  std::vector<char> ok;
+  const bool grad_ok = enclose_gradient(in, g, ok);
+  // Width times the derivative's magnitude; a side without a derivative enclosure counts with the
+  // largest magnitude of the others (and the width alone when there is none).
+  std::vector<double> mag(nv, 1.0);
+  double largest = 0;
+  bool any = false;
+  for (std::size_t i = 0; i < nv; ++i) {
+    if (!ok[i]) continue;
+    Mpfi a(prec_);
+    mpfi_abs(a.get(), g[i].get());
+    mag[i] = mpfr_get_d(&a.get()->right, MPFR_RNDU);
+    largest = any ? std::max(largest, mag[i]) : mag[i];
+    any = true;
+  }
   split = 0;
   double best = -1;
-  const auto in = to_mpfi(box);
-  gradient_->evaluate(in);
-  bool grad_ok = gradient_->valid(0);
-  for (std::size_t i = 1; grad_ok && i <= nv; ++i) grad_ok = gradient_->valid(i);
   for (std::size_t i = 0; i < nv; ++i) {
-    double score = box[i].hi - box[i].lo;
-    if (grad_ok) {
-      Mpfi a(prec_);
-      mpfi_abs(a.get(), gradient_->output(i + 1).get());
-      score *= mpfr_get_d(&a.get()->right, MPFR_RNDU);
-    }
+    double score = (box[i].hi - box[i].lo) * (ok[i] ? mag[i] : any ? largest : 1.0);
     if (std::isnan(score)) score = INFINITY;
     if (score > best && box[i].hi > box[i].lo) best = score, split = i;
   }
-  if (need_outside) return 0;
-  value_->evaluate(in);
-  if (!value_->valid(0)) return 0;  // F not proved defined on the box
-  if (mpfr_sgn(&value_->output(0).get()->right) < 0) return 1;
-  if (!grad_ok) return 0;
-  // Mean-value form F(c) + sum G_i(B) (B_i - c_i).
-  std::vector<Mpfi> c(nv, Mpfi(prec_));
-  for (std::size_t i = 0; i < nv; ++i) mpfi_set_d(c[i].get(), 0.5 * box[i].lo + 0.5 * box[i].hi);
-  std::vector<Mpfi> g;
-  for (std::size_t i = 0; i < nv; ++i) g.push_back(gradient_->output(i + 1));
-  value_->evaluate(c);
-  if (value_->valid(0)) {
-    Mpfi mv = value_->output(0), d(prec_);
-    for (std::size_t i = 0; i < nv; ++i) {
-      mpfi_sub(d.get(), in[i].get(), c[i].get());
-      mpfi_mul(d.get(), d.get(), g[i].get());
-      mpfi_add(mv.get(), mv.get(), d.get());
-    }
-    if (mpfr_sgn(&mv.get()->right) < 0) return 1;
-  }
-  // Monotone faces: where dF/dv_i has a sign on B, sup F lies on the face where v_i is largest/smallest.
-  bool reduced = false;
+  if (!defined || !grad_ok) return 0;  // F not proved defined on the box, or no derivative enclosure
+  if (mean_value_negative(in, g, ok)) return 1;
+  // Monotone faces: where dF/dv_i has a sign on B, sup F lies on the face where v_i is largest
+  // (smallest); on that face the derivatives are enclosed again and more sides may be fixed.
   std::vector<Mpfi> face = in;
-  for (std::size_t i = 0; i < nv; ++i) {
-    if (mpfr_sgn(&g[i].get()->left) >= 0) mpfi_set_d(face[i].get(), box[i].hi), reduced = true;
-    else if (mpfr_sgn(&g[i].get()->right) <= 0) mpfi_set_d(face[i].get(), box[i].lo), reduced = true;
-  }
-  if (reduced) {
-    value_->evaluate(face);
-    if (value_->valid(0) && mpfr_sgn(&value_->output(0).get()->right) < 0) return 1;
+  std::vector<bool> fixed(nv, false);
+  for (std::size_t round = 0; round < nv; ++round) {
+    bool reduced = false;
+    for (std::size_t i = 0; i < nv; ++i) {
+      if (fixed[i] || !ok[i] || box[i].hi == box[i].lo) continue;
+      if (mpfr_sgn(&g[i].get()->left) >= 0) mpfi_set_d(face[i].get(), box[i].hi), fixed[i] = reduced = true;
+      else if (mpfr_sgn(&g[i].get()->right) <= 0) mpfi_set_d(face[i].get(), box[i].lo), fixed[i] = reduced = true;
+    }
+    if (!reduced) break;
+    if (!enclose_value(face, value)) return 0;
+    if (mpfr_sgn(&value.get()->right) < 0) return 1;
+    if (!enclose_gradient(face, g, ok)) return 0;
+    if (mean_value_negative(face, g, ok)) return 1;
   }
   return 0;
 }

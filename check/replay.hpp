@@ -5,8 +5,10 @@
 // leaf box from the recorded tree and confirms, with its own MPFI interval evaluation
 // (check/mpfi_evaluator), that: the recorded enclosures contain the written inputs, the tree's root is
 // the problem's box, the tree is complete (so its leaves cover the box), and every leaf's claim holds.
-// A leaf that its enclosures (natural extension, mean-value form, monotone faces) do not confirm at
-// once is bisected by the checker, up to max_boxes_per_leaf boxes. Format: docs/verify.md.
+// Its enclosures of F are the natural extensions of the expression tree and of its own regrouped
+// polynomial form (check/polynomial_form), intersected, then the mean-value form in the variables with
+// a derivative enclosure and the monotone faces; a leaf they do not confirm at once is bisected by the
+// checker, up to max_boxes_per_leaf boxes. Format: docs/verify.md.
 #pragma once
 
 #include <cstddef>

@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -15,15 +14,6 @@
 namespace fs = std::filesystem;
 
 namespace {
-
-// Certificates left out of the replay, by file name (docs/verify.md, "Replayable certificates"): the
-// state-feedback problem's constraint |kᵀx| ≤ u_max and the sign(x2) term are enclosed more loosely
-// by the checker than by the branch and bound, so its replay needs about a million checker boxes
-// (`--max-boxes-per-leaf 1000000`, 10 to 15 s): too slow for a unit test.
-// certificate_ftsm_reaching_negative.cert.json is the mirror image (e1 < 0) of the positive side,
-// which is replayed; it takes 2.5 s more, left out to keep this test under 10 s.
-const std::set<std::string> kTooSlow = {"certificate_state_feedback.cert.json",
-                                        "certificate_ftsm_reaching_negative.cert.json"};
 
 const std::string kSuffix = ".cert.json";
 
@@ -72,8 +62,6 @@ TEST_CASE("every committed reproduce certificate names its problem file and the 
 TEST_CASE("sliver check confirms the committed reproduce certificates") {
   std::size_t replayed = 0;
   for (const auto& f : replay_files()) {
-    const std::string name = f.filename().string();
-    if (kTooSlow.count(name)) continue;
     INFO(f.string());
     const sliver::Json cert = sliver::read_json_file(f.string());
     const std::string status = cert.at("claim").at("status").get<std::string>();
@@ -82,5 +70,5 @@ TEST_CASE("sliver check confirms the committed reproduce certificates") {
     CHECK(r.out.find("certificate: confirmed (verify: " + status + ")") != std::string::npos);
     ++replayed;
   }
-  CHECK(replayed >= 12);
+  CHECK(replayed >= 15);
 }

@@ -166,7 +166,8 @@ std::vector<std::uint8_t> decode_tree(const std::string& text, std::size_t expec
 
 class Checker {
  public:
-  Checker(const Json& cert, const ReplayOptions& options) : options_(options), prec_(options.precision) {
+  Checker(const Json& cert, const ReplayOptions& options)
+      : options_(options), prec_(options.precision), eval_prec_(options.box_precision) {
     read_problem(cert);
   }
 
@@ -178,7 +179,7 @@ class Checker {
     std::vector<Mpfi> v;
     v.reserve(box.size());
     for (const Side& s : box) {
-      v.emplace_back(prec_);
+      v.emplace_back(eval_prec_);
       mpfi_interv_d(v.back().get(), s.lo, s.hi);
     }
     return v;
@@ -207,12 +208,16 @@ class Checker {
   // intersected; false when neither is proved defined there.
   bool enclose_value(const std::vector<Mpfi>& in, Mpfi& out);
   bool enclose_gradient(const std::vector<Mpfi>& in, std::vector<Mpfi>& g, std::vector<char>& ok);
+  bool mean_value(const std::vector<Mpfi>& in, const std::vector<Mpfi>& g, const std::vector<char>& ok, Mpfi& out);
   bool mean_value_negative(const std::vector<Mpfi>& in, const std::vector<Mpfi>& g, const std::vector<char>& ok);
+  // F >= 0 at every point of `in` (a point, or a pave leaf's paved sides kept whole).
+  bool nonnegative(const std::vector<Mpfi>& in, const std::vector<bool>& kept);
   void check_witness(std::size_t leaf, const CBox& box, const std::vector<double>& point, bool whole,
                      const std::vector<bool>& kept);
 
   ReplayOptions options_;
-  unsigned long prec_;
+  unsigned long prec_;       // the inputs' enclosures and the witnesses
+  unsigned long eval_prec_;  // the leaves' boxes
   std::string command_;
   std::vector<Range> states_, params_;
   std::vector<Side> exclude_;  // interiors (validated inside the written exclude ranges)
@@ -220,7 +225,8 @@ class Checker {
   std::vector<Mpfi> exclude_lo_, exclude_hi_;  // enclosures of the written exclude bounds
   std::vector<std::string> names_;
   std::vector<std::size_t> paved_;
-  std::optional<MpfiEvaluator> value_, gradient_;
+  std::optional<MpfiEvaluator> value_, gradient_, witness_value_;
+  std::vector<MpfiEvaluator> witness_constraints_;
   std::optional<PolynomialForm> poly_;
   std::vector<Mpfi> poly_gradient_;
   std::vector<char> poly_valid_;
@@ -371,15 +377,19 @@ void Checker::read_problem(const Json& cert) {
       for (const auto& [name, text] : constants) is_constant_value = is_constant_value || text == node->constant.text;
       if (!is_constant_value) throw Rejected{"literal " + node->constant.text + " has no recorded enclosure"};
     }
-  value_.emplace(std::vector<Expr>{F}, prec_);
+  value_.emplace(std::vector<Expr>{F}, eval_prec_);
+  witness_value_.emplace(std::vector<Expr>{F}, prec_);
   std::vector<Expr> grad{F};
   for (std::size_t k = 0; k < num_vars_; ++k) grad.push_back(expr::differentiate(F, static_cast<int>(k)));
-  gradient_.emplace(grad, prec_);
-  poly_.emplace(F, num_vars_, prec_);
+  gradient_.emplace(grad, eval_prec_);
+  poly_.emplace(F, num_vars_, eval_prec_);
   // The regrouped form pays for its atoms' derivatives on every box; where the atoms are most of F
   // (trigonometric plants, divisions) it encloses little better than the tree and only costs time.
   if (!poly_->ok() || 2 * poly_->atom_nodes() > expr::topological_order({F}).size()) poly_.reset();
-  for (const Expr& c : constraint_exprs) constraints_.emplace_back(std::vector<Expr>{c}, prec_);
+  for (const Expr& c : constraint_exprs) {
+    constraints_.emplace_back(std::vector<Expr>{c}, eval_prec_);
+    witness_constraints_.emplace_back(std::vector<Expr>{c}, prec_);
+  }
 }
 
 bool Checker::enclose_value(const std::vector<Mpfi>& in, Mpfi& out) {
@@ -387,14 +397,14 @@ bool Checker::enclose_value(const std::vector<Mpfi>& in, Mpfi& out) {
   const bool tree_ok = value_->valid(0);
   if (tree_ok) mpfi_set(out.get(), value_->output(0).get());
   if (!poly_ || !poly_->ok()) return tree_ok;
-  Mpfi p(prec_);
+  Mpfi p(eval_prec_);
   if (!poly_->evaluate(in, p)) return tree_ok;
   if (!tree_ok) {
     mpfi_set(out.get(), p.get());
     return true;
   }
   // Both enclose F over the box, so their intersection does; an empty one would mean a bug in one.
-  Mpfi both(prec_);
+  Mpfi both(eval_prec_);
   mpfi_intersect(both.get(), out.get(), p.get());
   if (!mpfi_is_empty(both.get())) mpfi_set(out.get(), both.get());
   return true;
@@ -403,7 +413,7 @@ bool Checker::enclose_value(const std::vector<Mpfi>& in, Mpfi& out) {
 bool Checker::enclose_gradient(const std::vector<Mpfi>& in, std::vector<Mpfi>& g, std::vector<char>& ok) {
   const std::size_t nv = in.size();
   gradient_->evaluate(in);
-  g.assign(nv, Mpfi(prec_));
+  g.assign(nv, Mpfi(eval_prec_));
   ok.assign(nv, 0);
   bool any = false;
   for (std::size_t i = 0; i < nv; ++i)
@@ -413,7 +423,7 @@ bool Checker::enclose_gradient(const std::vector<Mpfi>& in, std::vector<Mpfi>& g
       any = true;
     }
   if (!poly_ || !poly_->ok() || !poly_->evaluate_gradient(in, poly_gradient_, poly_valid_)) return any;
-  Mpfi both(prec_);
+  Mpfi both(eval_prec_);
   for (std::size_t i = 0; i < nv; ++i) {
     if (!poly_valid_[i]) continue;
     if (!ok[i]) {
@@ -431,7 +441,7 @@ bool Checker::enclose_gradient(const std::vector<Mpfi>& in, std::vector<Mpfi>& g
 // F(x) in F(c_S, B_rest) + sum_{i in S} G_i(B) (B_i - c_i). For each fixed value of the other
 // variables F is Lipschitz in x_S with its derivatives in G, which is all the form needs (a sign(x2)
 // jumping inside the box leaves x2 out of S, not the whole form).
-bool Checker::mean_value_negative(const std::vector<Mpfi>& in, const std::vector<Mpfi>& g, const std::vector<char>& ok) {
+bool Checker::mean_value(const std::vector<Mpfi>& in, const std::vector<Mpfi>& g, const std::vector<char>& ok, Mpfi& mv) {
   const std::size_t nv = in.size();
   std::vector<Mpfi> c = in;
   for (std::size_t i = 0; i < nv; ++i) {
@@ -439,7 +449,7 @@ bool Checker::mean_value_negative(const std::vector<Mpfi>& in, const std::vector
     const double lo = mpfr_get_d(&in[i].get()->left, MPFR_RNDD), hi = mpfr_get_d(&in[i].get()->right, MPFR_RNDU);
     mpfi_set_d(c[i].get(), 0.5 * lo + 0.5 * hi);
   }
-  Mpfi mv(prec_), d(prec_);
+  Mpfi d(eval_prec_);
   if (!enclose_value(c, mv)) return false;
   for (std::size_t i = 0; i < nv; ++i) {
     if (!ok[i]) continue;
@@ -447,7 +457,12 @@ bool Checker::mean_value_negative(const std::vector<Mpfi>& in, const std::vector
     mpfi_mul(d.get(), d.get(), g[i].get());
     mpfi_add(mv.get(), mv.get(), d.get());
   }
-  return mpfr_sgn(&mv.get()->right) < 0;
+  return true;
+}
+
+bool Checker::mean_value_negative(const std::vector<Mpfi>& in, const std::vector<Mpfi>& g, const std::vector<char>& ok) {
+  Mpfi mv(eval_prec_);
+  return mean_value(in, g, ok, mv) && mpfr_sgn(&mv.get()->right) < 0;
 }
 
 int Checker::decide(const CBox& box, bool need_outside, std::size_t& split) {
@@ -455,7 +470,7 @@ int Checker::decide(const CBox& box, bool need_outside, std::size_t& split) {
   if (excluded(box) || violates_constraint(box)) return 1;
   const std::size_t nv = box.size();
   const auto in = to_mpfi(box);
-  Mpfi value(prec_);
+  Mpfi value(eval_prec_);
   // The cheap natural extensions first: most leaves are confirmed by them.
   const bool defined = !need_outside && enclose_value(in, value);
   if (defined && mpfr_sgn(&value.get()->right) < 0) return 1;
@@ -469,7 +484,7 @@ int Checker::decide(const CBox& box, bool need_outside, std::size_t& split) {
   bool any = false;
   for (std::size_t i = 0; i < nv; ++i) {
     if (!ok[i]) continue;
-    Mpfi a(prec_);
+    Mpfi a(eval_prec_);
     mpfi_abs(a.get(), g[i].get());
     mag[i] = mpfr_get_d(&a.get()->right, MPFR_RNDU);
     largest = any ? std::max(largest, mag[i]) : mag[i];
@@ -552,14 +567,51 @@ void Checker::check_witness(std::size_t leaf, const CBox& box, const std::vector
                 mpfr_cmp(&in[i].get()->left, &exclude_hi_[i].get()->right) >= 0;
     if (!outside) throw Rejected{name + ": the witness lies inside the exclude box"};
   }
-  for (std::size_t k = 0; k < constraints_.size(); ++k) {
-    constraints_[k].evaluate(in);
-    if (!constraints_[k].valid(0) || mpfr_sgn(&constraints_[k].output(0).get()->right) > 0)
+  for (std::size_t k = 0; k < witness_constraints_.size(); ++k) {
+    witness_constraints_[k].evaluate(in);
+    if (!witness_constraints_[k].valid(0) || mpfr_sgn(&witness_constraints_[k].output(0).get()->right) > 0)
       throw Rejected{name + ": the witness does not satisfy constraints[" + std::to_string(k) + "]"};
   }
-  value_->evaluate(in);
-  if (!value_->valid(0) || mpfr_sgn(&value_->output(0).get()->left) < 0)
+  if (!nonnegative(in, whole ? kept : std::vector<bool>(num_vars_, false)))
     throw Rejected{name + ": F >= 0 is not confirmed at the witness"};
+}
+
+bool Checker::nonnegative(const std::vector<Mpfi>& point, const std::vector<bool>& kept) {
+  std::vector<std::vector<Mpfi>> stack{point};
+  std::size_t used = 0;
+  Mpfi v(eval_prec_);
+  std::vector<Mpfi> g;
+  std::vector<char> ok;
+  while (!stack.empty()) {
+    std::vector<Mpfi> in = std::move(stack.back());
+    stack.pop_back();
+    if (++used > options_.max_boxes_per_leaf) return false;
+    witness_value_->evaluate(in);
+    if (witness_value_->valid(0) && mpfr_sgn(&witness_value_->output(0).get()->left) >= 0) continue;
+    // The kept sides: the enclosures of a box, then bisection of the widest kept side.
+    std::size_t widest = num_vars_;
+    double best = 0;
+    for (std::size_t i = 0; i < num_vars_; ++i) {
+      if (!kept[i]) continue;
+      const double w = mpfr_get_d(&in[i].get()->right, MPFR_RNDU) - mpfr_get_d(&in[i].get()->left, MPFR_RNDD);
+      if (w > best) best = w, widest = i;
+    }
+    if (widest == num_vars_) return false;  // a point: nothing left to try
+    if (enclose_value(in, v) && mpfr_sgn(&v.get()->left) >= 0) continue;
+    if (enclose_gradient(in, g, ok)) {
+      for (std::size_t i = 0; i < num_vars_; ++i) ok[i] = ok[i] && kept[i];
+      if (mean_value(in, g, ok, v) && mpfr_sgn(&v.get()->left) >= 0) continue;
+    }
+    const double lo = mpfr_get_d(&in[widest].get()->left, MPFR_RNDD), hi = mpfr_get_d(&in[widest].get()->right, MPFR_RNDU);
+    const double m = 0.5 * lo + 0.5 * hi;
+    if (!(lo < m && m < hi)) return false;
+    std::vector<Mpfi> a = in, b = in;
+    mpfi_interv_d(a[widest].get(), lo, m);
+    mpfi_interv_d(b[widest].get(), m, hi);
+    stack.push_back(std::move(a));
+    stack.push_back(std::move(b));
+  }
+  return true;
 }
 
 ReplayReport Checker::run(const Json& cert) {

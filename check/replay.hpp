@@ -27,7 +27,9 @@ class MalformedCertificate : public std::invalid_argument {
 
 struct ReplayOptions {
   std::size_t max_boxes_per_leaf = 4096;  // checker boxes (its own bisection) per recorded leaf
-  unsigned long precision = 128;          // MPFI bits
+  unsigned long precision = 128;          // MPFI bits of the inputs' enclosures and the witnesses
+  unsigned long box_precision = 64;       // MPFI bits of the leaf boxes' enclosures (outward, so any
+                                          // precision is sound; 64 bits keep MPFR on one limb)
 };
 
 struct ReplayReport {

@@ -1,6 +1,7 @@
 #include "runtime/reproduce_boundary_layer_cart.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <stdexcept>
 
 #include "numerics/decimal.hpp"
@@ -104,18 +105,24 @@ struct LevelVerdict {
   double level = 0;
   Certificate certificate;
   std::string file;
+  std::string replay;  // the replayable certificate written at this level, renamed once the ladder ends
 };
 
-Certificate certify_level(ReproduceContext& ctx, const LoopProblem& loop) {
+// The ladder's final file names are known only when it stops, so each level's replayable certificate
+// is written under a name of its own and the two kept are renamed afterwards.
+Certificate certify_level(ReproduceContext& ctx, const LoopProblem& loop, const std::string& replay) {
   CertificateOptions o;
   o.max_boxes = ctx.options.certify_boxes;
+  o.replay_file = ctx.path(replay);
   return certify_loop(loop, o);
 }
 
-void write_certificate(ReproduceContext& ctx, const std::string& file, const LoopProblem& loop, const Certificate& c) {
-  write_file_atomic(ctx.path(file), certificate_file_text(loop));
-  ctx.file(file);
-  ctx.report.extra[file] = certificate_json(c);
+void write_certificate(ReproduceContext& ctx, const LevelVerdict& v, const LoopProblem& loop) {
+  write_file_atomic(ctx.path(v.file), certificate_file_text(loop));
+  ctx.file(v.file);
+  ctx.report.extra[v.file] = certificate_json(v.certificate);
+  std::filesystem::rename(ctx.path(v.replay), ctx.path(replay_file_name(v.file)));
+  ctx.file(replay_file_name(v.file));
 }
 
 }  // namespace
@@ -174,18 +181,22 @@ void reproduce_boundary_layer_cart(ReproduceContext& ctx) {
     // Proved at a level implies proved at every larger one (a smaller region), refuted at a level
     // implies refuted at every smaller one: the ladder stops at the first proof.
     std::optional<LevelVerdict> below_level, proved;
+    std::vector<std::string> level_files;
     for (const double level : kLevels) {
       ctx.note("verifying the ultimate bound of " + s.name + " at Q2 = " + format_double(level));
-      Certificate c = certify_level(ctx, ultimate_bound_problem(plant, design, g, level, ub));
+      const std::string replay = "certificate_" + s.name + "_level_" + std::to_string(level_files.size()) + ".cert.json";
+      level_files.push_back(replay);
+      Certificate c = certify_level(ctx, ultimate_bound_problem(plant, design, g, level, ub), replay);
       if (c.result.status == verify::CertificateStatus::proved) {
-        proved = LevelVerdict{level, c, "certificate_" + s.name + ".json"};
+        proved = LevelVerdict{level, c, "certificate_" + s.name + ".json", replay};
         break;
       }
-      below_level = LevelVerdict{level, c, "certificate_" + s.name + "_too_small.json"};
+      below_level = LevelVerdict{level, c, "certificate_" + s.name + "_too_small.json", replay};
     }
     if (!proved && below_level) below_level->file = "certificate_" + s.name + ".json";
     for (const auto* v : {&proved, &below_level})
-      if (*v) write_certificate(ctx, (*v)->file, ultimate_bound_problem(plant, design, g, (*v)->level, ub), (*v)->certificate);
+      if (*v) write_certificate(ctx, **v, ultimate_bound_problem(plant, design, g, (*v)->level, ub));
+    for (const std::string& f : level_files) std::filesystem::remove(ctx.path(f));  // the levels not kept
     const std::string quantity = "certificate: ultimate bound of φ, " + s.label;
     if (proved) {
       const double radius = ultimate_bound_radius(design, proved->level);
@@ -193,7 +204,8 @@ void reproduce_boundary_layer_cart(ReproduceContext& ctx) {
       levels[s.name] = {{"level", proved->level}, {"radius", radius}};
       rows.push_back({quantity + ": Q̇2 < 0 where Q2 ≥ " + format_double(proved->level),
                       "bounded φ (ultimate bound not computed)", verdict_text(proved->certificate),
-                      "‖φ‖ ≤ " + fmt(radius) + " once inside; region: " + region + "; file " + proved->file});
+                      "‖φ‖ ≤ " + fmt(radius) + " once inside; region: " + region + "; file " + proved->file +
+                          "; replay: sliver check " + replay_file_name(proved->file)});
     }
     if (below_level) {
       const bool top = !proved;
@@ -201,7 +213,8 @@ void reproduce_boundary_layer_cart(ReproduceContext& ctx) {
                           (top ? " (largest level tried)" : " (the level below)"),
                       "—", verdict_text(below_level->certificate),
                       std::string(top ? "no level of the ladder is proved" : "too small a level") + "; region: " +
-                          region + "; file " + below_level->file});
+                          region + "; file " + below_level->file + "; replay: sliver check " +
+                          replay_file_name(below_level->file)});
     }
   }
   ctx.report.extra["ultimate_bound_levels"] = levels;

@@ -24,6 +24,7 @@
 #include "runtime/super_twisting_boundary.hpp"
 #include "runtime/super_twisting_paving.hpp"
 #include "runtime/super_twisting_certificate.hpp"
+#include "verify/certificate_json.hpp"
 #include "verify/paver.hpp"
 #include "verify/spec_json.hpp"
 
@@ -230,7 +231,8 @@ double quartic_k1(double k2, double L, double lo, double hi) {
 void st_gain_paving(ReproduceContext& ctx) {
   const std::string file = "certificate_st_gain_paving.json";
   const verify::ItoProblem problem = super_twisting_gain_problem(1.0, 0.25, 4.0, 0.25, 4.0);
-  write_file_atomic(ctx.path(file), dump_json(verify::problem_to_json(problem), 2) + "\n");
+  const std::string spec_text = dump_json(verify::problem_to_json(problem), 2) + "\n";
+  write_file_atomic(ctx.path(file), spec_text);
   ctx.file(file);
   ctx.note("paving the super-twisting gains");
   const verify::CompiledCondition condition = verify::compile_condition(problem);
@@ -240,7 +242,22 @@ void st_gain_paving(ReproduceContext& ctx) {
   o.min_width = problem.min_width;
   o.threads = 1;  // the box counts do not depend on scheduling
   o.quiet = true;
+  verify::CertificateTree tree;
+  o.tree = &tree;
   const verify::PaveResult r = verify::pave_parameters(problem, condition, o);
+  const std::string replay = replay_file_name(file);
+  {
+    verify::CertificateInfo info;
+    info.command = "pave";
+    info.paved = {"k1", "k2"};
+    info.claim = Json{{"certified", r.certified}, {"refuted", r.refuted}, {"undecided", r.undecided},
+                      {"vacuous", r.vacuous}};
+    info.seconds = r.seconds;
+    verify::write_file_atomically(
+        ctx.path(replay),
+        dump_json(verify::certificate_json(parse_json_keeping_decimals(spec_text), problem, tree, info), 1) + "\n");
+    ctx.file(replay);
+  }
   auto class_at = [&r](double k1, double k2) {
     for (const auto& b : r.boxes)
       if (contains(b.box[0], k1) && contains(b.box[1], k2)) return verify::to_string(b.cls);
@@ -273,7 +290,8 @@ void st_gain_paving(ReproduceContext& ctx) {
        (r.undecided > 0 ? "unknown: proved on " : "proved on ") + fractions + "; box of (1.5, 1.1): " + levant +
            ", of (2, 1.5): " + certified,
        "V = ((4 k2 + k1²) zeta1² − 2 k1 zeta1 zeta2 + 2 zeta2²)/2, q = 0, sides down to 0.06; a refuted box refutes this V "
-       "only; `sliver pave " + file + " --over k1,k2` draws the region; file " + file});
+       "only; `sliver pave " + file + " --over k1,k2` draws the region; file " + file + "; replay: sliver check " +
+           replay});
 }
 
 // Paves the same gain box with one quartic form per box (runtime/super_twisting_paving.hpp).

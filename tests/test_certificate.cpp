@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "app/builtin_specs.hpp"
+#include "check/polynomial_form.hpp"
 #include "check/replay.hpp"
 #include "cli_run.hpp"
 #include "numerics/json_decimal.hpp"
@@ -209,4 +210,47 @@ TEST_CASE("sliver check exit codes: 0 confirmed, 1 rejected, 2 not a certificate
   const auto p = sliver_test::run_sliver("pave builtin:ito-scalar-pave --over p --quiet --certificate '" + pave_cert.string() + "'");
   REQUIRE(p.code == 0);
   CHECK(sliver_test::run_sliver("check '" + pave_cert.string() + "'").code == 0);
+}
+
+TEST_CASE("the checker's polynomial form regroups like terms and keeps a jump to its own variable") {
+  const std::vector<std::string> names = {"x", "y"};
+  auto box = [](double xl, double xh, double yl, double yh) {
+    std::vector<check::Mpfi> in(2, check::Mpfi(64));
+    mpfi_interv_d(in[0].get(), xl, xh);
+    mpfi_interv_d(in[1].get(), yl, yh);
+    return in;
+  };
+  // (x + 1)^2 - x^2 - 2x is 1: the tree over x in [-1, 1] gives [-3, 6], the regrouped form [1, 1].
+  const expr::Expr e = expr::parse_expression("(x + 1)*(x + 1) - x*x - 2*x", names, {});
+  check::PolynomialForm form(e, 2, 64);
+  REQUIRE(form.ok());
+  check::Mpfi out(64);
+  REQUIRE(form.evaluate(box(-1, 1, 0, 0), out));
+  CHECK(mpfr_cmp_d(&out.get()->left, 1.0) == 0);
+  CHECK(mpfr_cmp_d(&out.get()->right, 1.0) == 0);
+  // x^2 sign(y) + 0.1 y: sign(y) is an atom; across y = 0 its derivative in y is not enclosed, the one
+  // in x is (2x sign(y), inside [-4, 4] for x in [1, 2]).
+  const expr::Expr s = expr::parse_expression("x*x*sign(y) + 0.1*y", names, {});
+  check::PolynomialForm sf(s, 2, 64);
+  REQUIRE(sf.ok());
+  CHECK(sf.atoms() == 1);
+  std::vector<check::Mpfi> g;
+  std::vector<char> valid;
+  REQUIRE(sf.evaluate_gradient(box(1, 2, -1, 1), g, valid));
+  CHECK(valid[0]);
+  CHECK_FALSE(valid[1]);
+  CHECK(mpfr_cmp_d(&g[0].get()->left, -4.0) >= 0);
+  CHECK(mpfr_cmp_d(&g[0].get()->right, 4.0) <= 0);
+  // With y > 0 both are enclosed, and the value holds x^2 + 0.1 y over the box: [1.05, 4.2] rounded
+  // out (compared with the enclosures of the decimals, since the doubles 1.05 and 4.2 are not them).
+  REQUIRE(sf.evaluate_gradient(box(1, 2, 0.5, 2), g, valid));
+  CHECK(valid[1]);
+  REQUIRE(sf.evaluate(box(1, 2, 0.5, 2), out));
+  check::Mpfi lo(64), hi(64);
+  check::enclose_text(lo.get(), "1.05");
+  check::enclose_text(hi.get(), "4.2");
+  CHECK(mpfr_cmp(&out.get()->left, &lo.get()->left) <= 0);
+  CHECK(mpfr_cmp_d(&out.get()->left, 1.04) > 0);
+  CHECK(mpfr_cmp(&out.get()->right, &hi.get()->right) >= 0);
+  CHECK(mpfr_cmp_d(&out.get()->right, 4.21) < 0);
 }

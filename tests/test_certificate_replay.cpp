@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,29 @@ namespace fs = std::filesystem;
 namespace {
 
 const std::string kSuffix = ".cert.json";
+
+// Certificates named by experiment folder and file. Left out of the replay: boundary-layer-cart's
+// ultimate-bound certificates, which the branch and bound proves with affine forms (the checker has
+// none and bisects almost every leaf: 678 334 checker boxes, about 90 s, and 131 694, about 13 s;
+// docs/verify.md lists the figures). `sliver check` confirms them; too slow for a unit test.
+const std::set<std::string> kTooSlow = {"boundary-layer-cart/certificate_state_dependent.cert.json",
+                                        "boundary-layer-cart/certificate_state_dependent_too_small.cert.json"};
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+// Left out under the sanitizers (several times slower): the replays that take more than a second in
+// Release. The Release run replays them.
+const std::set<std::string> kSlowUnderSanitizer = {"ismc-motor/certificate_ismc.cert.json",
+                                                   "ftsmc-pendulum/certificate_ftsm_reaching_positive.cert.json",
+                                                   "ftsmc-pendulum/certificate_ftsm_reaching_negative.cert.json",
+                                                   "hosm-controllers/certificate_st_gain_paving.cert.json"};
+
+std::string key_of(const fs::path& f) {
+  return f.parent_path().filename().string() + "/" + f.filename().string();
+}
 
 std::vector<fs::path> replay_files() {
   std::vector<fs::path> out;
@@ -35,7 +59,8 @@ std::vector<fs::path> replay_files() {
 
 TEST_CASE("every committed reproduce certificate names its problem file and the summary's verdict") {
   const auto files = replay_files();
-  REQUIRE(files.size() >= 15);  // ismc-motor, ismo-motor: two each; hosm-controllers: seven; ftsmc-pendulum: four
+  // ismc-motor, ismo-motor: two each; hosm-controllers: eight; ftsmc-pendulum: four; boundary-layer-cart: five
+  REQUIRE(files.size() >= 21);
   for (const auto& f : files) {
     INFO(f.string());
     const std::string name = f.filename().string();
@@ -54,7 +79,7 @@ TEST_CASE("every committed reproduce certificate names its problem file and the 
     // The verifier's verdict on that problem, where the summary keeps it alone (a quartic row's details
     // combine its positivity and decrease files).
     const auto& details = summary.at("details");
-    if (details.contains(problem) && !details.at(problem).contains("positivity"))
+    if (cert.at("command") == "verify" && details.contains(problem) && !details.at(problem).contains("positivity"))
       CHECK(cert.at("claim").at("status") == details.at(problem).at("status"));
   }
 }
@@ -62,13 +87,18 @@ TEST_CASE("every committed reproduce certificate names its problem file and the 
 TEST_CASE("sliver check confirms the committed reproduce certificates") {
   std::size_t replayed = 0;
   for (const auto& f : replay_files()) {
+    if (kTooSlow.count(key_of(f)) || (kSanitized && kSlowUnderSanitizer.count(key_of(f)))) continue;
     INFO(f.string());
     const sliver::Json cert = sliver::read_json_file(f.string());
-    const std::string status = cert.at("claim").at("status").get<std::string>();
+    const std::string expected =
+        cert.at("command") == "pave"
+            ? "certificate: confirmed (pave: " + std::to_string(cert.at("claim").at("certified").get<std::size_t>()) +
+                  " certified, " + std::to_string(cert.at("claim").at("refuted").get<std::size_t>()) + " refuted"
+            : "certificate: confirmed (verify: " + cert.at("claim").at("status").get<std::string>() + ")";
     const auto r = sliver_test::run_sliver("check '" + f.string() + "'");
     CHECK(r.code == 0);
-    CHECK(r.out.find("certificate: confirmed (verify: " + status + ")") != std::string::npos);
+    CHECK(r.out.find(expected) != std::string::npos);
     ++replayed;
   }
-  CHECK(replayed >= 15);
+  CHECK(replayed >= (kSanitized ? 15u : 19u));
 }

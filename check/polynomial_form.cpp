@@ -1,6 +1,7 @@
 #include "check/polynomial_form.hpp"
 
 #include <algorithm>
+#include <cstdint>
 
 namespace sliver::check {
 
@@ -31,6 +32,8 @@ PolynomialForm::PolynomialForm(const Expr& e, std::size_t num_vars, unsigned lon
       else d.m[f].second = static_cast<std::uint8_t>(power - 1);
       partial_[index].push_back(std::move(d));
     }
+  grouped_ = group(terms_);
+  for (const auto& list : partial_) grouped_partial_.push_back(group(list));
   atom_values_.emplace(atoms_, precision_);
   std::vector<Expr> derivatives;
   derivative_slot_.assign(atoms_.size(), std::vector<int>(num_vars_, -1));
@@ -196,35 +199,88 @@ bool PolynomialForm::evaluate_atoms(const std::vector<Mpfi>& inputs, bool with_d
   return true;
 }
 
-void PolynomialForm::evaluate_terms(const std::vector<Term>& terms, const std::vector<Mpfi>& inputs, Mpfi& out) {
-  mpfi_set_ui(out.get(), 0);
-  for (const Term& t : terms) {
-    mpfi_set(t_.get(), t.c.get());
-    for (const auto& [index, power] : t.m) {
-      mpfi_srcptr z = index < num_vars_ ? inputs[index].get() : atom_value_[index - num_vars_].get();
-      if (power == 1) {
-        mpfi_mul(t_.get(), t_.get(), z);
+std::size_t PolynomialForm::build(Grouped& g, std::vector<const Term*> terms, std::size_t from) {
+  // The first variable at or after `from` that some term holds.
+  std::size_t var = SIZE_MAX;
+  for (const Term* t : terms)
+    for (const auto& [index, power] : t->m)
+      if (index >= from) {
+        var = std::min<std::size_t>(var, index);
+        break;
+      }
+  if (var == SIZE_MAX) {
+    GroupNode leaf{0, {}, true, Mpfi(precision_), Mpfi(precision_)};
+    mpfi_set_ui(leaf.c.get(), 0);
+    for (const Term* t : terms) mpfi_add(leaf.c.get(), leaf.c.get(), t->c.get());
+    g.push_back(std::move(leaf));
+    return g.size() - 1;
+  }
+  std::map<int, std::vector<const Term*>> by_power;
+  for (const Term* t : terms) {
+    int k = 0;
+    for (const auto& [index, power] : t->m)
+      if (index == var) k = power;
+    by_power[k].push_back(t);
+  }
+  std::vector<std::pair<int, std::size_t>> parts;
+  for (auto& [k, group_terms] : by_power) parts.emplace_back(k, build(g, group_terms, var + 1));
+  g.push_back(GroupNode{var, std::move(parts), false, Mpfi(precision_), Mpfi(precision_)});
+  return g.size() - 1;
+}
+
+PolynomialForm::Grouped PolynomialForm::group(const std::vector<Term>& terms) {
+  Grouped g;
+  std::vector<const Term*> all;
+  for (const Term& t : terms) all.push_back(&t);
+  build(g, all, 0);
+  return g;
+}
+
+void PolynomialForm::power(mpfi_srcptr z, int k, Mpfi& out) {
+  if (k == 1) {
+    mpfi_set(out.get(), z);
+    return;
+  }
+  if (k % 2 == 0) {
+    // Even power: of |z|, whose range is [mig, mag], so z^2 over [-1, 1] is [0, 1], not [-1, 1].
+    mpfi_abs(out.get(), z);
+    mpfr_pow_ui(lo_.get(), &out.get()->left, static_cast<unsigned long>(k), MPFR_RNDD);
+    mpfr_pow_ui(hi_.get(), &out.get()->right, static_cast<unsigned long>(k), MPFR_RNDU);
+  } else {
+    mpfr_pow_ui(lo_.get(), &z->left, static_cast<unsigned long>(k), MPFR_RNDD);
+    mpfr_pow_ui(hi_.get(), &z->right, static_cast<unsigned long>(k), MPFR_RNDU);
+  }
+  mpfi_interv_fr(out.get(), lo_.get(), hi_.get());
+}
+
+void PolynomialForm::evaluate_terms(Grouped& g, const std::vector<Mpfi>& inputs, Mpfi& out) {
+  if (g.empty()) {
+    mpfi_set_ui(out.get(), 0);
+    return;
+  }
+  for (GroupNode& n : g) {
+    if (n.leaf) {
+      mpfi_set(n.value.get(), n.c.get());
+      continue;
+    }
+    mpfi_srcptr z = n.var < num_vars_ ? inputs[n.var].get() : atom_value_[n.var - num_vars_].get();
+    mpfi_set_ui(n.value.get(), 0);
+    for (const auto& [k, child] : n.parts) {
+      if (k == 0) {
+        mpfi_add(n.value.get(), n.value.get(), g[child].value.get());
         continue;
       }
-      if (power % 2 == 0) {
-        // Even power: of |z|, whose range is [mig, mag], so z^2 over [-1, 1] is [0, 1], not [-1, 1].
-        mpfi_abs(s_.get(), z);
-        mpfr_pow_ui(lo_.get(), &s_.get()->left, power, MPFR_RNDD);
-        mpfr_pow_ui(hi_.get(), &s_.get()->right, power, MPFR_RNDU);
-      } else {
-        mpfr_pow_ui(lo_.get(), &z->left, power, MPFR_RNDD);
-        mpfr_pow_ui(hi_.get(), &z->right, power, MPFR_RNDU);
-      }
-      mpfi_interv_fr(s_.get(), lo_.get(), hi_.get());
-      mpfi_mul(t_.get(), t_.get(), s_.get());
+      power(z, k, s_);
+      mpfi_mul(t_.get(), s_.get(), g[child].value.get());
+      mpfi_add(n.value.get(), n.value.get(), t_.get());
     }
-    mpfi_add(out.get(), out.get(), t_.get());
   }
+  mpfi_set(out.get(), g.back().value.get());
 }
 
 bool PolynomialForm::evaluate(const std::vector<Mpfi>& inputs, Mpfi& out) {
   if (!ok_ || !evaluate_atoms(inputs, false)) return false;
-  evaluate_terms(terms_, inputs, out);
+  evaluate_terms(grouped_, inputs, out);
   return !mpfi_nan_p(out.get()) && mpfi_bounded_p(out.get());
 }
 
@@ -234,11 +290,11 @@ bool PolynomialForm::evaluate_gradient(const std::vector<Mpfi>& inputs, std::vec
   if (!ok_ || !evaluate_atoms(inputs, true)) return false;
   gradient.assign(num_vars_, Mpfi(precision_));
   std::vector<Mpfi> by_atom(atoms_.size(), Mpfi(precision_));
-  for (std::size_t a = 0; a < atoms_.size(); ++a) evaluate_terms(partial_[num_vars_ + a], inputs, by_atom[a]);
+  for (std::size_t a = 0; a < atoms_.size(); ++a) evaluate_terms(grouped_partial_[num_vars_ + a], inputs, by_atom[a]);
   Mpfi chain(precision_);
   bool any = false;
   for (std::size_t i = 0; i < num_vars_; ++i) {
-    evaluate_terms(partial_[i], inputs, gradient[i]);
+    evaluate_terms(grouped_partial_[i], inputs, gradient[i]);
     bool ok = true;
     for (std::size_t a = 0; a < atoms_.size() && ok; ++a) {
       const int slot = derivative_slot_[a][i];

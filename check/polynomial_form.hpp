@@ -52,6 +52,20 @@ class PolynomialForm {
     Monomial m;
     Mpfi c;
   };
+  // The terms grouped by the powers of z_0, then within each group by those of z_1, ...:
+  // sum_k z_0^k P_k(z_1, ...), recursively. By subdistributivity it encloses at least as tightly as the
+  // flat sum, and a common factor (x^2 (p^2/2 - 1)) is enclosed as a product. Nodes are stored
+  // children first, so one pass in order evaluates them.
+  struct GroupNode {
+    std::size_t var = 0;                              // the grouping variable (internal nodes)
+    std::vector<std::pair<int, std::size_t>> parts;   // (power of z_var, child node)
+    bool leaf = false;
+    Mpfi c;                                           // leaf: the coefficient
+    Mpfi value;                                       // scratch of the evaluation
+  };
+  using Grouped = std::vector<GroupNode>;
+  std::size_t build(Grouped& g, std::vector<const Term*> terms, std::size_t from);
+  Grouped group(const std::vector<Term>& terms);
 
   std::optional<Poly> expand(const expr::Expr& e);
   std::optional<Poly> expand_node(const expr::Expr& e);
@@ -59,7 +73,8 @@ class PolynomialForm {
   std::optional<Poly> multiply(const Poly& a, const Poly& b);
   void add_into(Poly& acc, const Poly& b, bool negate);
   bool evaluate_atoms(const std::vector<Mpfi>& inputs, bool with_derivatives);
-  void evaluate_terms(const std::vector<Term>& terms, const std::vector<Mpfi>& inputs, Mpfi& out);
+  void evaluate_terms(Grouped& terms, const std::vector<Mpfi>& inputs, Mpfi& out);
+  void power(mpfi_srcptr z, int k, Mpfi& out);
 
   std::size_t num_vars_;
   unsigned long precision_;
@@ -70,6 +85,8 @@ class PolynomialForm {
   std::vector<expr::Expr> atoms_;
   std::vector<Term> terms_;
   std::vector<std::vector<Term>> partial_;  // dP/dz_j, j over variables then atoms
+  Grouped grouped_;
+  std::vector<Grouped> grouped_partial_;
   std::optional<MpfiEvaluator> atom_values_, atom_derivatives_;
   std::vector<std::vector<int>> derivative_slot_;  // [atom][variable]: output of atom_derivatives_, or -1
   std::vector<Mpfi> atom_value_, power_;

@@ -5,8 +5,10 @@
 // leaf box from the recorded tree and confirms, with its own MPFI interval evaluation
 // (check/mpfi_evaluator), that: the recorded enclosures contain the written inputs, the tree's root is
 // the problem's box, the tree is complete (so its leaves cover the box), and every leaf's claim holds.
-// A leaf that its enclosures (natural extension, mean-value form, monotone faces) do not confirm at
-// once is bisected by the checker, up to max_boxes_per_leaf boxes. Format: docs/verify.md.
+// Its enclosures of F are the natural extensions of the expression tree and of its own regrouped
+// polynomial form (check/polynomial_form), intersected, then the mean-value form in the variables with
+// a derivative enclosure and the monotone faces; a leaf they do not confirm at once is bisected by the
+// checker, up to max_boxes_per_leaf boxes. Format: docs/verify.md.
 #pragma once
 
 #include <cstddef>
@@ -25,7 +27,9 @@ class MalformedCertificate : public std::invalid_argument {
 
 struct ReplayOptions {
   std::size_t max_boxes_per_leaf = 4096;  // checker boxes (its own bisection) per recorded leaf
-  unsigned long precision = 128;          // MPFI bits
+  unsigned long precision = 128;          // MPFI bits of the inputs' enclosures and the witnesses
+  unsigned long box_precision = 64;       // MPFI bits of the leaf boxes' enclosures (outward, so any
+                                          // precision is sound; 64 bits keep MPFR on one limb)
 };
 
 struct ReplayReport {

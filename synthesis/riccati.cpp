@@ -14,6 +14,7 @@
 #include "numerics/decimal.hpp"
 #include "numerics/rounding.hpp"
 #include "synthesis/ball_matrix.hpp"
+#include "synthesis/dd_matrix.hpp"
 #include "synthesis/frequency_witness.hpp"
 #include "synthesis/lyapunov_operator.hpp"
 #include "synthesis/power_scaling.hpp"
@@ -293,10 +294,10 @@ std::optional<TwoTermInverse> two_term_inverse(const RealBall& r) {
     w1 = Eigen::PartialPivLU<MatrixXd>(r.mid).inverse();
   }
   if (!w1.allFinite()) return std::nullopt;
-  const ball::SplitProduct rw = ball::split_product(r.mid, w1);
-  RealBall e = ball::exact_sum({MatrixXd::Identity(m, m), MatrixXd(-rw.exact)});
+  // E's radius bounds the radius of the second term, hence of the residual: in double-double.
+  const ball::DDMatrix rw = ball::dd_multiply(r.mid, ball::dd_point(w1));
+  RealBall e = ball::to_ball(ball::dd_sum({ball::dd_point(MatrixXd::Identity(m, m)), ball::negate(rw)}));
   UpwardRounding up;
-  e = ball::subtract(e, rw.rest);
   e.rad += ball::nonnegative_product(r.rad, w1.cwiseAbs());
   const double e_norm = ball::infinity_norm_upper(ball::magnitude(e));
   if (!(e_norm < 1.0)) return std::nullopt;
@@ -306,6 +307,50 @@ std::optional<TwoTermInverse> two_term_inverse(const RealBall& r) {
   out.rest.rad.array() += tail.upper();
   if (!ball::is_finite(out.rest)) return std::nullopt;
   return out;
+}
+
+// F(X1 + X2) = Q + M X + X M^T - X B (W + W_rest) B^T X  (M = A^T, X = X1 + X2 symmetric) enclosed for
+// every data point in the balls, with double-double products (dd_matrix.hpp) at the midpoints: for
+// point data the radius is about n eps^2 |F|'s scale, far below the eps |X| that a plain evaluation
+// leaves, so a Newton correction X2 computed from it brings the residual at X1 + X2 down to about
+// eps^2 cond |X|. b == nullptr: G = W (no B). w_rest: optional small ball added to W.
+RealBall accurate_riccati_residual(const RealBall& m, const MatrixXd& x1, const MatrixXd& x2, const RealBall& q,
+                                   const RealBall* b, const RealBall& w, const RealBall* w_rest) {
+  using ball::DDMatrix;
+  const DDMatrix x = ball::dd_point(x1, x2);
+  const DDMatrix mx = ball::dd_multiply(m.mid, x);
+  const DDMatrix z = b != nullptr ? ball::dd_multiply(MatrixXd(b->mid.transpose()), x) : x;
+  const DDMatrix y = ball::dd_multiply(w.mid, z);
+  const DDMatrix zt = ball::transpose(z);
+  std::vector<DDMatrix> terms{ball::dd_point(q.mid), mx, ball::transpose(mx), ball::negate(ball::dd_multiply(zt, y))};
+  if (w_rest != nullptr) {
+    // Z^T W_rest Z: W_rest is about eps |W|, so plain ball products lose only eps^2.
+    const RealBall zb = ball::to_ball(z);
+    UpwardRounding up;
+    const RealBall wz = ball::multiply(*w_rest, zb);
+    terms.push_back(ball::negate(ball::dd_from_ball(ball::multiply(ball::transpose(zb), wz))));
+  }
+  RealBall f = ball::to_ball(ball::dd_sum(terms));
+  // Radii of the data, as in lyapunov_detail::riccati_residual: |dM| |X| + |X| |dM|^T + rQ, Z^T dW Z,
+  // and the B perturbation |X| rB |W| |B|^T |X| + |X| |B| |W| rB^T |X|.
+  UpwardRounding up;
+  const MatrixXd x_abs = x1.cwiseAbs() + x2.cwiseAbs();
+  const MatrixXd mr = ball::nonnegative_product(m.rad, x_abs);
+  f.rad += q.rad + mr + mr.transpose();
+  const MatrixXd z_mag = ball::magnitude(z);
+  f.rad += ball::nonnegative_product(z_mag.transpose(), ball::nonnegative_product(w.rad, z_mag));
+  if (b != nullptr) {
+    MatrixXd w_mag = ball::magnitude(w);
+    if (w_rest != nullptr) w_mag += ball::magnitude(*w_rest);
+    const MatrixXd b_mag = ball::magnitude(*b);
+    const MatrixXd left = ball::nonnegative_product(x_abs, b->rad);
+    const MatrixXd one = ball::nonnegative_product(ball::nonnegative_product(left, w_mag),
+                                                   ball::nonnegative_product(b_mag.transpose(), x_abs));
+    const MatrixXd xb = ball::nonnegative_product(x_abs, b_mag);
+    const MatrixXd two = ball::nonnegative_product(ball::nonnegative_product(xb, w_mag), left.transpose());
+    f.rad += one + two;
+  }
+  return f;
 }
 
 struct RiccatiVerification {
@@ -378,27 +423,29 @@ RiccatiVerification verify_riccati(const RealBall& a, const RealBall* b, const R
     out.residual = den.lower() > 0 ? (num / den).upper() : num.upper();
     m = ball::subtract(at, ball::multiply(x, g));  // (A - G X)^T for symmetric G
   }
-  // The center X + X2 with X2 the float Newton correction from the accurate residual: the best
-  // double X still leaves a residual of about eps ||L|| |X|, which the eigenvector transformations
-  // of the Krawczyk test would amplify into the width; around X + X2 the residual is about eps^2.
-  //   F(X + X2) = F(X) + M X2 + X2 M^T - X2 G X2,   M = (A - G X)^T.
+  // The center X + X2 (an unevaluated sum) with X2 the float Newton correction from the residual at X
+  // in double-double: the best double X still leaves a residual of about eps ||L|| |X|, which the
+  // eigenvector transformations of the Krawczyk test would amplify into the width; around X + X2 the
+  // residual, also evaluated in double-double, is about eps^2 cond |X|, and the enclosure is as wide
+  // as the rounding of X itself.
   MatrixXd x2 = MatrixXd::Zero(n, n);
   RealBall r0 = ball::negate(f);
   RealBall m0 = m;
   {
+    const RealBall f1 = accurate_riccati_residual(at, x, x2, q, b, w, w_rest);
     MatrixXd d;
-    bool ok = true;
-    try {
-      NearestRounding nearest;
-      d = lyapunov_detail::solve_mx_xmt(m.mid, -symmetrized(f.mid), options.singular_tolerance);
-    } catch (const std::invalid_argument&) {
-      ok = false;
+    bool ok = ball::is_finite(f1);
+    if (ok) {
+      try {
+        NearestRounding nearest;
+        d = symmetrized(lyapunov_detail::solve_mx_xmt(m.mid, -symmetrized(f1.mid), options.singular_tolerance));
+      } catch (const std::invalid_argument&) {
+        ok = false;
+      }
     }
     if (ok && d.allFinite()) {
+      const RealBall f2 = accurate_riccati_residual(at, x, d, q, b, w, w_rest);
       UpwardRounding up;
-      const RealBall md = ball::multiply(m, d);
-      const RealBall f2 = ball::subtract(ball::add(f, ball::add(md, ball::transpose(md))),
-                                         ball::multiply(d, ball::multiply(g, d)));
       if (ball::is_finite(f2)) {
         x2 = d;
         r0 = ball::negate(f2);

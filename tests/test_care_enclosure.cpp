@@ -9,6 +9,8 @@
 #include <random>
 
 #include "numerics/eigen_interval.hpp"
+#include "numerics/rounding.hpp"
+#include "synthesis/dd_matrix.hpp"
 #include "synthesis/riccati.hpp"
 #include "synthesis/verified_matrix.hpp"
 #include "random_matrices.hpp"
@@ -50,10 +52,10 @@ TEST_CASE("random CARE n = 20 and n = 50: relative width <= 1e-12, stabilizing a
     REQUIRE(c.verified);
     REQUIRE(c.stabilizing == Certainty::proved);
     REQUIRE(c.positive_definite == Certainty::proved);
-    // Entrywise relative width; at n = 50 a few entries are ~1e-5 of the largest, and their
-    // width (the normwise accuracy, ~1e-15 |X|) is larger relative to themselves.
-    REQUIRE(c.max_rel_width <= (n <= 20 ? 1e-12 : 1e-10));
-    REQUIRE(normwise_width(c.enclosure) <= 1e-14 * c.X.cwiseAbs().maxCoeff());
+    // Entrywise relative width: at n = 50 some entries are ~1e-5 of the largest, so this needs a
+    // residual far below eps |X| (double-double), not just a normwise-accurate enclosure.
+    REQUIRE(c.max_rel_width <= 1e-12);
+    REQUIRE(normwise_width(c.enclosure) <= 1e-15 * c.X.cwiseAbs().maxCoeff());
     REQUIRE(contains(c.enclosure, c.X));
     REQUIRE(c.lyapunov_condition >= 1.0);
     REQUIRE(c.lyapunov_condition < 1e6);
@@ -80,7 +82,7 @@ TEST_CASE("CARE with R^-1 not a double and a known integer solution: contained, 
   REQUIRE(c.stabilizing == Certainty::proved);
   REQUIRE(c.positive_definite == Certainty::proved);
   REQUIRE(contains(c.enclosure, x0));
-  REQUIRE(c.max_rel_width <= 1e-13);
+  REQUIRE(c.max_rel_width <= 1e-14);
 }
 
 TEST_CASE("solve_care_float matches the verified solve and proves nothing") {
@@ -96,4 +98,36 @@ TEST_CASE("solve_care_float matches the verified solve and proves nothing") {
   REQUIRE(v.verified);
   REQUIRE((f.X - v.X).norm() <= 1e-12 * v.X.norm());
   REQUIRE(f.residual <= 1e-14);
+}
+
+TEST_CASE("double-double products enclose the exact product with a radius near eps^2") {
+  // a = a0 + 2^-40 a1 with integers |a0|, |a1| <= 1000 (51 bits: a double): a * b for an integer b
+  // is then known exactly as the unevaluated sum a0 b + 2^-40 a1 b (each product exact in doubles),
+  // while a plain double product of a and b is off by about 2^-53 of its entries.
+  std::mt19937 gen(7);
+  const int n = 40;
+  const MatrixXd a0 = sliver::test::random_integers(gen, n, n, 1000), a1 = sliver::test::random_integers(gen, n, n, 1000);
+  const MatrixXd b = sliver::test::random_integers(gen, n, n, 1000);
+  const MatrixXd a = a0 + std::ldexp(1.0, -40) * a1;
+  REQUIRE((a - a0) == std::ldexp(1.0, -40) * a1);
+  const MatrixXd exact_hi = a0 * b, exact_lo = std::ldexp(1.0, -40) * (a1 * b);
+  const sliver::ball::DDMatrix p = sliver::ball::dd_multiply(a, sliver::ball::dd_point(b));
+  const sliver::ball::DDMatrix q = sliver::ball::dd_multiply(sliver::ball::dd_point(a), sliver::ball::dd_point(b));
+  for (const auto* r : {&p, &q}) {
+    double worst = 0.0;
+    for (Eigen::Index j = 0; j < n; ++j)
+      for (Eigen::Index i = 0; i < n; ++i) {
+        // |(hi - exact_hi) + (lo - exact_lo)| <= rad: hi - exact_hi is exact (Sterbenz: exact_lo is
+        // about 2^-40 of exact_hi), the rest is rounded, which the tolerance covers.
+        const double d = (r->hi(i, j) - exact_hi(i, j)) + (r->lo(i, j) - exact_lo(i, j));
+        const double tol = 1e-15 * (std::abs(r->lo(i, j)) + std::abs(exact_lo(i, j)) + std::abs(d));
+        REQUIRE(std::abs(d) <= r->rad(i, j) + tol);
+        worst = std::max(worst, r->rad(i, j) / (std::abs(exact_hi(i, j)) + 1.0));
+      }
+    INFO("largest radius relative to the entry: " << worst);
+    REQUIRE(worst <= 1e-25);
+  }
+  // The ball form contains the exact sum and is about one rounding wide.
+  const sliver::ball::RealBall ball = sliver::ball::to_ball(p);
+  REQUIRE((ball.rad.array() <= 1e-15 * exact_hi.cwiseAbs().array() + 1e-300).all());
 }

@@ -1,12 +1,15 @@
 // CARE enclosures as tight as the float solution: random well-conditioned problems, and an integer
 // problem whose exact solution is known (R^-1 not a double, so the residual's R^-1 is not exact).
 #include <catch2/catch.hpp>
+#include <mpfr.h>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <tuple>
 #include <random>
+#include <vector>
 
 #include "numerics/eigen_interval.hpp"
 #include "numerics/rounding.hpp"
@@ -37,6 +40,85 @@ double normwise_width(const sliver::IntervalMatrix& box) {
   return w;
 }
 
+// A dense matrix of 320-bit MPFR numbers (round to nearest; a reference, not an enclosure).
+class Mp {
+ public:
+  Mp(Eigen::Index r, Eigen::Index c) : rows_(r), cols_(c), v_(static_cast<size_t>(r * c)) {
+    for (auto& x : v_) mpfr_init2(x, 320), mpfr_set_zero(x, 1);
+  }
+  explicit Mp(const MatrixXd& d) : Mp(d.rows(), d.cols()) {
+    for (Eigen::Index j = 0; j < cols_; ++j)
+      for (Eigen::Index i = 0; i < rows_; ++i) mpfr_set_d((*this)(i, j), d(i, j), MPFR_RNDN);
+  }
+  Mp(const Mp&) = delete;
+  Mp& operator=(const Mp&) = delete;
+  ~Mp() {
+    for (auto& x : v_) mpfr_clear(x);
+  }
+  mpfr_ptr operator()(Eigen::Index i, Eigen::Index j) { return v_[static_cast<size_t>(i + rows_ * j)]; }
+  MatrixXd to_double() {
+    MatrixXd d(rows_, cols_);
+    for (Eigen::Index j = 0; j < cols_; ++j)
+      for (Eigen::Index i = 0; i < rows_; ++i) d(i, j) = mpfr_get_d((*this)(i, j), MPFR_RNDN);
+    return d;
+  }
+  // this = sign_a * a * b + this (a: rows x k, b: k x cols).
+  void add_product(Mp& a, Mp& b, int sign_a) {
+    mpfr_t t;
+    mpfr_init2(t, 320);
+    for (Eigen::Index j = 0; j < cols_; ++j)
+      for (Eigen::Index i = 0; i < rows_; ++i)
+        for (Eigen::Index k = 0; k < a.cols_; ++k) {
+          mpfr_mul(t, a(i, k), b(k, j), MPFR_RNDN);
+          if (sign_a < 0) mpfr_neg(t, t, MPFR_RNDN);
+          mpfr_add((*this)(i, j), (*this)(i, j), t, MPFR_RNDN);
+        }
+    mpfr_clear(t);
+  }
+  Eigen::Index cols() const { return cols_; }
+
+ private:
+  Eigen::Index rows_, cols_;
+  std::vector<mpfr_t> v_;
+};
+
+// The stabilizing CARE solution to far beyond double precision, by defect correction from the float
+// solution x: F(X) in MPFR (with R^-1 = W (RW)^-1 refined in MPFR from the float inverse), the
+// correction from the double Lyapunov solver; each step gains ~13 digits. Checks that every entry
+// of the reference lies in the enclosure.
+bool reference_inside(const MatrixXd& a, const MatrixXd& b, const MatrixXd& q, const MatrixXd& r, const MatrixXd& x,
+                      const sliver::IntervalMatrix& box) {
+  const Eigen::Index n = a.rows(), m = b.cols();
+  // R^-1 in MPFR: Newton-Schulz Y <- Y (2I - R Y) from the float inverse (quadratic convergence).
+  Mp rm(r), y(MatrixXd(r.inverse()));
+  for (int k = 0; k < 4; ++k) {
+    Mp e(MatrixXd(2.0 * MatrixXd::Identity(m, m))), next(m, m);
+    e.add_product(rm, y, -1);
+    next.add_product(y, e, 1);
+    for (Eigen::Index j = 0; j < m; ++j)
+      for (Eigen::Index i = 0; i < m; ++i) mpfr_set(y(i, j), next(i, j), MPFR_RNDN);
+  }
+  Mp bm(b), bt(MatrixXd(b.transpose())), by(n, m), g(n, n), am(a), at(MatrixXd(a.transpose())), xm(x);
+  by.add_product(bm, y, 1);
+  g.add_product(by, bt, 1);
+  for (int step = 0; step < 5; ++step) {
+    Mp f(q), gx(n, n);
+    f.add_product(at, xm, 1);
+    f.add_product(xm, am, 1);
+    gx.add_product(g, xm, 1);
+    f.add_product(xm, gx, -1);
+    const MatrixXd closed = a - g.to_double() * xm.to_double();
+    const MatrixXd d = sliver::solve_lyapunov_float(closed, f.to_double(), sliver::LyapunovForm::AtP_PA);
+    Mp dm(d);
+    for (Eigen::Index j = 0; j < n; ++j)
+      for (Eigen::Index i = 0; i < n; ++i) mpfr_add(xm(i, j), xm(i, j), dm(i, j), MPFR_RNDN);
+  }
+  for (Eigen::Index j = 0; j < n; ++j)
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (mpfr_cmp_d(xm(i, j), box(i, j).lower()) < 0 || mpfr_cmp_d(xm(i, j), box(i, j).upper()) > 0) return false;
+  return true;
+}
+
 }  // namespace
 
 TEST_CASE("random CARE n = 20 and n = 50: relative width <= 1e-12, stabilizing and X > 0 proved") {
@@ -57,6 +139,8 @@ TEST_CASE("random CARE n = 20 and n = 50: relative width <= 1e-12, stabilizing a
     REQUIRE(c.max_rel_width <= 1e-12);
     REQUIRE(normwise_width(c.enclosure) <= 1e-15 * c.X.cwiseAbs().maxCoeff());
     REQUIRE(contains(c.enclosure, c.X));
+    // The enclosure is a few ulps wide: it must hold the solution computed to 320 bits.
+    REQUIRE(reference_inside(a, b, MatrixXd::Identity(n, n), r, c.X, c.enclosure));
     REQUIRE(c.lyapunov_condition >= 1.0);
     REQUIRE(c.lyapunov_condition < 1e6);
   }

@@ -16,7 +16,8 @@
 //                       1 state feedback (m = 2), 2 observer gain H_p (p = 2). Each run must prove.
 // Run: build/bench/bench_synthesis --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 // After the benchmarks it prints the same-run ratios sliver / SLICOT: each solver timed 5 times
-// (thread CPU time), interleaved (sliver, SLICOT, sliver, ...), the medians divided (--ratios_only: just this table).
+// (thread CPU time), interleaved (sliver, SLICOT, sliver, ...), the medians divided (--ratios_only: just this table),
+// then the CARE enclosures' entrywise relative width and closed-loop condition estimate.
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Cholesky>
@@ -192,17 +193,19 @@ void SB02MD(benchmark::State& state) {
 
 void CareVerified(benchmark::State& state) {
   const CareProblem p = care_problem(static_cast<int>(state.range(0)));
-  double width = 0;
+  double width = 0, condition = 0;
   bool proved = true;
   for (auto _ : state) {
     const sliver::CareResult r = sliver::solve_care(p.a, p.b, p.q, p.r);
     proved = proved && r.verified && r.stabilizing == sliver::Certainty::proved &&
              r.positive_definite == sliver::Certainty::proved;
     width = r.max_rel_width;
+    condition = r.lyapunov_condition;
     benchmark::DoNotOptimize(r.enclosure.data());
   }
   if (!proved) state.SkipWithError("not proved");
   state.counters["max_rel_width"] = width;
+  state.counters["condition"] = condition;
 }
 
 }  // namespace
@@ -308,6 +311,13 @@ void print_ratios() {
         },
         [&] { slicot.solve(p); }, reps);
     std::printf("CARE n=%d m=%-9d %12.1f %12.1f %8.2f\n", n, n / 2, ours * 1e6, theirs * 1e6, ours / theirs);
+  }
+  std::printf("\nCARE enclosures (solve_care): entrywise relative width, closed-loop Lyapunov condition estimate\n");
+  for (const int n : {20, 50}) {
+    const CareProblem p = care_problem(n);
+    const sliver::CareResult r = sliver::solve_care(p.a, p.b, p.q, p.r);
+    std::printf("CARE n=%d m=%-9d width %.3g, condition %.4g, stabilizing %s, X > 0 %s\n", n, n / 2, r.max_rel_width,
+                r.lyapunov_condition, sliver::to_string(r.stabilizing), sliver::to_string(r.positive_definite));
   }
 }
 

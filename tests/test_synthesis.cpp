@@ -319,7 +319,7 @@ TEST_CASE("random CARE problems n <= 50: residual, width, stabilizing") {
     REQUIRE(c.stabilizing == Certainty::proved);
     REQUIRE(c.positive_definite == Certainty::proved);
     REQUIRE(c.residual <= 1e-12);
-    REQUIRE(c.max_rel_width <= 1e-8);
+    REQUIRE(c.max_rel_width <= 1e-12);  // observed ~9e-16: the double-double residual
     const Eigen::EigenSolver<MatrixXd> es(a - b * c.K, false);
     REQUIRE(es.eigenvalues().real().maxCoeff() < 0);
   }

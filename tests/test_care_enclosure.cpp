@@ -9,6 +9,7 @@
 #include <cmath>
 #include <tuple>
 #include <random>
+#include <memory>
 #include <vector>
 
 #include "numerics/eigen_interval.hpp"
@@ -43,8 +44,8 @@ double normwise_width(const sliver::IntervalMatrix& box) {
 // A dense matrix of 320-bit MPFR numbers (round to nearest; a reference, not an enclosure).
 class Mp {
  public:
-  Mp(Eigen::Index r, Eigen::Index c) : rows_(r), cols_(c), v_(static_cast<size_t>(r * c)) {
-    for (auto& x : v_) mpfr_init2(x, 320), mpfr_set_zero(x, 1);
+  Mp(Eigen::Index r, Eigen::Index c) : rows_(r), cols_(c), v_(new mpfr_t[static_cast<size_t>(r * c)]) {
+    for (Eigen::Index k = 0; k < r * c; ++k) mpfr_init2(v_[k], 320), mpfr_set_zero(v_[k], 1);
   }
   explicit Mp(const MatrixXd& d) : Mp(d.rows(), d.cols()) {
     for (Eigen::Index j = 0; j < cols_; ++j)
@@ -53,7 +54,7 @@ class Mp {
   Mp(const Mp&) = delete;
   Mp& operator=(const Mp&) = delete;
   ~Mp() {
-    for (auto& x : v_) mpfr_clear(x);
+    for (Eigen::Index k = 0; k < rows_ * cols_; ++k) mpfr_clear(v_[k]);
   }
   mpfr_ptr operator()(Eigen::Index i, Eigen::Index j) { return v_[static_cast<size_t>(i + rows_ * j)]; }
   MatrixXd to_double() {
@@ -79,7 +80,7 @@ class Mp {
 
  private:
   Eigen::Index rows_, cols_;
-  std::vector<mpfr_t> v_;
+  std::unique_ptr<mpfr_t[]> v_;
 };
 
 // The stabilizing CARE solution to far beyond double precision, by defect correction from the float

@@ -31,8 +31,9 @@ Box initial_box(const ItoProblem& problem) {
 }
 
 BoxProcessor::BoxProcessor(const ItoProblem& problem, const CompiledCondition& condition,
-                           EnclosureOptions options, double min_width)
-    : problem_(problem), condition_(condition), evaluator_(condition, options), min_width_(min_width) {}
+                           EnclosureOptions options, double min_width, RegionContraction contraction)
+    : problem_(problem), condition_(condition), evaluator_(condition, options), min_width_(min_width),
+      contractor_(problem), contraction_(contractor_.active() ? contraction : RegionContraction::off) {}
 
 bool BoxProcessor::inside_exclude(const Box& box) const {
   if (problem_.exclude.empty()) return false;
@@ -148,8 +149,19 @@ BoxOutcome BoxProcessor::process(const Box& box, const std::vector<SideRole>& ro
     out.method = excluded ? LeafMethod::exclude_box : LeafMethod::constraint;
     return out;
   }
-  BoxEnclosure& e = evaluator_.enclose(box);
-  auto proved = [&] { return !is_empty(e.value) && e.value.upper() < 0 && evaluator_.defined_on(box); };
+  // The condition is evaluated on `eval`: the box, or the box contracted to its part in the region.
+  const Box* eval = &box;
+  if (contraction_ != RegionContraction::off) {
+    contracted_ = box;
+    if (!contractor_.contract(contracted_)) {
+      out.verdict = BoxVerdict::discarded;
+      out.method = LeafMethod::constraint;
+      return out;
+    }
+    if (contraction_ == RegionContraction::shrink) eval = &contracted_;
+  }
+  BoxEnclosure& e = evaluator_.enclose(*eval);
+  auto proved = [&] { return !is_empty(e.value) && e.value.upper() < 0 && evaluator_.defined_on(*eval); };
   if (proved()) {
     out.verdict = BoxVerdict::proved;
     out.sup = e.value.upper();
@@ -172,10 +184,10 @@ BoxOutcome BoxProcessor::process(const Box& box, const std::vector<SideRole>& ro
     vertex = e.center;
     bool moved = false;
     for (std::size_t i = 0; i < box.size(); ++i) {
-      if (is_empty(e.gradient[i]) || width(box[i]) == 0) continue;
+      if (is_empty(e.gradient[i]) || width((*eval)[i]) == 0) continue;
       const double g = midpoint(e.gradient[i]);
-      if (g > 0) vertex[i] = box[i].upper(), moved = true;
-      else if (g < 0) vertex[i] = box[i].lower(), moved = true;
+      if (g > 0) vertex[i] = (*eval)[i].upper(), moved = true;
+      else if (g < 0) vertex[i] = (*eval)[i].lower(), moved = true;
     }
     if (moved) {
       if (auto w = check_witness(vertex, box, {})) {
@@ -186,7 +198,7 @@ BoxOutcome BoxProcessor::process(const Box& box, const std::vector<SideRole>& ro
       }
     }
   }
-  evaluator_.refine_with_affine(box, e);
+  evaluator_.refine_with_affine(*eval, e);
   if (proved()) {
     out.verdict = BoxVerdict::proved;
     out.sup = e.value.upper();
@@ -233,7 +245,12 @@ CertifyResult certify_ito_condition(const ItoProblem& problem, const CompiledCon
 
   distributed::DistributedWaveExecutor executor(options.distributed, options.threads, 64, 16, 64, 16, "verify");
   tbb::enumerable_thread_specific<BoxProcessor> processors(
-      [&] { return BoxProcessor(problem, condition, options.enclosure, options.min_width); });
+      [&] {
+        const RegionContraction contraction = options.tree && options.contraction == RegionContraction::shrink
+                                                  ? RegionContraction::decide
+                                                  : options.contraction;
+        return BoxProcessor(problem, condition, options.enclosure, options.min_width, contraction);
+      });
   auto decide = [](BoxProcessor& p, const Box& b) { return p.process(b); };
   if (executor.is_worker()) {
     executor.serve<BoxProcessor, BoxOutcome>(processors, decide);

@@ -24,6 +24,7 @@
 #include "verify/certificate_tree.hpp"
 #include "verify/ito_problem.hpp"
 #include "verify/memory_budget.hpp"
+#include "verify/region_contractor.hpp"
 
 namespace sliver::verify {
 
@@ -42,6 +43,8 @@ struct CertifyOptions {
   std::size_t positive_definite_boxes = 200'000;  // box budget of that check
   // When set, every box's outcome is recorded there (verify/certificate_tree); null: no recording.
   CertificateTree* tree = nullptr;
+  // Forward-backward contraction of the region; shrink is lowered to decide while a tree is recorded.
+  RegionContraction contraction = RegionContraction::shrink;
   // Under an MPI launcher, spread each wave over the ranks (verify/distributed_wave.hpp); rank 0 gets
   // the result, the other ranks an empty one. No effect in a plain process.
   bool distributed = false;
@@ -101,7 +104,7 @@ struct BoxOutcome {
 class BoxProcessor {
  public:
   BoxProcessor(const ItoProblem& problem, const CompiledCondition& condition, EnclosureOptions options,
-               double min_width);
+               double min_width, RegionContraction contraction = RegionContraction::shrink);
   BoxOutcome process(const Box& box, const std::vector<SideRole>& roles = {});
   // A witness valid for every value of the non-free variables at once: F's lower bound >= 0 at the
   // midpoint of the free variables with the others kept as whole intervals. The witness point holds
@@ -125,6 +128,9 @@ class BoxProcessor {
   const CompiledCondition& condition_;
   BoxEvaluator evaluator_;
   double min_width_;
+  RegionContractor contractor_;
+  RegionContraction contraction_;
+  Box contracted_;                 // the contracted box of process() (reused)
   Box witness_box_;               // check_witness's evaluation box (reused)
   std::vector<double> candidate_;  // witness candidates: midpoint, vertex (reused)
 };

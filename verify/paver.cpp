@@ -57,7 +57,8 @@ void decode(distributed::ByteReader& r, InnerOutcome& o) {
 class InnerSolver {
  public:
   InnerSolver(const ItoProblem& problem, const CompiledCondition& condition, const PaveOptions& options)
-      : problem_(problem), options_(options), processor_(problem, condition, options.enclosure, options.min_width),
+      : problem_(problem), options_(options), processor_(problem, condition, options.enclosure, options.min_width,
+                                                       options.tree ? RegionContraction::decide : RegionContraction::shrink),
         base_(initial_box(problem)) {}
 
   InnerOutcome run(const Box& paved_box) {

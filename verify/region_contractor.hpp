@@ -1,0 +1,87 @@
+// RegionContractor: forward-backward (HC4-revise) contraction of a box against the region of an
+// ItoProblem, that is the constraints h_k(x, p) <= 0 and the complement of the exclude box's interior.
+//
+// contract(B) replaces B by a sub-box B' with B ∩ region ⊆ B' (no point of the region is removed) and
+// returns false when it proves B ∩ region empty. Each usable constraint is expanded once into its exact
+// polynomial normal form (numerics/polynomial_form: 0.4*x*x becomes 0.4*x^2, which interval arithmetic
+// bounds far more tightly than the product as written) and flattened into a DAG of nodes; a revise
+// evaluates the nodes forward over B in interval arithmetic, intersects the root with (-inf, 0], and
+// projects back to the operands (x + y = z gives x ⊆ z - y, x^2 = z gives x ⊆ ±sqrt(z), ...), narrowing
+// the variables' sides. The exclude box cuts side i of B to the part outside the exclude interior when
+// every other state side lies strictly inside it. Revises repeat while a side still shrinks by more
+// than a tenth of its width, at most max_rounds times (2: a third round changed box counts by under 3 %
+// on the scaling family and cost more than it saved).
+// A constraint of degree <= 2 in a variable x_i is also solved for x_i: written a x_i^2 + b x_i + r
+// with a, b, r polynomials in the other variables (their interval enclosures A, B, R over the box), a
+// point of the region has  A.lo x^2 + B.lo x + R.lo <= 0  (x >= 0) or  A.lo x^2 + B.hi x + R.lo <= 0
+// (x <= 0), and side i is cut to the hull of those roots (interval-rounded). Unlike the projections
+// of the sum, this keeps the cross terms x_i x_j exact in x_i, which matters for V = x^T P x.
+// Only constraints defined everywhere (Expr::is_total) made of + - * neg sqr pow_int exp are used;
+// others are left to the branch and bound's own test (a missing projection only weakens the contraction).
+// Every bound is outward rounded: call from inside an UpwardRounding scope. One contractor per thread.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "verify/box.hpp"
+#include "verify/ito_problem.hpp"
+
+namespace sliver::verify {
+
+// What the region contraction may do to a box before its condition is
+// evaluated: nothing; only decide (discard a box it proves outside the region); or also evaluate the
+// condition on the contracted box (box ∩ region lies in it, and a proved leaf claims F < 0 only at
+// the points of the region). Shrinking is not used when a certificate is recorded, because the
+// checker re-proves every leaf on the whole leaf box.
+enum class RegionContraction { off, decide, shrink };
+
+class RegionContractor {
+ public:
+  explicit RegionContractor(const ItoProblem& problem, int max_rounds = 2);
+
+  // Is there anything to contract with (a usable constraint or an exclude box)?
+  bool active() const { return !constraints_.empty() || !exclude_.empty(); }
+  std::size_t num_constraints() const { return constraints_.size(); }
+  // Narrows `box` (states then parameters) keeping every point of box ∩ region; false: box ∩ region is
+  // empty (the box is then left in an unspecified state).
+  bool contract(Box& box);
+
+ private:
+  struct Node {
+    expr::Op op = expr::Op::constant;
+    int exponent = 0;  // pow_int
+    std::uint32_t a = 0, b = 0;  // operands (node indices)
+    std::uint32_t var = 0;       // variables
+    Interval constant;           // constants
+  };
+  using Nodes = std::vector<Node>;  // post-order: operands before their users; the root is last
+  // h = a x_i^2 + b x_i + r: h'' = 2a, h'(x_i = 0) = b, h(x_i = 0) = r.
+  struct Quadratic {
+    std::uint32_t var = 0;
+    Nodes first, second;  // dh/dx_i and d2h/dx_i^2, collected
+  };
+  struct Constraint {
+    Nodes nodes;
+    std::vector<Quadratic> quadratics;
+  };
+  // Flattens e into nodes; false when e uses an op not built here.
+  static bool flatten(const expr::Expr& e, Nodes& nodes);
+  // Forward evaluation over box (values_ then holds every node's value); empty: some node is empty.
+  Interval forward(const Nodes& nodes, const Box& box);
+  bool solve_quadratic(const Constraint& c, const Quadratic& q, Box& box);
+  enum class Revise { empty, satisfied, narrowed };
+  // One HC4-revise of constraint c on box: proved empty, met on the whole box, or (maybe) narrowed.
+  Revise revise(const Constraint& c, Box& box);
+  bool revise_exclude(Box& box) const;
+
+  std::vector<Constraint> constraints_;
+  std::vector<ExcludeRange> exclude_;
+  std::size_t num_states_ = 0;
+  int max_rounds_;
+  std::vector<Interval> values_;  // node values of the current revise (reused)
+  std::vector<double> widths_;    // side widths before a revise (reused)
+  Box scratch_;                   // the box with x_i = 0 (reused)
+};
+
+}  // namespace sliver::verify

@@ -35,6 +35,12 @@ BoxProcessor::BoxProcessor(const ItoProblem& problem, const CompiledCondition& c
     : problem_(problem), condition_(condition), evaluator_(condition, options), min_width_(min_width),
       contractor_(problem), contraction_(contractor_.active() ? contraction : RegionContraction::off) {}
 
+BoxProcessor::BoxProcessor(const ItoProblem& problem, const CompiledCondition& condition,
+                           EnclosureOptions options, double min_width, RegionContraction contraction,
+                           const RegionContractor& contractor)
+    : problem_(problem), condition_(condition), evaluator_(condition, options), min_width_(min_width),
+      contractor_(contractor), contraction_(contractor_.active() ? contraction : RegionContraction::off) {}
+
 bool BoxProcessor::inside_exclude(const Box& box) const {
   if (problem_.exclude.empty()) return false;
   for (std::size_t i = 0; i < problem_.states.size(); ++i)
@@ -244,12 +250,13 @@ CertifyResult certify_ito_condition(const ItoProblem& problem, const CompiledCon
   const double total_volume = box_volume(root);
 
   distributed::DistributedWaveExecutor executor(options.distributed, options.threads, 64, 16, 64, 16, "verify");
+  const RegionContractor contractor(problem);
   tbb::enumerable_thread_specific<BoxProcessor> processors(
       [&] {
         const RegionContraction contraction = options.tree && options.contraction == RegionContraction::shrink
                                                   ? RegionContraction::decide
                                                   : options.contraction;
-        return BoxProcessor(problem, condition, options.enclosure, options.min_width, contraction);
+        return BoxProcessor(problem, condition, options.enclosure, options.min_width, contraction, contractor);
       });
   auto decide = [](BoxProcessor& p, const Box& b) { return p.process(b); };
   if (executor.is_worker()) {

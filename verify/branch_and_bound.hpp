@@ -105,6 +105,9 @@ class BoxProcessor {
  public:
   BoxProcessor(const ItoProblem& problem, const CompiledCondition& condition, EnclosureOptions options,
                double min_width, RegionContraction contraction = RegionContraction::shrink);
+  // The same with a copy of `contractor` (made for `problem`), sharing its compiled constraints.
+  BoxProcessor(const ItoProblem& problem, const CompiledCondition& condition, EnclosureOptions options,
+               double min_width, RegionContraction contraction, const RegionContractor& contractor);
   BoxOutcome process(const Box& box, const std::vector<SideRole>& roles = {});
   // A witness valid for every value of the non-free variables at once: F's lower bound >= 0 at the
   // midpoint of the free variables with the others kept as whole intervals. The witness point holds

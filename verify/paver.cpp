@@ -56,9 +56,10 @@ void decode(distributed::ByteReader& r, InnerOutcome& o) {
 
 class InnerSolver {
  public:
-  InnerSolver(const ItoProblem& problem, const CompiledCondition& condition, const PaveOptions& options)
+  InnerSolver(const ItoProblem& problem, const CompiledCondition& condition, const PaveOptions& options,
+              const RegionContractor& contractor)
       : problem_(problem), options_(options), processor_(problem, condition, options.enclosure, options.min_width,
-                                                       options.tree ? RegionContraction::decide : RegionContraction::shrink),
+                                                       options.tree ? RegionContraction::decide : RegionContraction::shrink, contractor),
         base_(initial_box(problem)) {}
 
   InnerOutcome run(const Box& paved_box) {
@@ -186,7 +187,8 @@ PaveResult pave_parameters(const ItoProblem& problem, const CompiledCondition& c
   const double total_volume = box_volume(paved_root);
 
   distributed::DistributedWaveExecutor executor(options.distributed, options.threads, 16, 4, 4, 1, "pave");
-  tbb::enumerable_thread_specific<InnerSolver> solvers([&] { return InnerSolver(problem, condition, options); });
+  const RegionContractor contractor(problem);
+  tbb::enumerable_thread_specific<InnerSolver> solvers([&] { return InnerSolver(problem, condition, options, contractor); });
   auto decide = [](InnerSolver& s, const Box& b) { return s.run(b); };
 
   PaveResult result;

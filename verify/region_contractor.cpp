@@ -98,6 +98,7 @@ RegionContractor::RegionContractor(const ItoProblem& problem, int max_rounds)
     : exclude_(problem.exclude), num_states_(problem.states.size()), max_rounds_(max_rounds) {
   const std::vector<std::string> names = problem.variable_names();
   const std::vector<bool> all(names.size(), true);
+  auto constraints = std::make_shared<std::vector<Constraint>>();
   for (const std::string& text : problem.constraints) {
     Expr e;
     try {
@@ -119,8 +120,9 @@ RegionContractor::RegionContractor(const ItoProblem& problem, int max_rounds)
       q.var = static_cast<std::uint32_t>(v);
       if (flatten(d1, q.first) && flatten(d2, q.second)) c.quadratics.push_back(std::move(q));
     }
-    constraints_.push_back(std::move(c));
+    constraints->push_back(std::move(c));
   }
+  constraints_ = std::move(constraints);
 }
 Interval RegionContractor::forward(const Nodes& nodes, const Box& box) {
   const std::size_t m = nodes.size();
@@ -250,7 +252,7 @@ bool RegionContractor::revise_exclude(Box& box) const {
 bool RegionContractor::contract(Box& box) {
   for (int round = 0; round < max_rounds_; ++round) {
     bool shrunk = false;
-    for (const Constraint& c : constraints_) {
+    for (const Constraint& c : *constraints_) {
       widths_.resize(box.size());
       for (std::size_t i = 0; i < box.size(); ++i) widths_[i] = width(box[i]);
       const Revise r = revise(c, box);

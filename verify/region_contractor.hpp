@@ -22,6 +22,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "verify/box.hpp"
@@ -39,10 +40,13 @@ enum class RegionContraction { off, decide, shrink };
 class RegionContractor {
  public:
   explicit RegionContractor(const ItoProblem& problem, int max_rounds = 2);
+  // Copies share the compiled constraints (expanding and differentiating them is the costly part, and
+  // a small problem would pay it once per thread); each copy has its own scratch space.
+  RegionContractor(const RegionContractor&) = default;
 
   // Is there anything to contract with (a usable constraint or an exclude box)?
-  bool active() const { return !constraints_.empty() || !exclude_.empty(); }
-  std::size_t num_constraints() const { return constraints_.size(); }
+  bool active() const { return !constraints_->empty() || !exclude_.empty(); }
+  std::size_t num_constraints() const { return constraints_->size(); }
   // Narrows `box` (states then parameters) keeping every point of box ∩ region; false: box ∩ region is
   // empty (the box is then left in an unspecified state).
   bool contract(Box& box);
@@ -75,7 +79,7 @@ class RegionContractor {
   Revise revise(const Constraint& c, Box& box);
   bool revise_exclude(Box& box) const;
 
-  std::vector<Constraint> constraints_;
+  std::shared_ptr<const std::vector<Constraint>> constraints_;
   std::vector<ExcludeRange> exclude_;
   std::size_t num_states_ = 0;
   int max_rounds_;

@@ -219,7 +219,9 @@ BoxOutcome BoxProcessor::process(const Box& box, const std::vector<SideRole>& ro
       upper[*d] = Interval(at, box[*d].upper(), true);
       out.verdict = BoxVerdict::split;
       out.split_dim = *d;
-      out.children = {std::move(lower), std::move(upper)};
+      out.children.reserve(2);  // not a braced list: that would copy both boxes
+      out.children.push_back(std::move(lower));
+      out.children.push_back(std::move(upper));
       return out;
     }
   }
@@ -236,7 +238,9 @@ BoxOutcome BoxProcessor::process(const Box& box, const std::vector<SideRole>& ro
   }
   auto [lower, upper] = bisect_box(box, *d);
   out.verdict = BoxVerdict::split;
-  out.children = {std::move(lower), std::move(upper)};
+  out.children.reserve(2);
+  out.children.push_back(std::move(lower));
+  out.children.push_back(std::move(upper));
   return out;
 }
 

@@ -12,6 +12,7 @@
 #include <set>
 #include <vector>
 
+#include "check/affine_form.hpp"
 #include "check/mpfi_evaluator.hpp"
 #include "check/polynomial_form.hpp"
 #include "numerics/expression.hpp"
@@ -210,6 +211,11 @@ class Checker {
   bool enclose_gradient(const std::vector<Mpfi>& in, std::vector<Mpfi>& g, std::vector<char>& ok);
   bool mean_value(const std::vector<Mpfi>& in, const std::vector<Mpfi>& g, const std::vector<char>& ok, Mpfi& out);
   bool mean_value_negative(const std::vector<Mpfi>& in, const std::vector<Mpfi>& g, const std::vector<char>& ok);
+  // F < 0 on the box by the affine-arithmetic enclosure (false where it is unsupported or undefined).
+  bool affine_negative(const std::vector<Mpfi>& in) {
+    Mpfi a(eval_prec_);
+    return affine_ && affine_->evaluate(in, a) && mpfr_sgn(&a.get()->right) < 0;
+  }
   // F >= 0 at every point of `in` (a point, or a pave leaf's paved sides kept whole).
   bool nonnegative(const std::vector<Mpfi>& in, const std::vector<bool>& kept);
   void check_witness(std::size_t leaf, const CBox& box, const std::vector<double>& point, bool whole,
@@ -228,6 +234,7 @@ class Checker {
   std::optional<MpfiEvaluator> value_, gradient_, witness_value_;
   std::vector<MpfiEvaluator> witness_constraints_;
   std::optional<PolynomialForm> poly_;
+  std::optional<AffineEvaluator> affine_;
   std::vector<Mpfi> poly_gradient_;
   std::vector<char> poly_valid_;
   std::vector<MpfiEvaluator> constraints_;
@@ -383,6 +390,7 @@ void Checker::read_problem(const Json& cert) {
   for (std::size_t k = 0; k < num_vars_; ++k) grad.push_back(expr::differentiate(F, static_cast<int>(k)));
   gradient_.emplace(grad, eval_prec_);
   poly_.emplace(F, num_vars_, eval_prec_);
+  affine_.emplace(F, eval_prec_);
   // The regrouped form pays for its atoms' derivatives on every box; where the atoms are most of F
   // (trigonometric plants, divisions) it encloses little better than the tree and only costs time.
   if (!poly_->ok() || 2 * poly_->atom_nodes() > expr::topological_order({F}).size()) poly_.reset();
@@ -474,6 +482,9 @@ int Checker::decide(const CBox& box, bool need_outside, std::size_t& split) {
   // The cheap natural extensions first: most leaves are confirmed by them.
   const bool defined = !need_outside && enclose_value(in, value);
   if (defined && mpfr_sgn(&value.get()->right) < 0) return 1;
+  // The affine form before the gradient's forms: it costs less than the gradient of a long F, and on
+  // boundary-layer-cart's state-dependent certificates they confirm no box that it leaves.
+  if (defined && affine_negative(in)) return 1;
   std::vector<Mpfi> g;
   std::vector<char> ok;
   const bool grad_ok = enclose_gradient(in, g, ok);

@@ -3,8 +3,10 @@
 #include <catch2/catch.hpp>
 
 #include <cstdio>
+#include <random>
 
 #include "app/builtin_specs.hpp"
+#include "check/affine_form.hpp"
 #include "check/polynomial_form.hpp"
 #include "check/replay.hpp"
 #include "cli_run.hpp"
@@ -253,4 +255,74 @@ TEST_CASE("the checker's polynomial form regroups like terms and keeps a jump to
   CHECK(mpfr_cmp_d(&out.get()->left, 1.04) > 0);
   CHECK(mpfr_cmp(&out.get()->right, &hi.get()->right) >= 0);
   CHECK(mpfr_cmp_d(&out.get()->right, 4.21) < 0);
+}
+
+TEST_CASE("the checker's affine form encloses point values at random points of random boxes") {
+  const std::vector<std::string> names = {"x", "y"};
+  // Every supported operation, in expressions where the same subexpression occurs more than once.
+  const std::vector<std::string> texts = {
+      "sqr(x - y) - x*y + 0.3*x",
+      "sqrt(sqr(x) + sqr(y)) - 0.7*sqrt(abs(x*y) + 0.1)",
+      "x/(1.5 + sin(y)) - y/(x*x + 0.25) + 1/(y - 4)",
+      "abs(x - 0.2)*cos(x*y) - sin(x)*sin(x) - x^2",
+      "-(cos(x) - sin(y))*sqrt(4.5 - x*x*0.5)/(2 + cos(x + y))",
+  };
+  std::mt19937_64 rng(20261217);
+  std::uniform_real_distribution<double> centre(-2.5, 2.5), frac(0.0, 1.0);
+  std::uniform_int_distribution<int> scale(-12, 0);
+  std::size_t enclosed = 0;
+  for (const std::string& text : texts) {
+    const expr::Expr e = expr::parse_expression(text, names, {});
+    check::AffineEvaluator affine(e, 64);
+    check::MpfiEvaluator point_value({e}, 256);
+    for (int b = 0; b < 200; ++b) {
+      std::vector<check::Mpfi> box(2, check::Mpfi(64));
+      double lo[2], hi[2];
+      for (int i = 0; i < 2; ++i) {
+        const double c = centre(rng), w = std::ldexp(frac(rng) + 0.01, scale(rng));
+        lo[i] = c - w;
+        hi[i] = c + w;
+        // Some boxes have a side of width zero, some touch 0 (the kinks of abs and sqrt).
+        if (b % 17 == 0) hi[i] = lo[i];
+        if (b % 13 == 0) lo[i] = i == 0 ? 0.0 : lo[i];
+        mpfi_interv_d(box[i].get(), std::min(lo[i], hi[i]), std::max(lo[i], hi[i]));
+      }
+      check::Mpfi out(64);
+      if (!affine.evaluate(box, out)) continue;
+      for (int k = 0; k < 20; ++k) {
+        std::vector<check::Mpfi> at(2, check::Mpfi(256));
+        for (int i = 0; i < 2; ++i) {
+          double t = lo[i] + frac(rng) * (hi[i] - lo[i]);
+          if (k == 0) t = lo[i];
+          if (k == 1) t = hi[i];
+          t = std::clamp(t, mpfr_get_d(&box[i].get()->left, MPFR_RNDU), mpfr_get_d(&box[i].get()->right, MPFR_RNDD));
+          mpfi_set_d(at[i].get(), t);
+        }
+        point_value.evaluate(at);
+        if (!point_value.valid(0)) continue;
+        const check::Mpfi& v = point_value.output(0);
+        INFO(text << " box " << b);
+        CHECK(mpfr_cmp(&out.get()->left, &v.get()->left) <= 0);
+        CHECK(mpfr_cmp(&v.get()->right, &out.get()->right) <= 0);
+        ++enclosed;
+      }
+    }
+  }
+  CHECK(enclosed > 10000);
+  // Where the same terms cancel, the affine form is much tighter than the interval image:
+  // (x + y)(x - y) - x^2 + y^2 is 0; over [1, 1.01]^2 the interval image is about 0.08 wide.
+  const expr::Expr zero = expr::parse_expression("(x + y)*(x - y) - x*x + y*y", names, {});
+  check::AffineEvaluator affine(zero, 64);
+  std::vector<check::Mpfi> box(2, check::Mpfi(64));
+  mpfi_interv_d(box[0].get(), 1.0, 1.01);
+  mpfi_interv_d(box[1].get(), 1.0, 1.01);
+  check::Mpfi out(64);
+  REQUIRE(affine.evaluate(box, out));
+  CHECK(mpfr_cmp_d(&out.get()->left, 0.0) <= 0);
+  CHECK(mpfr_cmp_d(&out.get()->right, 0.0) >= 0);
+  CHECK(mpfr_cmp_d(&out.get()->left, -1e-3) > 0);
+  CHECK(mpfr_cmp_d(&out.get()->right, 1e-3) < 0);
+  // An unsupported function leaves the form undecided rather than guessing.
+  check::AffineEvaluator unsupported(expr::parse_expression("exp(x) - y", names, {}), 64);
+  CHECK_FALSE(unsupported.evaluate(box, out));
 }

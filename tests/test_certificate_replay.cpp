@@ -18,21 +18,16 @@ namespace {
 
 const std::string kSuffix = ".cert.json";
 
-// Certificates named by experiment folder and file. Left out of the replay: boundary-layer-cart's
-// ultimate-bound certificates, which the branch and bound proves with affine forms (the checker has
-// none and bisects almost every leaf: 678 334 checker boxes, about 90 s, and 131 694, about 13 s;
-// docs/verify.md lists the figures). `sliver check` confirms them; too slow for a unit test.
-const std::set<std::string> kTooSlow = {"boundary-layer-cart/certificate_state_dependent.cert.json",
-                                        "boundary-layer-cart/certificate_state_dependent_too_small.cert.json"};
-
 #if defined(__SANITIZE_ADDRESS__)
 constexpr bool kSanitized = true;
 #else
 constexpr bool kSanitized = false;
 #endif
-// Left out under the sanitizers (several times slower): the replays that take more than a second in
-// Release. The Release run replays them.
-const std::set<std::string> kSlowUnderSanitizer = {"ismc-motor/certificate_ismc.cert.json",
+// Certificates named by experiment folder and file. Left out under the sanitizers (several times
+// slower): the replays that take more than a second in Release. The Release run replays them.
+const std::set<std::string> kSlowUnderSanitizer = {"boundary-layer-cart/certificate_state_dependent.cert.json",
+                                                   "boundary-layer-cart/certificate_state_dependent_too_small.cert.json",
+                                                   "ismc-motor/certificate_ismc.cert.json",
                                                    "ftsmc-pendulum/certificate_ftsm_reaching_positive.cert.json",
                                                    "ftsmc-pendulum/certificate_ftsm_reaching_negative.cert.json",
                                                    "hosm-controllers/certificate_st_gain_paving.cert.json"};
@@ -87,7 +82,7 @@ TEST_CASE("every committed reproduce certificate names its problem file and the 
 TEST_CASE("sliver check confirms the committed reproduce certificates") {
   std::size_t replayed = 0;
   for (const auto& f : replay_files()) {
-    if (kTooSlow.count(key_of(f)) || (kSanitized && kSlowUnderSanitizer.count(key_of(f)))) continue;
+    if (kSanitized && kSlowUnderSanitizer.count(key_of(f))) continue;
     INFO(f.string());
     const sliver::Json cert = sliver::read_json_file(f.string());
     const std::string expected =
@@ -100,5 +95,5 @@ TEST_CASE("sliver check confirms the committed reproduce certificates") {
     CHECK(r.out.find(expected) != std::string::npos);
     ++replayed;
   }
-  CHECK(replayed >= (kSanitized ? 15u : 19u));
+  CHECK(replayed >= (kSanitized ? 15u : 21u));
 }

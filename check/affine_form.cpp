@@ -48,8 +48,8 @@ void AffineEvaluator::radius(const Form& f, Mpfi& r) {
   // An upper bound R of sum |a_i| (over every choice inside the coefficient intervals), as [R, R].
   Mpfr sum(precision_), m(precision_);
   mpfr_set_ui(sum.get(), 0, MPFR_RNDU);
-  for (const auto& [i, a] : f.dev) {
-    mpfi_mag(m.get(), a.get());
+  for (std::size_t k = 0; k < f.n; ++k) {
+    mpfi_mag(m.get(), f.dev[k].second.get());
     mpfr_add(sum.get(), sum.get(), m.get(), MPFR_RNDU);
   }
   mpfi_set_fr(r.get(), sum.get());
@@ -72,18 +72,20 @@ void AffineEvaluator::finish_range(Form& f, mpfi_srcptr image) {
 
 void AffineEvaluator::combine(const Form& x, const Form& y, bool subtract, Form& out) {
   (subtract ? mpfi_sub : mpfi_add)(out.c.get(), x.c.get(), y.c.get());
-  out.dev.clear();
+  out.n = 0;
   std::size_t i = 0, j = 0;
-  while (i < x.dev.size() || j < y.dev.size()) {
-    if (j == y.dev.size() || (i < x.dev.size() && x.dev[i].first < y.dev[j].first)) {
-      out.dev.push_back(x.dev[i++]);
-    } else if (i == x.dev.size() || y.dev[j].first < x.dev[i].first) {
-      out.dev.push_back(y.dev[j++]);
-      if (subtract) mpfi_neg(out.dev.back().second.get(), out.dev.back().second.get());
+  while (i < x.n || j < y.n) {
+    if (j == y.n || (i < x.n && x.dev[i].first < y.dev[j].first)) {
+      mpfi_set(out.push(x.dev[i].first), x.dev[i].second.get());
+      ++i;
+    } else if (i == x.n || y.dev[j].first < x.dev[i].first) {
+      mpfi_ptr d = out.push(y.dev[j].first);
+      if (subtract) mpfi_neg(d, y.dev[j].second.get());
+      else mpfi_set(d, y.dev[j].second.get());
+      ++j;
     } else {
-      out.dev.push_back(x.dev[i++]);
-      mpfi_ptr a = out.dev.back().second.get();
-      (subtract ? mpfi_sub : mpfi_add)(a, a, y.dev[j++].second.get());
+      (subtract ? mpfi_sub : mpfi_add)(out.push(x.dev[i].first), x.dev[i].second.get(), y.dev[j].second.get());
+      ++i, ++j;
     }
   }
   Mpfi image(precision_);
@@ -94,31 +96,31 @@ void AffineEvaluator::combine(const Form& x, const Form& y, bool subtract, Form&
 void AffineEvaluator::multiply(const Form& x, const Form& y, Form& out) {
   // (cx + X)(cy + Y) = cx cy + cx Y + cy X + X Y with |X Y| <= Rx Ry: one new noise symbol.
   mpfi_mul(out.c.get(), x.c.get(), y.c.get());
-  out.dev.clear();
+  out.n = 0;
   Mpfi t(precision_);
   std::size_t i = 0, j = 0;
-  while (i < x.dev.size() || j < y.dev.size()) {
-    if (j == y.dev.size() || (i < x.dev.size() && x.dev[i].first < y.dev[j].first)) {
-      out.dev.emplace_back(x.dev[i].first, Mpfi(precision_));
-      mpfi_mul(out.dev.back().second.get(), x.dev[i++].second.get(), y.c.get());
-    } else if (i == x.dev.size() || y.dev[j].first < x.dev[i].first) {
-      out.dev.emplace_back(y.dev[j].first, Mpfi(precision_));
-      mpfi_mul(out.dev.back().second.get(), y.dev[j++].second.get(), x.c.get());
+  while (i < x.n || j < y.n) {
+    if (j == y.n || (i < x.n && x.dev[i].first < y.dev[j].first)) {
+      mpfi_mul(out.push(x.dev[i].first), x.dev[i].second.get(), y.c.get());
+      ++i;
+    } else if (i == x.n || y.dev[j].first < x.dev[i].first) {
+      mpfi_mul(out.push(y.dev[j].first), y.dev[j].second.get(), x.c.get());
+      ++j;
     } else {
-      out.dev.emplace_back(x.dev[i].first, Mpfi(precision_));
-      mpfi_mul(out.dev.back().second.get(), x.dev[i++].second.get(), y.c.get());
-      mpfi_mul(t.get(), y.dev[j++].second.get(), x.c.get());
-      mpfi_add(out.dev.back().second.get(), out.dev.back().second.get(), t.get());
+      mpfi_ptr d = out.push(x.dev[i].first);
+      mpfi_mul(d, x.dev[i].second.get(), y.c.get());
+      mpfi_mul(t.get(), y.dev[j].second.get(), x.c.get());
+      mpfi_add(d, d, t.get());
+      ++i, ++j;
     }
   }
-  if (!x.dev.empty() && !y.dev.empty()) {
+  if (x.n > 0 && y.n > 0) {
     Mpfi rx(precision_), ry(precision_);
     radius(x, rx);
     radius(y, ry);
     Mpfr p(precision_);
     mpfr_mul(p.get(), &rx.get()->right, &ry.get()->right, MPFR_RNDU);
-    out.dev.emplace_back(next_noise_++, Mpfi(precision_));
-    mpfi_set_fr(out.dev.back().second.get(), p.get());
+    mpfi_set_fr(out.push(next_noise_++), p.get());
   }
   Mpfi image(precision_);
   mpfi_mul(image.get(), x.range.get(), y.range.get());
@@ -128,15 +130,9 @@ void AffineEvaluator::multiply(const Form& x, const Form& y, Form& out) {
 void AffineEvaluator::linear(const Form& x, mpfi_srcptr alpha, mpfi_srcptr zeta, mpfi_srcptr delta, Form& out) {
   mpfi_mul(out.c.get(), x.c.get(), alpha);
   mpfi_add(out.c.get(), out.c.get(), zeta);
-  out.dev.clear();
-  for (const auto& [i, a] : x.dev) {
-    out.dev.emplace_back(i, Mpfi(precision_));
-    mpfi_mul(out.dev.back().second.get(), a.get(), alpha);
-  }
-  if (!mpfr_zero_p(&delta->right)) {
-    out.dev.emplace_back(next_noise_++, Mpfi(precision_));
-    mpfi_set_fr(out.dev.back().second.get(), &delta->right);
-  }
+  out.n = 0;
+  for (std::size_t k = 0; k < x.n; ++k) mpfi_mul(out.push(x.dev[k].first), x.dev[k].second.get(), alpha);
+  if (!mpfr_zero_p(&delta->right)) mpfi_set_fr(out.push(next_noise_++), &delta->right);
 }
 
 bool AffineEvaluator::unary(Op op, const Form& x, Form& out) {
@@ -177,7 +173,7 @@ bool AffineEvaluator::unary(Op op, const Form& x, Form& out) {
     mpfi_mul(v.get(), alpha.get(), at);
     mpfi_sub(r, r, v.get());
   };
-  const bool degenerate = mpfr_equal_p(l, u) || x.dev.empty();
+  const bool degenerate = mpfr_equal_p(l, u) || x.n == 0;
   bool linearised = false;
   if (!degenerate && (op == Op::sin || op == Op::cos)) {
     // Mean-value remainder about the midpoint m: e(t) in e(m) + (f'(X) - alpha)(X - m).
@@ -269,7 +265,7 @@ bool AffineEvaluator::unary(Op op, const Form& x, Form& out) {
   if (!linearised) {
     // The interval image alone, as a constant.
     mpfi_set(out.c.get(), image.get());
-    out.dev.clear();
+    out.n = 0;
     mpfi_set(out.range.get(), image.get());
     return true;
   }
@@ -298,7 +294,7 @@ bool AffineEvaluator::evaluate(const std::vector<Mpfi>& inputs, Mpfi& out) {
     switch (s.op) {
       case Op::constant:
         mpfi_set(f.c.get(), s.constant.get());
-        f.dev.clear();
+        f.n = 0;
         mpfi_set(f.range.get(), s.constant.get());
         break;
       case Op::variable: {
@@ -306,22 +302,21 @@ bool AffineEvaluator::evaluate(const std::vector<Mpfi>& inputs, Mpfi& out) {
         Mpfr m(precision_), r(precision_), r2(precision_);
         mpfi_mid(m.get(), in.get());
         mpfi_set_fr(f.c.get(), m.get());
-        f.dev.clear();
+        f.n = 0;
         // The larger distance from the centre to an end, rounded up, so that c + [-r, r] covers the input.
         mpfr_sub(r.get(), &in.get()->right, m.get(), MPFR_RNDU);
         mpfr_sub(r2.get(), m.get(), &in.get()->left, MPFR_RNDU);
         mpfr_max(r.get(), r.get(), r2.get(), MPFR_RNDU);
         if (!mpfr_zero_p(r.get())) {
-          f.dev.emplace_back(static_cast<std::size_t>(s.immediate), Mpfi(precision_));
-          mpfi_set_fr(f.dev.back().second.get(), r.get());
+          mpfi_set_fr(f.push(static_cast<std::size_t>(s.immediate)), r.get());
         }
         mpfi_set(f.range.get(), in.get());
         break;
       }
       case Op::neg:
         mpfi_neg(f.c.get(), x->c.get());
-        f.dev = x->dev;
-        for (auto& [i, a] : f.dev) mpfi_neg(a.get(), a.get());
+        f.n = 0;
+        for (std::size_t k = 0; k < x->n; ++k) mpfi_neg(f.push(x->dev[k].first), x->dev[k].second.get());
         mpfi_neg(f.range.get(), x->range.get());
         break;
       case Op::add: combine(*x, *y, false, f); break;
@@ -338,7 +333,10 @@ bool AffineEvaluator::evaluate(const std::vector<Mpfi>& inputs, Mpfi& out) {
       }
       case Op::pow_int:
         if (s.immediate == 1) {
-          f = *x;
+          mpfi_set(f.c.get(), x->c.get());
+          f.n = 0;
+          for (std::size_t k = 0; k < x->n; ++k) mpfi_set(f.push(x->dev[k].first), x->dev[k].second.get());
+          mpfi_set(f.range.get(), x->range.get());
           break;
         }
         if (!unary(Op::sqr, *x, f)) return false;

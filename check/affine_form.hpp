@@ -34,10 +34,19 @@ class AffineEvaluator {
 
  private:
   struct Form {
-    explicit Form(unsigned long p) : c(p), range(p) {}
+    explicit Form(unsigned long p) : c(p), range(p), precision(p) {}
+    // Appends the deviation of noise symbol `index` (indices increase), reusing the entries of earlier
+    // boxes so that an evaluation allocates no MPFR numbers once warm.
+    mpfi_ptr push(std::size_t index) {
+      if (n == dev.size()) dev.emplace_back(index, Mpfi(precision));
+      dev[n].first = index;
+      return dev[n++].second.get();
+    }
     Mpfi c;
-    std::vector<std::pair<std::size_t, Mpfi>> dev;  // sorted by noise index
-    Mpfi range;                                      // an enclosure of the node's value on the box
+    std::vector<std::pair<std::size_t, Mpfi>> dev;  // the first n are the deviations, by noise index
+    std::size_t n = 0;
+    Mpfi range;  // an enclosure of the node's value on the box
+    unsigned long precision;
   };
   struct Step {
     expr::Op op;

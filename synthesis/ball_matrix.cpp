@@ -186,6 +186,16 @@ MatrixXd nonnegative_product(const MatrixXd& a, const MatrixXd& b) {
   return upper_product(a, b);
 }
 
+MatrixXd quadratic_input_radius(const MatrixXd& x_abs, const RealBall& b, const MatrixXd& w_mag) {
+  assert(rounding_is_upward());
+  const MatrixXd b_mag = magnitude(b);
+  const MatrixXd left = nonnegative_product(x_abs, b.rad);
+  const MatrixXd one = nonnegative_product(nonnegative_product(left, w_mag), nonnegative_product(b_mag.transpose(), x_abs));
+  const MatrixXd xb = nonnegative_product(x_abs, b_mag);
+  const MatrixXd two = nonnegative_product(nonnegative_product(xb, w_mag), left.transpose());
+  return one + two;
+}
+
 double infinity_norm_upper(const MatrixXd& nonnegative) {
   assert(rounding_is_upward());
   double best = 0.0;

@@ -93,6 +93,10 @@ MatrixXd magnitude(const RealBall& m);
 MatrixXd magnitude(const ComplexBall& m);
 // [upward] Upper bound of the product of two nonnegative matrices.
 MatrixXd nonnegative_product(const MatrixXd& a, const MatrixXd& b);
+// [upward] What the radius of B adds to X B W B^T X, entrywise:
+// |X| rB |W| |B|^T |X| + |X| |B| |W| rB^T |X|, with x_abs >= |X| and w_mag >= |W| (|B| includes rB,
+// so the second-order term rB W rB^T is covered).
+MatrixXd quadratic_input_radius(const MatrixXd& x_abs, const RealBall& b, const MatrixXd& w_mag);
 // [upward] Upper bounds of the infinity norm (max row sum) of a nonnegative matrix, and of the
 // Frobenius norm of a nonnegative matrix.
 double infinity_norm_upper(const MatrixXd& nonnegative);

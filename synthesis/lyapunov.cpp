@@ -206,15 +206,7 @@ RealBall riccati_residual(const RealBall& m, const MatrixXd& x, const RealBall& 
     const MatrixXd z_mag = z1.cwiseAbs() + ball::magnitude(zr);
     quadratic_data_rad = ball::nonnegative_product(z_mag.transpose(), ball::nonnegative_product(w->rad, z_mag));
     if (b != nullptr) {
-      const MatrixXd w_mag = ball::magnitude(*w);
-      const MatrixXd b_mag = ball::magnitude(*b);
-      // |X| rB |W| |B|^T |X| + |X| |B| |W| rB^T |X|  (|B| includes rB, so the product term is covered).
-      const MatrixXd left = ball::nonnegative_product(x_abs, b->rad);
-      const MatrixXd one = ball::nonnegative_product(ball::nonnegative_product(left, w_mag),
-                                                     ball::nonnegative_product(b_mag.transpose(), x_abs));
-      const MatrixXd xb = ball::nonnegative_product(x_abs, b_mag);
-      const MatrixXd two = ball::nonnegative_product(ball::nonnegative_product(xb, w_mag), left.transpose());
-      quadratic_data_rad += one + two;
+      quadratic_data_rad += ball::quadratic_input_radius(x_abs, *b, ball::magnitude(*w));
     }
   }
   RealBall f = ball::exact_sum(exact);

@@ -342,13 +342,7 @@ RealBall accurate_riccati_residual(const RealBall& m, const MatrixXd& x1, const 
   if (b != nullptr) {
     MatrixXd w_mag = ball::magnitude(w);
     if (w_rest != nullptr) w_mag += ball::magnitude(*w_rest);
-    const MatrixXd b_mag = ball::magnitude(*b);
-    const MatrixXd left = ball::nonnegative_product(x_abs, b->rad);
-    const MatrixXd one = ball::nonnegative_product(ball::nonnegative_product(left, w_mag),
-                                                   ball::nonnegative_product(b_mag.transpose(), x_abs));
-    const MatrixXd xb = ball::nonnegative_product(x_abs, b_mag);
-    const MatrixXd two = ball::nonnegative_product(ball::nonnegative_product(xb, w_mag), left.transpose());
-    f.rad += one + two;
+    f.rad += ball::quadratic_input_radius(x_abs, *b, w_mag);
   }
   return f;
 }

@@ -16,8 +16,6 @@ Json entry(const Json& v, const std::string& what) {
   return Json::array({decimal_text(v, what), json_from_double(x.lower()), json_from_double(x.upper())});
 }
 
-Json interval_entry(const Interval& x) { return Json::array({json_from_double(x.lower()), json_from_double(x.upper())}); }
-
 }  // namespace
 
 Json certificate_data(const Json& given, const std::string& what, Eigen::Index identity_size) {
@@ -45,18 +43,10 @@ Json certificate_data(const Json& given, const std::string& what, Eigen::Index i
   return rows;
 }
 
-Json certificate_data(const IntervalMatrix& m) {
-  Json rows = Json::array();
-  for (Eigen::Index i = 0; i < m.rows(); ++i) {
-    Json row = Json::array();
-    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(interval_entry(m(i, j)));
-    rows.push_back(std::move(row));
-  }
-  return rows;
-}
+Json certificate_data(const IntervalMatrix& m) { return json_from_interval_matrix(m); }
 
 Json certificate_data(const DnnObserverData& d) {
-  const auto scalar = [](const Interval& x) { return Json::array({Json::array({interval_entry(x)})}); };
+  const auto scalar = [](const Interval& x) { return Json::array({Json::array({json_from_interval(x)})}); };
   Json data = Json::object();
   data["A"] = certificate_data(d.A);
   data["C"] = certificate_data(d.C);

@@ -1,12 +1,14 @@
 // sliver check: replays a certificate written by `sliver verify --certificate` or `sliver pave
-// --certificate` (or a matrix-equation certificate of `sliver synth ... --certificate`) with the
-// independent checker (check/): exit 0 when every claim is confirmed, 1 when
+// --certificate` (or a matrix-equation certificate of `sliver synth ... --certificate`, or a
+// certificate bundle of `sliver reproduce`) with the independent checker (check/): exit 0 when every
+// claim is confirmed, 1 when
 // one is not (the first failing item is named), 2 for a file that is not a certificate.
 #include <fstream>
 #include <iostream>
 #include <sstream>
 
 #include "app/subcommands.hpp"
+#include "check/bundle_replay.hpp"
 #include "check/replay.hpp"
 #include "check/riccati_replay.hpp"
 #include "numerics/decimal.hpp"
@@ -19,6 +21,23 @@ struct CheckOptions {
   std::string file;
   std::size_t max_boxes_per_leaf = 4096;
 };
+
+int report_bundle(const check::BundleReport& r, std::size_t bytes) {
+  if (!r.confirmed) {
+    std::cerr << "sliver check: rejected: " << r.failure << "\n";
+    std::cout << "certificate: rejected\n";
+    return 1;
+  }
+  std::cout << "certificate: confirmed (bundle " << r.kind << ": " << r.members << " members, "
+            << r.certificates << " certificates proved)\n"
+            << "covered: " << format_double(r.covered_fraction) << " of the paved box\n"
+            << "leaves: " << r.leaves << "\n"
+            << "checker boxes: " << r.checker_boxes << "\n"
+            << "bytes per leaf: " << format_double(r.leaves ? static_cast<double>(bytes) / static_cast<double>(r.leaves) : 0.0)
+            << "\n"
+            << "replay seconds: " << format_double(r.seconds) << " (proof: " << format_double(r.proof_seconds) << ")\n";
+  return kExitOk;
+}
 
 int run_check(const CheckOptions& o) {
   std::ifstream in(o.file, std::ios::binary);
@@ -36,6 +55,7 @@ int run_check(const CheckOptions& o) {
     const Json document = Json::parse(text);
     // Matrix-equation certificates (synth lyap|care|dnn-riccati) have their own checker.
     if (check::is_matrix_certificate(document)) return check::check_matrix_certificate(o.file, document, std::cout, std::cerr);
+    if (check::is_certificate_bundle(document)) return report_bundle(check::replay_bundle(document, options), text.size());
     r = check::replay_certificate(document, options);
   } catch (const std::exception& e) {
     std::cerr << "sliver check: " << o.file << ": " << e.what() << "\n";

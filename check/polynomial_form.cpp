@@ -310,4 +310,31 @@ bool PolynomialForm::evaluate_gradient(const std::vector<Mpfi>& inputs, std::vec
   return any;
 }
 
+std::optional<unsigned> PolynomialForm::homogeneous_degree() const {
+  if (!ok_ || !atoms_.empty()) return std::nullopt;
+  std::optional<unsigned> degree;
+  for (const Term& t : terms_) {
+    if (mpfi_is_zero(t.c.get())) continue;
+    unsigned d = 0;
+    for (const auto& [index, power] : t.m) d += power;
+    if (degree && *degree != d) return std::nullopt;
+    degree = d;
+  }
+  return degree;
+}
+
+bool PolynomialForm::is_variable_times(std::size_t i, long numerator, unsigned long denominator) const {
+  if (!ok_ || !atoms_.empty() || denominator == 0) return false;
+  const Term* only = nullptr;
+  for (const Term& t : terms_) {
+    if (mpfi_is_zero(t.c.get())) continue;
+    if (only) return false;
+    only = &t;
+  }
+  if (!only || only->m.size() != 1 || only->m[0].first != i || only->m[0].second != 1) return false;
+  Mpfi scaled(precision_);
+  mpfi_mul_ui(scaled.get(), only->c.get(), denominator);  // outward: a point only if exact
+  return mpfr_cmp_si(&scaled.get()->left, numerator) == 0 && mpfr_cmp_si(&scaled.get()->right, numerator) == 0;
+}
+
 }  // namespace sliver::check

@@ -43,6 +43,14 @@ class PolynomialForm {
   // is not proved defined there (a jump of sign(x2) inside the box, ...). False when none is valid.
   bool evaluate_gradient(const std::vector<Mpfi>& inputs, std::vector<Mpfi>& gradient, std::vector<char>& valid);
 
+  // The shape of the expansion, for structural claims (a certificate bundle's positivity argument):
+  // the common total degree of the monomials whose coefficient is not exactly zero, when e is a
+  // polynomial in the variables alone (no atoms) and they all have that degree; nullopt otherwise.
+  std::optional<unsigned> homogeneous_degree() const;
+  // True when e is exactly (numerator / denominator) * v_i: one monomial, v_i to the first power,
+  // its coefficient enclosed as that one point.
+  bool is_variable_times(std::size_t i, long numerator, unsigned long denominator) const;
+
  private:
   // A monomial: (index, exponent) pairs sorted by index; index < num_vars is a variable, else atom
   // index - num_vars.

@@ -138,33 +138,6 @@ std::string format_side(const Side& s) {
 
 const char kBase64[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
 
-std::vector<std::uint8_t> decode_tree(const std::string& text, std::size_t expected) {
-  std::vector<std::uint8_t> z;
-  std::uint32_t acc = 0;
-  int bits = 0;
-  for (char c : text) {
-    if (c == '=') break;
-    const char* p = c ? std::strchr(kBase64, c) : nullptr;
-    if (!p) malformed("tree.data: not base64");
-    acc = (acc << 6) | static_cast<std::uint32_t>(p - kBase64);
-    bits += 6;
-    if (bits >= 8) {
-      bits -= 8;
-      z.push_back(static_cast<std::uint8_t>((acc >> bits) & 0xFF));
-    }
-  }
-  // zlib expands by at most about 1032:1, so a larger count is not this data's.
-  if (expected > 1100 * z.size() + 64) malformed("tree.bytes: larger than tree.data can hold");
-  std::vector<std::uint8_t> out(expected + 1);
-  uLongf size = static_cast<uLongf>(out.size());
-  if (uncompress(out.data(), &size, z.data(), static_cast<uLong>(z.size())) != Z_OK)
-    malformed("tree.data: not zlib data of tree.bytes bytes");
-  out.resize(size);
-  if (out.size() != expected) malformed("tree.data: holds " + std::to_string(out.size()) + " bytes, tree.bytes says " +
-                                        std::to_string(expected));
-  return out;
-}
-
 class Checker {
  public:
   Checker(const Json& cert, const ReplayOptions& options)
@@ -659,7 +632,7 @@ ReplayReport Checker::run(const Json& cert) {
   const Json& leaves_json = field(t, "leaves", "tree");
   if (!bytes_json.is_number_unsigned() || !leaves_json.is_number_unsigned()) malformed("tree: bytes and leaves must be counts");
   const std::vector<std::uint8_t> bytes =
-      decode_tree(text_of(field(t, "data", "tree"), "tree.data"), bytes_json.get<std::size_t>());
+      decode_packed(text_of(field(t, "data", "tree"), "tree.data"), bytes_json.get<std::size_t>(), "tree");
   std::vector<double> points;
   if (t.contains("split_points")) {
     if (!t.at("split_points").is_array()) malformed("tree.split_points: expected an array");
@@ -812,6 +785,33 @@ ReplayReport Checker::run(const Json& cert) {
 }
 
 }  // namespace
+
+std::vector<std::uint8_t> decode_packed(const std::string& text, std::size_t expected, const std::string& where) {
+  std::vector<std::uint8_t> z;
+  std::uint32_t acc = 0;
+  int bits = 0;
+  for (char c : text) {
+    if (c == '=') break;
+    const char* p = c ? std::strchr(kBase64, c) : nullptr;
+    if (!p) malformed(where + ".data: not base64");
+    acc = (acc << 6) | static_cast<std::uint32_t>(p - kBase64);
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      z.push_back(static_cast<std::uint8_t>((acc >> bits) & 0xFF));
+    }
+  }
+  // zlib expands by at most about 1032:1, so a larger count is not this data's.
+  if (expected > 1100 * z.size() + 64) malformed(where + ".bytes: larger than " + where + ".data can hold");
+  std::vector<std::uint8_t> out(expected + 1);
+  uLongf size = static_cast<uLongf>(out.size());
+  if (uncompress(out.data(), &size, z.data(), static_cast<uLong>(z.size())) != Z_OK)
+    malformed(where + ".data: not zlib data of " + where + ".bytes bytes");
+  out.resize(size);
+  if (out.size() != expected) malformed(where + ".data: holds " + std::to_string(out.size()) + " bytes, " + where + ".bytes says " +
+                                        std::to_string(expected));
+  return out;
+}
 
 ReplayReport replay_certificate(const Json& certificate, const ReplayOptions& options) {
   const auto start = std::chrono::steady_clock::now();

@@ -12,8 +12,10 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "numerics/json_input.hpp"
 
@@ -48,5 +50,9 @@ struct ReplayReport {
 
 // Throws MalformedCertificate for input that is not a certificate of this format.
 ReplayReport replay_certificate(const Json& certificate, const ReplayOptions& options = {});
+
+// The bytes of a "zlib+base64" field (`where`.data holding `expected` bytes when inflated); throws
+// MalformedCertificate naming `where` when the text is not that.
+std::vector<std::uint8_t> decode_packed(const std::string& text, std::size_t expected, const std::string& where);
 
 }  // namespace sliver::check

@@ -19,9 +19,10 @@ Certificate certify_loop(const LoopProblem& loop, const CertificateOptions& o) {
   options.threads = o.threads;
   options.quiet = true;
   verify::CertificateTree tree;
-  if (!o.replay_file.empty()) options.tree = &tree;
+  if (!o.replay_file.empty() || o.replay) options.tree = &tree;
   Certificate c{loop, verify::certify_ito_condition(loop.problem, condition, options), o.max_boxes, {}, {}};
   if (!o.replay_file.empty()) write_replay_file(o.replay_file, loop, tree, c.result);
+  if (o.replay) *o.replay = replay_certificate_json(loop, tree, c.result);
   if (loop.region) c.region = loop.region();
   if (loop.ismo_region) c.ismo_region = loop.ismo_region();
   return c;
@@ -85,14 +86,19 @@ std::string certificate_file_text(const LoopProblem& loop) {
   return dump_json(out, 2) + "\n";
 }
 
-void write_replay_file(const std::string& path, const LoopProblem& loop, const verify::CertificateTree& tree,
-                       const verify::CertifyResult& result) {
+Json replay_certificate_json(const LoopProblem& loop, const verify::CertificateTree& tree,
+                             const verify::CertifyResult& result) {
   verify::CertificateInfo info;
   info.command = "verify";
   info.claim = Json{{"status", verify::to_string(result.status)}};
   info.seconds = result.seconds;
   const Json spec = parse_json_keeping_decimals(certificate_file_text(loop));
-  verify::write_file_atomically(path, dump_json(verify::certificate_json(spec, loop.problem, tree, info), 1) + "\n");
+  return verify::certificate_json(spec, loop.problem, tree, info);
+}
+
+void write_replay_file(const std::string& path, const LoopProblem& loop, const verify::CertificateTree& tree,
+                       const verify::CertifyResult& result) {
+  verify::write_file_atomically(path, dump_json(replay_certificate_json(loop, tree, result), 1) + "\n");
 }
 
 std::string replay_file_name(const std::string& problem_file) {

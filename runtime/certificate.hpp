@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "numerics/json_input.hpp"
 #include "runtime/motor_certificates.hpp"
 #include "verify/branch_and_bound.hpp"
 #include "verify/certificate_tree.hpp"
@@ -24,6 +25,9 @@ struct CertificateOptions {
   // (verify/certificate_json.hpp, `sliver check FILE`) of the problem file's spec to this path,
   // atomically. Empty by default (no recording).
   std::string replay_file;
+  // When set: the B&B records its box tree and certify_loop stores the replayable certificate here
+  // instead (for a bundle of many certificates, verify/certificate_bundle.hpp). Null by default.
+  Json* replay = nullptr;
 };
 
 struct Certificate {
@@ -52,6 +56,10 @@ std::string certificate_file_text(const LoopProblem& loop);
 // problem file's, certificate_file_text) to `path`, atomically. Throws std::runtime_error on I/O failure.
 void write_replay_file(const std::string& path, const LoopProblem& loop, const verify::CertificateTree& tree,
                        const verify::CertifyResult& result);
+
+// The replayable certificate itself (what write_replay_file writes).
+Json replay_certificate_json(const LoopProblem& loop, const verify::CertificateTree& tree,
+                             const verify::CertifyResult& result);
 
 // The replayable certificate's name beside a problem file: "certificate_ismc.json" ->
 // "certificate_ismc.cert.json" (".cert.json" appended to any other name).

@@ -24,6 +24,7 @@
 #include "runtime/super_twisting_boundary.hpp"
 #include "runtime/super_twisting_paving.hpp"
 #include "runtime/super_twisting_certificate.hpp"
+#include "verify/certificate_bundle.hpp"
 #include "verify/certificate_json.hpp"
 #include "verify/paver.hpp"
 #include "verify/spec_json.hpp"
@@ -298,7 +299,35 @@ void st_gain_paving(ReproduceContext& ctx) {
 void st_quartic_paving(ReproduceContext& ctx) {
   ctx.note("paving the super-twisting gains with quartic forms");
   QuarticPavingOptions o;
+  o.record_certificates = true;
   const QuarticPaving p = super_twisting_quartic_paving(o);
+  // The paving's setup as the problem file; the bundle of its certified boxes' certificates beside it.
+  const std::string file = "certificate_st_quartic_paving.json", replay = replay_file_name(file);
+  {
+    const Json setup{{"description", "super-twisting gains paved with one quartic W per box (positivity and decrease "
+                                     "certificates of each certified box in " + replay + ")"},
+                     {"L", format_double(o.L)},
+                     {"k1", Json::array({format_double(o.k1_lo), format_double(o.k1_hi)})},
+                     {"k2", Json::array({format_double(o.k2_lo), format_double(o.k2_hi)})},
+                     {"initial_grid", o.initial},
+                     {"min_side", format_double(o.min_side)},
+                     {"max_boxes", o.max_boxes}};
+    write_file_atomic(ctx.path(file), dump_json(setup, 2) + "\n");
+    ctx.file(file);
+    verify::CertificateBundle bundle;
+    bundle.description = setup.at("description").get<std::string>();
+    bundle.paved = {"k1", "k2"};
+    bundle.parameter_box = {{format_double(o.k1_lo), format_double(o.k1_hi)}, {format_double(o.k2_lo), format_double(o.k2_hi)}};
+    for (const QuarticBoxCertificates& c : p.certificates) {
+      const QuarticPavedBox& b = p.boxes[c.box];
+      bundle.members.push_back({{{format_double(b.k1_lo), format_double(b.k1_hi)}, {format_double(b.k2_lo), format_double(b.k2_hi)}},
+                                c.positivity,
+                                c.decrease});
+    }
+    bundle.seconds = p.seconds;
+    verify::write_file_atomically(ctx.path(replay), dump_json(verify::certificate_bundle_json(bundle), 1) + "\n");
+    ctx.file(replay);
+  }
   std::string csv = "k1,k2\n";
   std::size_t certified = 0;
   double smallest = 1e300;
@@ -321,7 +350,8 @@ void st_quartic_paving(ReproduceContext& ctx) {
            " boxes); not searched (k2 ≤ L or left of the computed boundary) " + percent(p.fraction_skipped) + ", the rest not certified",
        "quadtree from a 4 × 4 grid down to sides of " + fmt(smallest, 3) + " (" + std::to_string(p.verifier_calls) +
            " verifier calls); per box W fitted at its corners, W > 0 and the decrease with k1, k2 as parameters proved; "
-           "the Moreno–Osorio row above proves a different part (fig_st_gains.png)"});
+           "the Moreno–Osorio row above proves a different part (fig_st_gains.png); file " + file +
+           "; replay: sliver check " + replay + " (a bundle of the certified boxes' certificates)"});
 }
 
 }  // namespace

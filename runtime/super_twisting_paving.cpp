@@ -32,13 +32,24 @@ struct Paver {
     CertificateOptions co;
     co.max_boxes = o.max_boxes;
     co.threads = 1;
+    QuarticBoxCertificates kept;
     ++out.verifier_calls;
     LoopProblem dec;
     dec.problem = super_twisting_quartic_gain_problem(f, o.L, a, b, c, d);
-    if (certify_loop(dec, co).result.status != verify::CertificateStatus::proved) return false;
+    co.replay = o.record_certificates ? &kept.decrease : nullptr;
+    const Certificate decrease = certify_loop(dec, co);
+    out.seconds += decrease.result.seconds;
+    if (decrease.result.status != verify::CertificateStatus::proved) return false;
     ++out.verifier_calls;
-    return certify_loop(super_twisting_quartic_positivity(f, super_twisting_quartic_positivity_rate(f)), co).result.status ==
-           verify::CertificateStatus::proved;
+    co.replay = o.record_certificates ? &kept.positivity : nullptr;
+    const Certificate positive = certify_loop(super_twisting_quartic_positivity(f, super_twisting_quartic_positivity_rate(f)), co);
+    out.seconds += positive.result.seconds;
+    if (positive.result.status != verify::CertificateStatus::proved) return false;
+    if (o.record_certificates) {
+      kept.box = out.boxes.size();  // the index pave() gives the box next
+      out.certificates.push_back(std::move(kept));
+    }
+    return true;
   }
 
   void pave(double a, double b, double c, double d) {

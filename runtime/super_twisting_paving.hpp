@@ -5,11 +5,15 @@
 // it is split down to `min_side`. Boxes with k2_hi ≤ L (unstable) and boxes left of the computed
 // necessary and sufficient boundary (k1_hi below k1*(k2) on the box, runtime/super_twisting_boundary.hpp,
 // with a 0.02 safety gap) are not searched: they are reported as not certified, never as proved.
+// With record_certificates, each certified box keeps its two replayable certificates (positivity and
+// decrease of its W), from which a certificate bundle is made (verify/certificate_bundle.hpp).
 // Deterministic (one thread, fixed order).
 #pragma once
 
 #include <cstddef>
 #include <vector>
+
+#include "numerics/json_input.hpp"
 
 namespace sliver::runtime {
 
@@ -19,6 +23,7 @@ struct QuarticPavingOptions {
   int initial = 4;               // initial grid initial × initial
   double min_side = 0.1;         // boxes narrower than twice this are not split further
   std::size_t max_boxes = 3000;  // verifier budget per problem
+  bool record_certificates = false;  // keep each certified box's two replayable certificates
 };
 
 enum class QuarticBoxClass { certified, not_certified, skipped_unstable };
@@ -28,11 +33,19 @@ struct QuarticPavedBox {
   QuarticBoxClass cls;
 };
 
+// The replayable certificates of one certified box (boxes[box]).
+struct QuarticBoxCertificates {
+  std::size_t box = 0;
+  Json positivity, decrease;
+};
+
 struct QuarticPaving {
   std::vector<QuarticPavedBox> boxes;
+  std::vector<QuarticBoxCertificates> certificates;  // with record_certificates, in box order
   double fraction_certified = 0;  // of the whole gain box's area
   double fraction_skipped = 0;    // k2 ≤ L or left of the boundary
   std::size_t verifier_calls = 0;
+  double seconds = 0;  // verifier time of all calls
 };
 
 QuarticPaving super_twisting_quartic_paving(const QuarticPavingOptions& options);

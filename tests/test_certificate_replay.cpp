@@ -32,6 +32,8 @@ const std::set<std::string> kSlowUnderSanitizer = {"boundary-layer-cart/certific
                                                    "ftsmc-pendulum/certificate_ftsm_reaching_negative.cert.json",
                                                    "hosm-controllers/certificate_st_gain_paving.cert.json"};
 
+bool is_bundle(const sliver::Json& cert) { return cert.at("format") == "sliver-certificate-bundle"; }
+
 std::string key_of(const fs::path& f) {
   return f.parent_path().filename().string() + "/" + f.filename().string();
 }
@@ -74,6 +76,7 @@ TEST_CASE("every committed reproduce certificate names its problem file and the 
     // The verifier's verdict on that problem, where the summary keeps it alone (a quartic row's details
     // combine its positivity and decrease files).
     const auto& details = summary.at("details");
+    if (is_bundle(cert)) continue;
     if (cert.at("command") == "verify" && details.contains(problem) && !details.at(problem).contains("positivity"))
       CHECK(cert.at("claim").at("status") == details.at(problem).at("status"));
   }
@@ -85,6 +88,7 @@ TEST_CASE("sliver check confirms the committed reproduce certificates") {
     if (kSanitized && kSlowUnderSanitizer.count(key_of(f))) continue;
     INFO(f.string());
     const sliver::Json cert = sliver::read_json_file(f.string());
+    if (is_bundle(cert)) continue;  // the next test case
     const std::string expected =
         cert.at("command") == "pave"
             ? "certificate: confirmed (pave: " + std::to_string(cert.at("claim").at("certified").get<std::size_t>()) +
@@ -96,4 +100,22 @@ TEST_CASE("sliver check confirms the committed reproduce certificates") {
     ++replayed;
   }
   CHECK(replayed >= (kSanitized ? 15u : 21u));
+}
+
+// A bundle replays hundreds of certificates (about 30 s of Release CPU for the quartic gain paving):
+// its own test case, so that CTest runs it beside the others; left out under the sanitizers.
+TEST_CASE("sliver check confirms the committed reproduce certificate bundles") {
+  std::size_t replayed = 0;
+  for (const auto& f : replay_files()) {
+    const sliver::Json cert = sliver::read_json_file(f.string());
+    if (!is_bundle(cert) || kSanitized) continue;
+    INFO(f.string());
+    const std::string expected = "certificate: confirmed (bundle " + cert.at("kind").get<std::string>() + ": " +
+                                 std::to_string(cert.at("claim").at("members").get<std::size_t>()) + " members";
+    const auto r = sliver_test::run_sliver("check '" + f.string() + "'");
+    CHECK(r.code == 0);
+    CHECK(r.out.find(expected) != std::string::npos);
+    ++replayed;
+  }
+  CHECK(replayed == (kSanitized ? 0u : 1u));
 }

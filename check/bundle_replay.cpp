@@ -4,6 +4,7 @@
 #include <map>
 #include <vector>
 
+#include "check/certificate_fields.hpp"
 #include "check/mpfi_evaluator.hpp"
 #include "check/polynomial_form.hpp"
 #include "numerics/expression.hpp"
@@ -12,21 +13,9 @@ namespace sliver::check {
 
 namespace {
 
-[[noreturn]] void malformed(const std::string& what) { throw MalformedCertificate(what); }
-
 struct Rejected {
   std::string message;
 };
-
-const Json& field(const Json& j, const char* key, const std::string& where) {
-  if (!j.is_object() || !j.contains(key)) malformed(where + ": missing '" + key + "'");
-  return j.at(key);
-}
-
-std::string text_of(const Json& j, const std::string& where) {
-  if (!j.is_string()) malformed(where + ": expected a string");
-  return j.get<std::string>();
-}
 
 constexpr unsigned long kPrecision = 128;
 

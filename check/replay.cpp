@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "check/affine_form.hpp"
+#include "check/certificate_fields.hpp"
 #include "check/mpfi_evaluator.hpp"
 #include "check/polynomial_form.hpp"
 #include "numerics/expression.hpp"
@@ -23,22 +24,10 @@ namespace {
 
 using expr::Expr;
 
-[[noreturn]] void malformed(const std::string& what) { throw MalformedCertificate(what); }
-
 // A rejection: the certificate is well formed but a claim does not hold.
 struct Rejected {
   std::string message;
 };
-
-const Json& field(const Json& j, const char* key, const std::string& where) {
-  if (!j.is_object() || !j.contains(key)) malformed(where + ": missing '" + key + "'");
-  return j.at(key);
-}
-
-std::string text_of(const Json& j, const std::string& where) {
-  if (!j.is_string()) malformed(where + ": expected a string");
-  return j.get<std::string>();
-}
 
 // A double written as a hex float (or decimal that is exactly a double): parsed with MPFR at 53 bits
 // and required to be exact.

@@ -314,17 +314,7 @@ void st_quartic_paving(ReproduceContext& ctx) {
                      {"max_boxes", o.max_boxes}};
     write_file_atomic(ctx.path(file), dump_json(setup, 2) + "\n");
     ctx.file(file);
-    verify::CertificateBundle bundle;
-    bundle.description = setup.at("description").get<std::string>();
-    bundle.paved = {"k1", "k2"};
-    bundle.parameter_box = {{format_double(o.k1_lo), format_double(o.k1_hi)}, {format_double(o.k2_lo), format_double(o.k2_hi)}};
-    for (const QuarticBoxCertificates& c : p.certificates) {
-      const QuarticPavedBox& b = p.boxes[c.box];
-      bundle.members.push_back({{{format_double(b.k1_lo), format_double(b.k1_hi)}, {format_double(b.k2_lo), format_double(b.k2_hi)}},
-                                c.positivity,
-                                c.decrease});
-    }
-    bundle.seconds = p.seconds;
+    const verify::CertificateBundle bundle = quartic_paving_bundle(p, o, setup.at("description").get<std::string>());
     verify::write_file_atomically(ctx.path(replay), dump_json(verify::certificate_bundle_json(bundle), 1) + "\n");
     ctx.file(replay);
   }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "numerics/decimal.hpp"
 #include "runtime/certificate.hpp"
 #include "runtime/super_twisting_boundary.hpp"
 #include "runtime/super_twisting_certificate.hpp"
@@ -94,6 +95,22 @@ QuarticPaving super_twisting_quartic_paving(const QuarticPavingOptions& o) {
     if (b.cls == QuarticBoxClass::skipped_unstable) p.out.fraction_skipped += area;
   }
   return p.out;
+}
+
+verify::CertificateBundle quartic_paving_bundle(const QuarticPaving& paving, const QuarticPavingOptions& o,
+                                                const std::string& description) {
+  verify::CertificateBundle bundle;
+  bundle.description = description;
+  bundle.paved = {"k1", "k2"};
+  bundle.parameter_box = {{format_double(o.k1_lo), format_double(o.k1_hi)}, {format_double(o.k2_lo), format_double(o.k2_hi)}};
+  for (const QuarticBoxCertificates& c : paving.certificates) {
+    const QuarticPavedBox& b = paving.boxes[c.box];
+    bundle.members.push_back({{{format_double(b.k1_lo), format_double(b.k1_hi)}, {format_double(b.k2_lo), format_double(b.k2_hi)}},
+                              c.positivity,
+                              c.decrease});
+  }
+  bundle.seconds = paving.seconds;
+  return bundle;
 }
 
 }  // namespace sliver::runtime

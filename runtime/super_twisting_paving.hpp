@@ -11,9 +11,11 @@
 #pragma once
 
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "numerics/json_input.hpp"
+#include "verify/certificate_bundle.hpp"
 
 namespace sliver::runtime {
 
@@ -49,5 +51,10 @@ struct QuarticPaving {
 };
 
 QuarticPaving super_twisting_quartic_paving(const QuarticPavingOptions& options);
+
+// The certificate bundle of a paving made with record_certificates: one member per certified box,
+// the gain box and the members' boxes written in round-trip form (the decrease certificates' ranges).
+verify::CertificateBundle quartic_paving_bundle(const QuarticPaving& paving, const QuarticPavingOptions& options,
+                                                const std::string& description);
 
 }  // namespace sliver::runtime

@@ -7,7 +7,6 @@
 #include <string>
 
 #include "check/bundle_replay.hpp"
-#include "numerics/decimal.hpp"
 #include "runtime/super_twisting_paving.hpp"
 #include "verify/certificate_bundle.hpp"
 #include "verify/certificate_json.hpp"
@@ -15,7 +14,6 @@
 namespace {
 
 using sliver::Json;
-using sliver::format_double;
 using namespace sliver::runtime;
 
 // A 2 x 2 grid of gain boxes of side 0.1171875 right of the stability boundary (each certified
@@ -28,18 +26,7 @@ const Json& small_bundle() {
     o.min_side = 0.1;
     o.record_certificates = true;
     const QuarticPaving p = super_twisting_quartic_paving(o);
-    sliver::verify::CertificateBundle b;
-    b.description = "test paving";
-    b.paved = {"k1", "k2"};
-    b.parameter_box = {{"0.953125", "1.1875"}, {"2.0078125", "2.2421875"}};
-    for (const QuarticBoxCertificates& c : p.certificates) {
-      const QuarticPavedBox& box = p.boxes[c.box];
-      b.members.push_back({{{format_double(box.k1_lo), format_double(box.k1_hi)}, {format_double(box.k2_lo), format_double(box.k2_hi)}},
-                           c.positivity,
-                           c.decrease});
-    }
-    b.seconds = p.seconds;
-    return sliver::verify::certificate_bundle_json(b);
+    return sliver::verify::certificate_bundle_json(quartic_paving_bundle(p, o, "test paving"));
   }();
   return bundle;
 }

@@ -183,7 +183,17 @@ BoxOutcome BoxProcessor::process(const Box& box, const std::vector<SideRole>& ro
       return out;
     }
   }
-  // The vertex where the linearisation of F is largest: violations often sit at corners of the
+  // The affine step before the vertex witness: a box cannot be both proved (F < 0 on its part of the
+  // region) and refuted (F >= 0 at a point of that part), so the order changes no verdict, and the
+  // boxes the affine step proves (most of those it is tried on) skip the witness evaluation.
+  evaluator_.refine_with_affine(*eval, e);
+  if (proved()) {
+    out.verdict = BoxVerdict::proved;
+    out.sup = e.value.upper();
+    out.method = LeafMethod::affine;
+    return out;
+  }
+  // Then the vertex where the linearisation of F is largest: violations often sit at corners of the
   // parameter box, far from the midpoint.
   if (!e.gradient.empty()) {
     std::vector<double>& vertex = candidate_;
@@ -203,13 +213,6 @@ BoxOutcome BoxProcessor::process(const Box& box, const std::vector<SideRole>& ro
         return out;
       }
     }
-  }
-  evaluator_.refine_with_affine(*eval, e);
-  if (proved()) {
-    out.verdict = BoxVerdict::proved;
-    out.sup = e.value.upper();
-    out.method = LeafMethod::affine;
-    return out;
   }
   double at = 0;
   if (overlaps_exclude_interior(box)) {
@@ -254,7 +257,7 @@ CertifyResult certify_ito_condition(const ItoProblem& problem, const CompiledCon
   const double total_volume = box_volume(root);
 
   distributed::DistributedWaveExecutor executor(options.distributed, options.threads, 64, 16, 64, 16, "verify");
-  const RegionContractor contractor(problem);
+  const RegionContractor contractor = RegionContractor::for_problem(condition.region.get(), problem);
   tbb::enumerable_thread_specific<BoxProcessor> processors(
       [&] {
         const RegionContraction contraction = options.tree && options.contraction == RegionContraction::shrink
@@ -363,7 +366,7 @@ CertifyResult certify_ito_condition(const ItoProblem& problem, const CompiledCon
     pd.max_boxes = options.positive_definite_boxes;
     pd.min_width = options.min_width;
     pd.threads = options.threads;
-    const PositiveDefiniteResult p = prove_positive_definite(problem, pd);
+    const PositiveDefiniteResult p = prove_positive_definite(problem, pd, condition.positive_definite.get());
     result.lyapunov = p.proved;
     result.lyapunov_note = p.reason;
   }

@@ -3,6 +3,8 @@
 #include <stdexcept>
 
 #include "numerics/polynomial_form.hpp"
+#include "verify/positive_definite.hpp"
+#include "verify/region_contractor.hpp"
 
 namespace sliver::verify {
 
@@ -121,6 +123,8 @@ CompiledCondition compile_condition(const ItoProblem& problem) {
   for (std::size_t k = 0; k < problem.constraints.size(); ++k)
     c.constraints.push_back(expr::Tape::compile(
         {parse_in(problem, problem.constraints[k], "constraints[" + std::to_string(k) + "]")}, num_vars));
+  c.region = std::make_shared<const RegionContractor>(problem);
+  c.positive_definite = compile_positive_definite(problem);
   return c;
 }
 

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -54,6 +55,9 @@ struct ItoProblem {
   }
 };
 
+class RegionContractor;
+struct PositiveDefiniteTapes;
+
 // F and its derivatives, compiled once. Variables: the states in order, then the parameters.
 struct CompiledCondition {
   expr::Expr condition;                 // F
@@ -67,6 +71,12 @@ struct CompiledCondition {
   // forms cannot tighten it, so the evaluator skips them.
   bool single_use = false;
   std::size_t num_variables = 0;
+  // The region's forward-backward contractor (verify/region_contractor), compiled with F so that a
+  // run does not expand the constraints again; null: each run compiles its own.
+  std::shared_ptr<const RegionContractor> region;
+  // V's compiled pieces for the positive definiteness check (verify/positive_definite); null: each
+  // run compiles its own.
+  std::shared_ptr<const PositiveDefiniteTapes> positive_definite;
 };
 
 // V as an expression over the states then the parameters (V itself, or 1/2 x^T P x).

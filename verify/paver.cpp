@@ -187,7 +187,7 @@ PaveResult pave_parameters(const ItoProblem& problem, const CompiledCondition& c
   const double total_volume = box_volume(paved_root);
 
   distributed::DistributedWaveExecutor executor(options.distributed, options.threads, 16, 4, 1, 1, "pave");
-  const RegionContractor contractor(problem);
+  const RegionContractor contractor = RegionContractor::for_problem(condition.region.get(), problem);
   tbb::enumerable_thread_specific<InnerSolver> solvers([&] { return InnerSolver(problem, condition, options, contractor); });
   auto decide = [](InnerSolver& s, const Box& b) { return s.run(b); };
 

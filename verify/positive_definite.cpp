@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <optional>
 
 #include "numerics/decimal.hpp"
@@ -64,23 +65,73 @@ bool is_zero(const Interval& x) { return !is_empty(x) && x.lower() == 0 && x.upp
 
 }  // namespace
 
-PositiveDefiniteResult prove_positive_definite(const ItoProblem& problem, const PositiveDefiniteOptions& options) {
+
+struct PositiveDefiniteTapes {
+  // What the pieces were compiled from: V (its text or P), the variable names and the constants.
+  std::string lyapunov;
+  std::vector<std::vector<std::string>> lyapunov_matrix;
+  std::vector<std::string> names;
+  std::map<std::string, std::string> constants;
+  std::size_t num_states = 0;
+  bool smooth = false;             // V twice differentiable; nothing below is compiled otherwise
+  GuardedTape origin_tape;         // V and dV/dx_i
+  GuardedTape hessian_tape;        // d2V/dx_i dx_j, row-major
+  CompiledCondition minus_v;       // -V for step 3
+};
+
+std::shared_ptr<const PositiveDefiniteTapes> compile_positive_definite(const ItoProblem& problem) {
   const std::size_t n = problem.states.size();
   const int num_vars = static_cast<int>(problem.num_variables());
   const expr::Expr v = lyapunov_expression(problem);
-  PositiveDefiniteResult result;
-  if (!expr::is_smooth(v)) {
-    result.reason = "V is not smooth (abs, sign, min, max, ...): only twice differentiable V are checked";
-    return result;
-  }
+  auto t = std::make_shared<PositiveDefiniteTapes>();
+  t->lyapunov = problem.lyapunov;
+  t->lyapunov_matrix = problem.lyapunov_matrix;
+  t->names = problem.variable_names();
+  t->constants = problem.constants;
+  t->num_states = n;
+  t->smooth = expr::is_smooth(v);
+  if (!t->smooth) return t;
   const std::vector<expr::Expr> gradient = expr::gradient(v, static_cast<int>(n));
   const auto hessian = expr::hessian(v, static_cast<int>(n));
   std::vector<expr::Expr> at_origin{v};
   at_origin.insert(at_origin.end(), gradient.begin(), gradient.end());
-  const GuardedTape origin_tape = compile_guarded(at_origin, num_vars);
+  t->origin_tape = compile_guarded(at_origin, num_vars);
   std::vector<expr::Expr> entries;
   for (const auto& row : hessian) entries.insert(entries.end(), row.begin(), row.end());
-  const GuardedTape hessian_tape = compile_guarded(entries, num_vars);
+  t->hessian_tape = compile_guarded(entries, num_vars);
+  CompiledCondition& minus_v = t->minus_v;
+  minus_v.condition = -v;
+  minus_v.num_variables = static_cast<std::size_t>(num_vars);
+  minus_v.value = expr::Tape::compile({minus_v.condition}, num_vars);
+  std::vector<expr::Expr> outputs{minus_v.condition};
+  for (int k = 0; k < num_vars; ++k) outputs.push_back(expr::differentiate(minus_v.condition, k));
+  minus_v.value_and_gradient = expr::Tape::compile(outputs, num_vars);
+  minus_v.domain = collect_domain_guards(minus_v.condition, num_vars);
+  return t;
+}
+
+PositiveDefiniteResult prove_positive_definite(const ItoProblem& problem, const PositiveDefiniteOptions& options) {
+  return prove_positive_definite(problem, options, nullptr);
+}
+
+PositiveDefiniteResult prove_positive_definite(const ItoProblem& problem, const PositiveDefiniteOptions& options,
+                                               const PositiveDefiniteTapes* compiled) {
+  std::shared_ptr<const PositiveDefiniteTapes> own;
+  if (!compiled || compiled->num_states != problem.states.size() || compiled->lyapunov != problem.lyapunov ||
+      compiled->lyapunov_matrix != problem.lyapunov_matrix || compiled->constants != problem.constants ||
+      compiled->names != problem.variable_names()) {
+    own = compile_positive_definite(problem);
+    compiled = own.get();
+  }
+  const PositiveDefiniteTapes& t = *compiled;
+  const std::size_t n = problem.states.size();
+  PositiveDefiniteResult result;
+  if (!t.smooth) {
+    result.reason = "V is not smooth (abs, sign, min, max, ...): only twice differentiable V are checked";
+    return result;
+  }
+  const GuardedTape& origin_tape = t.origin_tape;
+  const GuardedTape& hessian_tape = t.hessian_tape;
 
   const Box whole = initial_box(problem);
   UpwardRounding up;
@@ -134,14 +185,7 @@ PositiveDefiniteResult prove_positive_definite(const ItoProblem& problem, const 
   outer.params = problem.params;
   outer.constants = problem.constants;
   for (std::size_t i = 0; i < n; ++i) outer.exclude.push_back(ExcludeRange{(*b0)[i], (*b0)[i]});
-  CompiledCondition minus_v;
-  minus_v.condition = -v;
-  minus_v.num_variables = static_cast<std::size_t>(num_vars);
-  minus_v.value = expr::Tape::compile({minus_v.condition}, num_vars);
-  std::vector<expr::Expr> outputs{minus_v.condition};
-  for (int k = 0; k < num_vars; ++k) outputs.push_back(expr::differentiate(minus_v.condition, k));
-  minus_v.value_and_gradient = expr::Tape::compile(outputs, num_vars);
-  minus_v.domain = collect_domain_guards(minus_v.condition, num_vars);
+  const CompiledCondition& minus_v = t.minus_v;
   CertifyOptions o;
   o.min_width = options.min_width;
   o.max_boxes = options.max_boxes;

@@ -16,6 +16,7 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -42,5 +43,12 @@ bool interval_cholesky_succeeds(const std::vector<Interval>& a, std::size_t n);
 
 // Throws std::invalid_argument on a malformed V or P (as compile_condition does).
 PositiveDefiniteResult prove_positive_definite(const ItoProblem& problem, const PositiveDefiniteOptions& options);
+// The same with V's derivatives and tapes from `compiled` (compile_positive_definite) when it was made
+// for the same V, variable names and constants (the ranges may differ), so that a run does not
+// differentiate and compile again; otherwise (or null) compiled afresh. The same result either way.
+PositiveDefiniteResult prove_positive_definite(const ItoProblem& problem, const PositiveDefiniteOptions& options,
+                                               const PositiveDefiniteTapes* compiled);
+// V, its gradient and Hessian in x, and -V with its gradient, compiled for prove_positive_definite.
+std::shared_ptr<const PositiveDefiniteTapes> compile_positive_definite(const ItoProblem& problem);
 
 }  // namespace sliver::verify

@@ -123,7 +123,20 @@ RegionContractor::RegionContractor(const ItoProblem& problem, int max_rounds)
     constraints->push_back(std::move(c));
   }
   constraints_ = std::move(constraints);
+  source_ = std::make_shared<const Source>(Source{problem.constraints, names, problem.constants});
 }
+
+RegionContractor RegionContractor::for_problem(const RegionContractor* compiled, const ItoProblem& problem) {
+  if (compiled && compiled->source_ && compiled->num_states_ == problem.states.size() &&
+      compiled->source_->constraints == problem.constraints && compiled->source_->constants == problem.constants &&
+      compiled->source_->names == problem.variable_names()) {
+    RegionContractor c(*compiled);
+    c.exclude_ = problem.exclude;
+    return c;
+  }
+  return RegionContractor(problem, compiled ? compiled->max_rounds_ : 2);
+}
+
 Interval RegionContractor::forward(const Nodes& nodes, const Box& box) {
   const std::size_t m = nodes.size();
   values_.resize(m);

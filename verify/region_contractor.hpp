@@ -22,7 +22,9 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "verify/box.hpp"
@@ -43,6 +45,10 @@ class RegionContractor {
   // Copies share the compiled constraints (expanding and differentiating them is the costly part, and
   // a small problem would pay it once per thread); each copy has its own scratch space.
   RegionContractor(const RegionContractor&) = default;
+  // A contractor for `problem`: a copy of `compiled` (with problem's exclude box) when compiled was made
+  // for the same constraints, variable names and constants (ranges may differ: the compiled
+  // constraints do not depend on them), otherwise one compiled afresh. Null `compiled`: afresh.
+  static RegionContractor for_problem(const RegionContractor* compiled, const ItoProblem& problem);
 
   // Is there anything to contract with (a usable constraint or an exclude box)?
   bool active() const { return !constraints_->empty() || !exclude_.empty(); }
@@ -79,7 +85,14 @@ class RegionContractor {
   Revise revise(const Constraint& c, Box& box);
   bool revise_exclude(Box& box) const;
 
+  // What the constraints were compiled from (for_problem checks it before sharing them).
+  struct Source {
+    std::vector<std::string> constraints, names;
+    std::map<std::string, std::string> constants;
+  };
+
   std::shared_ptr<const std::vector<Constraint>> constraints_;
+  std::shared_ptr<const Source> source_;
   std::vector<ExcludeRange> exclude_;
   std::size_t num_states_ = 0;
   int max_rounds_;

@@ -122,7 +122,9 @@ std::optional<Witness> BoxProcessor::check_witness(const std::vector<double>& po
 }
 
 std::optional<Witness> BoxProcessor::refute_for_all(const Box& box, const std::vector<SideRole>& roles) {
-  return check_witness(box_midpoint(box), box, roles);
+  midpoint_.resize(box.size());
+  for (std::size_t i = 0; i < box.size(); ++i) midpoint_[i] = midpoint(box[i]);  // box_midpoint's values
+  return check_witness(midpoint_, box, roles);
 }
 
 std::optional<std::size_t> BoxProcessor::choose_split(const Box& box, const BoxEnclosure& e,
@@ -149,11 +151,36 @@ std::optional<std::size_t> BoxProcessor::choose_split(const Box& box, const BoxE
 
 BoxOutcome BoxProcessor::process(const Box& box, const std::vector<SideRole>& roles) {
   BoxOutcome out;
+  process(box, roles, out);
+  return out;
+}
+
+namespace {
+
+// out.children = the two halves of box split at `at` on side d, assigned into the vectors out already
+// holds (a reused outcome allocates nothing).
+void set_children(BoxOutcome& out, const Box& box, std::size_t d, double at) {
+  out.children.resize(2);
+  out.children[0] = box;
+  out.children[1] = box;
+  out.children[0][d] = Interval(box[d].lower(), at, true);
+  out.children[1][d] = Interval(at, box[d].upper(), true);
+}
+
+}  // namespace
+
+void BoxProcessor::process(const Box& box, const std::vector<SideRole>& roles, BoxOutcome& out) {
+  out.verdict = BoxVerdict::undecided;
+  out.sup = kInf;
+  out.witness.reset();
+  out.split_dim = 0;
+  // out.children is left as it is: its boxes' storage serves the next split.
+  out.method = LeafMethod::none;
   const bool excluded = inside_exclude(box);
   if (excluded || violates_constraint(box)) {
     out.verdict = BoxVerdict::discarded;
     out.method = excluded ? LeafMethod::exclude_box : LeafMethod::constraint;
-    return out;
+    return;
   }
   // The condition is evaluated on `eval`: the box, or the box contracted to its part in the region.
   const Box* eval = &box;
@@ -162,7 +189,7 @@ BoxOutcome BoxProcessor::process(const Box& box, const std::vector<SideRole>& ro
     if (!contractor_.contract(contracted_)) {
       out.verdict = BoxVerdict::discarded;
       out.method = LeafMethod::constraint;
-      return out;
+      return;
     }
     if (contraction_ == RegionContraction::shrink) eval = &contracted_;
   }
@@ -172,7 +199,7 @@ BoxOutcome BoxProcessor::process(const Box& box, const std::vector<SideRole>& ro
     out.verdict = BoxVerdict::proved;
     out.sup = e.value.upper();
     out.method = LeafMethod::interval;
-    return out;
+    return;
   }
   if (!is_empty(e.center_value) && e.center_value.upper() >= 0) {
     candidate_ = e.center;
@@ -180,7 +207,7 @@ BoxOutcome BoxProcessor::process(const Box& box, const std::vector<SideRole>& ro
       out.verdict = BoxVerdict::refuted;
       out.witness = std::move(w);
       out.method = LeafMethod::witness_center;
-      return out;
+      return;
     }
   }
   // The affine step before the vertex witness: a box cannot be both proved (F < 0 on its part of the
@@ -191,7 +218,7 @@ BoxOutcome BoxProcessor::process(const Box& box, const std::vector<SideRole>& ro
     out.verdict = BoxVerdict::proved;
     out.sup = e.value.upper();
     out.method = LeafMethod::affine;
-    return out;
+    return;
   }
   // Then the vertex where the linearisation of F is largest: violations often sit at corners of the
   // parameter box, far from the midpoint.
@@ -210,41 +237,33 @@ BoxOutcome BoxProcessor::process(const Box& box, const std::vector<SideRole>& ro
         out.verdict = BoxVerdict::refuted;
         out.witness = std::move(w);
         out.method = LeafMethod::witness_vertex;
-        return out;
+        return;
       }
     }
   }
   double at = 0;
   if (overlaps_exclude_interior(box)) {
     if (auto d = exclude_split(box, at)) {
-      Box lower = box, upper = box;
-      lower[*d] = Interval(box[*d].lower(), at, true);
-      upper[*d] = Interval(at, box[*d].upper(), true);
       out.verdict = BoxVerdict::split;
       out.split_dim = *d;
-      out.children.reserve(2);  // not a braced list: that would copy both boxes
-      out.children.push_back(std::move(lower));
-      out.children.push_back(std::move(upper));
-      return out;
+      set_children(out, box, *d, at);
+      return;
     }
   }
   const auto d = choose_split(box, e, roles);
   if (!d) {
     out.verdict = BoxVerdict::undecided;
     out.method = LeafMethod::min_width;
-    return out;
+    return;
   }
   out.split_dim = *d;
   if (!roles.empty() && roles[*d] != SideRole::free) {
     out.verdict = BoxVerdict::split_frozen;
-    return out;
+    return;
   }
-  auto [lower, upper] = bisect_box(box, *d);
+  // The halves of bisect_box (split at the midpoint).
   out.verdict = BoxVerdict::split;
-  out.children.reserve(2);
-  out.children.push_back(std::move(lower));
-  out.children.push_back(std::move(upper));
-  return out;
+  set_children(out, box, *d, midpoint(box[*d]));
 }
 
 CertifyResult certify_ito_condition(const ItoProblem& problem, const CompiledCondition& condition,

@@ -95,7 +95,7 @@ struct BoxOutcome {
   double sup = kInf;                 // sup F on the box (proved boxes)
   std::optional<Witness> witness;    // refuted boxes
   std::size_t split_dim = 0;         // split boxes
-  std::vector<Box> children;         // split boxes
+  std::vector<Box> children;         // split boxes (two; unspecified for other verdicts)
   LeafMethod method = LeafMethod::none;  // what decided the box (for certificates)
 };
 
@@ -109,6 +109,9 @@ class BoxProcessor {
   BoxProcessor(const ItoProblem& problem, const CompiledCondition& condition, EnclosureOptions options,
                double min_width, RegionContraction contraction, const RegionContractor& contractor);
   BoxOutcome process(const Box& box, const std::vector<SideRole>& roles = {});
+  // The same into `out`, whose vectors are reused: a caller that keeps one outcome (and copies the
+  // children out) allocates nothing per box. out.children is only meaningful for split verdicts.
+  void process(const Box& box, const std::vector<SideRole>& roles, BoxOutcome& out);
   // A witness valid for every value of the non-free variables at once: F's lower bound >= 0 at the
   // midpoint of the free variables with the others kept as whole intervals. The witness point holds
   // the midpoints of the non-free sides.
@@ -136,6 +139,7 @@ class BoxProcessor {
   Box contracted_;                 // the contracted box of process() (reused)
   Box witness_box_;               // check_witness's evaluation box (reused)
   std::vector<double> candidate_;  // witness candidates: midpoint, vertex (reused)
+  std::vector<double> midpoint_;   // refute_for_all's point (reused)
 };
 
 }  // namespace sliver::verify

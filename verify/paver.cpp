@@ -63,8 +63,18 @@ class InnerSolver {
         base_(initial_box(problem)) {}
 
   InnerOutcome run(const Box& paved_box) {
-    Box root = base_;
-    std::vector<SideRole> roles(root.size(), SideRole::free);
+    // The stack's boxes, the roles and the outcome are members reused from one paver box to the next:
+    // a box is copied into a slot that keeps its storage, so the search allocates almost nothing.
+    std::size_t top = 0;
+    auto push = [&](const Box& b) {
+      if (top == stack_.size()) stack_.push_back(b);
+      else stack_[top] = b;
+      ++top;
+    };
+    push(base_);
+    Box& root = stack_[0];
+    std::vector<SideRole>& roles = roles_;
+    roles.assign(root.size(), SideRole::free);
     std::optional<std::size_t> widest;
     double widest_width = -1;
     for (std::size_t k = 0; k < options_.paved.size(); ++k) {
@@ -90,13 +100,13 @@ class InnerSolver {
       tree = std::make_shared<CertificateTree>();
       ids.push_back(tree->start(root));
     }
-    std::vector<Box> stack{std::move(root)};
     std::size_t count = 0;
     bool undecided = false, any_proved = false;
     std::optional<Witness> point_witness;
-    while (!stack.empty() && !interrupted()) {
-      Box box = std::move(stack.back());
-      stack.pop_back();
+    while (top > 0 && !interrupted()) {
+      --top;
+      std::swap(box_, stack_[top]);  // box_'s old storage goes back to the free slot
+      const Box& box = box_;
       CertificateTree::NodeId id = 0;
       if (tree) {
         id = ids.back();
@@ -106,7 +116,8 @@ class InnerSolver {
         undecided = true;
         break;
       }
-      BoxOutcome o = processor_.process(box, roles);
+      BoxOutcome& o = outcome_;
+      processor_.process(box, roles, o);
       switch (o.verdict) {
         case BoxVerdict::proved:
           out.margin = std::max(out.margin, o.sup);
@@ -126,7 +137,7 @@ class InnerSolver {
             return out;
           }
           point_witness = std::move(o.witness);
-          stack.clear();
+          top = 0;
           break;
         }
         case BoxVerdict::split_frozen:
@@ -139,7 +150,7 @@ class InnerSolver {
             ids.push_back(hi);
             ids.push_back(lo);
           }
-          for (auto it = o.children.rbegin(); it != o.children.rend(); ++it) stack.push_back(std::move(*it));
+          for (auto it = o.children.rbegin(); it != o.children.rend(); ++it) push(*it);
           break;
         case BoxVerdict::undecided: undecided = true; break;
       }
@@ -168,6 +179,10 @@ class InnerSolver {
   const PaveOptions& options_;
   BoxProcessor processor_;
   Box base_;
+  std::vector<Box> stack_;  // slots [0, top) of run() are the pending boxes, the rest spare storage
+  Box box_;                 // the box being decided
+  std::vector<SideRole> roles_;
+  BoxOutcome outcome_;
 };
 
 }  // namespace

@@ -2,8 +2,12 @@
 //
 // WaveExecutor::run sets outcomes[i] = decide(worker, wave[i]) for every box of a wave: serially for
 // small waves, otherwise on oneTBB worker threads, each with its own Worker (per-thread evaluators)
-// and its own UpwardRounding scope. Outcomes are stored by index, so whatever the caller does with
-// them in order does not depend on the number of threads. After a SIGINT/SIGTERM the remaining boxes
+// and its own UpwardRounding scope. "Small" is measured in work, not only in boxes: the waves run on
+// the calling thread are timed, and a wave whose estimated one-thread time (its size times the last
+// measured cost of a box) is below kMinParallelSeconds stays there too, so a problem whose boxes are
+// cheap never pays for worker threads (which thread decides a box never changes its outcome).
+// Outcomes are stored by index, so whatever the caller does with them in order does not depend on the
+// number of threads. After a SIGINT/SIGTERM the remaining boxes
 // are skipped (default outcomes): the caller must call throw_if_interrupted() before using them.
 #pragma once
 
@@ -12,6 +16,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <chrono>
 #include <optional>
 #include <vector>
 
@@ -41,8 +46,14 @@ class WaveExecutor {
         outcomes[i] = decide(worker, wave[i]);
       }
     };
-    if (wave.size() < parallel_from_ || threads_ == 1) {
+    const bool small = wave.size() < parallel_from_ ||
+                       (seconds_per_box_ >= 0 && static_cast<double>(wave.size()) * seconds_per_box_ < kMinParallelSeconds);
+    if (small || threads_ == 1) {
+      const auto t0 = std::chrono::steady_clock::now();
       work(0, wave.size());
+      if (!wave.empty())
+        seconds_per_box_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() /
+                           static_cast<double>(wave.size());
       return;
     }
     // The arena (worker threads) is only made once a wave is large enough to be worth it.
@@ -53,9 +64,13 @@ class WaveExecutor {
     });
   }
 
+  // One-thread work below which a wave is not worth the worker threads' start and synchronisation.
+  static constexpr double kMinParallelSeconds = 1e-3;
+
  private:
   int threads_;
   std::size_t parallel_from_, grain_;
+  double seconds_per_box_ = -1;  // cost of a box in the last wave run here; < 0: none measured yet
   std::optional<tbb::task_arena> arena_;
 };
 

@@ -30,7 +30,8 @@ BoxEvaluator::BoxEvaluator(const CompiledCondition& condition, EnclosureOptions 
     : condition_(condition),
       options_(options),
       constraint_ws_(condition.constraints.size()),
-      dense_affine_(condition.num_variables <= DenseAffine::kMaxSymbols && polynomial_tape(condition.value)) {}
+      dense_affine_(condition.num_variables <= DenseAffine::kMaxSymbols && polynomial_tape(condition.value)),
+      taylor_(condition.condition, condition.num_variables, options.taylor && polynomial_tape(condition.value)) {}
 
 bool BoxEvaluator::defined_on(const Box& box) {
   return domain_holds(condition_.domain, box, guard_values_, guard_ws_);
@@ -89,7 +90,7 @@ BoxEnclosure& BoxEvaluator::enclose(const Box& box) {
     }
     if (e.value.upper() < 0) return e;
   }
-
+  taylor_.refine(box, e.center, e.center_value, e.value);
   return e;
 }
 

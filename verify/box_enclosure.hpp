@@ -12,6 +12,7 @@
 #include "numerics/affine_dense.hpp"
 #include "verify/box.hpp"
 #include "verify/ito_problem.hpp"
+#include "verify/taylor_form.hpp"
 
 namespace sliver::verify {
 
@@ -19,6 +20,7 @@ namespace sliver::verify {
 struct EnclosureOptions {
   bool affine = true;    // affine arithmetic on F
   bool centered = true;  // mean-value form F(c) + G(B)(B - c), and the monotonicity reduction
+  bool taylor = true;     // polynomial F: its Taylor expansion at the midpoint (verify/taylor_form.hpp)
 };
 
 struct BoxEnclosure {
@@ -68,6 +70,7 @@ class BoxEvaluator {
   bool dense_affine_ = false;  // a polynomial F: DenseAffine instead of Affine
   Box scratch_;
   BoxEnclosure enclosure_;
+  TaylorStep taylor_;
 };
 
 }  // namespace sliver::verify

@@ -1,0 +1,105 @@
+// Taylor form of a polynomial condition: an upper bound of F over a box B, tighter than the
+// mean-value form on wide boxes because it keeps the curvature and the signs of even powers.
+//
+// With c a point of B, d = x - c and Taylor's theorem with the Lagrange remainder of order K,
+//     F(x) = sum_{1 <= |a| < K} D^a F(c) d^a / a!  +  sum_{|a| = K} D^a F(xi) d^a / a!  +  F(c)
+// for some xi on the segment [c, x], inside B. The coefficients of order < K are enclosed at the
+// point c, those of order K over the whole box (when F has degree <= K they are constants and the
+// expansion is exact). The terms in one variable x_i form a polynomial p_i(d_i) of degree K, bounded
+// on each half [-(c_i - lo_i), 0], [0, hi_i - c_i] by its Bernstein coefficients (and, for its
+// quadratic part, by the exact maximum of the parabola: where F is concave along x_i, as a Lyapunov
+// derivative is near its equilibrium, that is the vertex value a_1^2 / (2 |a_2|)); a mixed term
+// a d_i^k d_j^l ... is bounded by the interval product, in which an even power of a side holding 0
+// is >= 0. Then
+//     sup_B F <= sup F(c) + sum_i sup p_i + sum_mixed sup (a d^a).
+// K = 4 (F of degree <= 4, such as the derivative of a quadratic V along a cubic drift, is expanded
+// exactly) or less when the multi-indices of order <= K would be more than a budget (then K = 2 is
+// the second-order centred form F(c) + g(c).d + 1/2 d^T H(B) d with the diagonal's sign kept).
+//
+// Only for polynomial F (sums, products, non-negative integer powers): F is then C^infinity and its
+// symbolic derivatives are polynomials, brought to their normal form once. Every bound is rounded
+// upward; the caller holds an UpwardRounding scope. The bound is +inf when the form gives nothing
+// (an empty or unbounded enclosure on the way). One object per thread (it owns its workspaces).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "numerics/expression.hpp"
+#include "numerics/interval.hpp"
+#include "numerics/tape.hpp"
+#include "verify/box.hpp"
+
+namespace sliver::verify {
+
+struct TaylorFormOptions {
+  int max_order = 4;           // K at most (>= 2)
+  std::size_t max_terms = 600;  // nonzero derivatives of order 1..K at most; K is lowered to fit
+};
+
+class TaylorForm {
+ public:
+  static constexpr int kMaxOrder = 4;
+  // f: the condition (a polynomial in variables 0 .. num_variables - 1). Throws std::invalid_argument
+  // when no order >= 2 fits the budget.
+  TaylorForm(const expr::Expr& f, std::size_t num_variables, TaylorFormOptions options = {});
+
+  // Upper bound of F over `box` from the expansion at `center` (a point of the box, double
+  // coordinates) with F(center) enclosed in `center_value`.
+  double upper_bound(const Box& box, const std::vector<double>& center, const Interval& center_value);
+
+  int order() const { return order_; }
+  std::size_t num_terms() const { return terms_.size(); }
+
+ private:
+  // One nonzero derivative D^a F / a!: up to K (variable, exponent) pairs.
+  struct Term {
+    std::array<std::uint16_t, kMaxOrder> variable{};
+    std::array<std::uint8_t, kMaxOrder> exponent{};
+    std::uint8_t count = 0;     // distinct variables
+    bool at_center = true;      // order < K (or F of degree <= K): enclosed at c; else over the box
+    std::uint32_t output = 0;   // output index in its tape
+    double factorial = 1;       // a!
+  };
+  std::size_t n_ = 0;
+  int order_ = 0;
+  std::vector<Term> terms_;
+  expr::Tape center_tape_, box_tape_;
+  expr::Workspace<Interval> center_ws_, box_ws_;
+  Box point_;
+  std::vector<Interval> center_out_, box_out_;
+  // univariate_[i * (K + 1) + k]: the term of d_i^k (an index into terms_), or -1.
+  std::vector<int> univariate_;
+  std::vector<std::size_t> mixed_;  // the terms in two or more variables
+  std::vector<Interval> side_;      // d_i's range
+};
+
+// The step of the box evaluator: the form, compiled on first use (a problem whose boxes the cheaper
+// enclosures all decide never pays for it), applied only where it may prove the box.
+class TaylorStep {
+ public:
+  // f: the condition; eligible: f is a polynomial (otherwise the step does nothing).
+  TaylorStep(const expr::Expr& f, std::size_t num_variables, bool eligible);
+  // Lowers value's upper bound to the form's bound when that is smaller. Skipped when F(c) >= 0
+  // might hold (nothing that contains c can then prove F < 0) or value is already below 0.
+  void refine(const Box& box, const std::vector<double>& center, const Interval& center_value, Interval& value);
+
+ private:
+  expr::Expr f_;
+  std::size_t num_variables_ = 0;
+  bool eligible_ = false;
+  std::unique_ptr<TaylorForm> form_;
+};
+
+// sup over d in [-minus, plus] (minus, plus >= 0) of a d + 1/2 h d^2 for every a in [a_lo, a_hi]
+// and every curvature up to h, rounded upward; +inf unless all are finite. Exposed for the tests.
+double parabola_sup(double a_lo, double a_hi, double h, double minus, double plus);
+
+// sup over t in [0, s] (s >= 0) of sum_{k=1..degree} a_k t^k for every a_k in coefficients[k - 1],
+// from the Bernstein coefficients on [0, s], rounded upward (degree <= TaylorForm::kMaxOrder).
+double bernstein_sup(const Interval* coefficients, int degree, double s);
+
+}  // namespace sliver::verify

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 
 #include "numerics/polynomial_form.hpp"
@@ -83,8 +86,13 @@ TaylorForm::TaylorForm(const expr::Expr& f, std::size_t num_variables, TaylorFor
         for (int j = p.last; j < n && fits; ++j) {
           expr::Expr d = expr::differentiate(p.derivative, j);
           if (d.is_zero()) continue;
-          d = expr::collect_polynomial(d, all);
-          if (d.is_zero()) continue;
+          // Of order K and not constant: F has degree > K, and D^a F is taken over the box, where
+          // its normal form is tighter. Point values need no normal form (and making it costs).
+          const bool over_box = k == order && !d.is_constant_expression();
+          if (over_box) {
+            d = expr::collect_polynomial(d, all);
+            if (d.is_zero()) continue;
+          }
           Pending q{p.term, d, j};
           Term& t = q.term;
           if (t.count > 0 && t.variable[t.count - 1] == j) {
@@ -95,8 +103,7 @@ TaylorForm::TaylorForm(const expr::Expr& f, std::size_t num_variables, TaylorFor
             ++t.count;
           }
           t.factorial *= t.exponent[t.count - 1];
-          // Of order K and not constant: F has degree > K, and D^a F is taken over the box.
-          t.at_center = k < order || d.is_constant_expression();
+          t.at_center = !over_box;
           std::vector<expr::Expr>& outputs = t.at_center ? center_outputs : box_outputs;
           t.output = static_cast<std::uint32_t>(outputs.size());
           outputs.push_back(d);
@@ -124,6 +131,9 @@ TaylorForm::TaylorForm(const expr::Expr& f, std::size_t num_variables, TaylorFor
       mixed_.push_back(t);
   }
   side_.resize(num_variables);
+  coefficients_.resize(num_variables * order_);
+  degree_.resize(num_variables);
+  extra_.resize(num_variables);
 }
 
 double TaylorForm::upper_bound(const Box& box, const std::vector<double>& center, const Interval& center_value) {
@@ -138,22 +148,16 @@ double TaylorForm::upper_bound(const Box& box, const std::vector<double>& center
     return t.factorial == 1 ? d : d / Interval(t.factorial);
   };
 
-  double bound = center_value.upper();
   const int K = order_;
-  std::array<Interval, kMaxOrder> a, reflected;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double plus = box[i].upper() - center[i];  // rounded up: >= the true extent
-    const double minus = center[i] - box[i].lower();
-    if (!(plus >= 0) || !(minus >= 0)) return kInfinity;
-    side_[i] = Interval(-minus, plus, true);
-    int degree = 0;
-    for (int k = 1; k <= K; ++k) {
-      const int t = univariate_[i * (K + 1) + k];
-      a[k - 1] = t < 0 ? Interval(0.0) : coefficient(terms_[t]);
-      if (t >= 0) degree = k;
-    }
-    if (degree == 0) continue;
+  // The one-variable parts: p_i(d) = sum_k a_ik d^k, with `extra` added to a_i2.
+  auto univariate_sup = [&](std::size_t i, double extra) {
+    const int degree = std::max(degree_[i], extra > 0 ? 2 : 0);
+    if (degree == 0) return 0.0;
+    std::array<Interval, kMaxOrder> a, reflected;
+    for (int k = 1; k <= degree; ++k) a[k - 1] = coefficients_[i * K + k - 1];
+    if (extra > 0) a[1] += Interval(extra);
     for (int k = 1; k <= degree; ++k) reflected[k - 1] = k % 2 == 1 ? -a[k - 1] : a[k - 1];
+    const double plus = side_[i].upper(), minus = -side_[i].lower();
     // p_i(d) on [0, plus] and, with d = -e, on e in [0, minus].
     double sup = std::max(bernstein_sup(a.data(), degree, plus), bernstein_sup(reflected.data(), degree, minus));
     // Or the exact maximum of the quadratic part plus the higher powers' interval bounds.
@@ -162,15 +166,57 @@ double TaylorForm::upper_bound(const Box& box, const std::vector<double>& center
       for (int k = 3; k <= degree; ++k) other += (a[k - 1] * pow_int(side_[i], k)).upper();
       if (!std::isnan(other)) sup = std::min(sup, other);
     }
-    bound += sup;
+    return sup;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const double plus = box[i].upper() - center[i];  // rounded up: >= the true extent
+    const double minus = center[i] - box[i].lower();
+    if (!(plus >= 0) || !(minus >= 0)) return kInfinity;
+    side_[i] = Interval(-minus, plus, true);
+    degree_[i] = 0;
+    extra_[i] = 0;
+    for (int k = 1; k <= K; ++k) {
+      const int t = univariate_[i * (K + 1) + k];
+      coefficients_[i * K + k - 1] = t < 0 ? Interval(0.0) : coefficient(terms_[t]);
+      if (t >= 0) degree_[i] = k;
+    }
   }
+  // Mixed terms by interval products (an even power of a side holding 0 is >= 0). A product term
+  // a d_i d_j is also bounded by |a| (w d_i^2 + d_j^2 / w) / 2 for any w > 0 (w = r_j / r_i: equal
+  // at the corners), which moves it into the curvature of p_i and p_j: where those are concave with
+  // their vertex inside the side, that is tighter than the constant |a| r_i r_j.
+  double pairs = 0, others = 0;
+  bool absorbed = false;
   for (std::size_t m : mixed_) {
     const Term& t = terms_[m];
-    Interval product = coefficient(t);
+    const Interval a = coefficient(t);
+    Interval product = a;
     for (int v = 0; v < t.count; ++v) product *= pow_int(side_[t.variable[v]], t.exponent[v]);
-    bound += product.upper();  // an even power of a side holding 0 is >= 0
+    if (t.count == 2 && t.exponent[0] == 1 && t.exponent[1] == 1) {
+      pairs += product.upper();
+      const std::size_t i = t.variable[0], j = t.variable[1];
+      const double r_i = mag(side_[i]), r_j = mag(side_[j]);
+      if (r_i > 0 && r_j > 0 && !is_empty(a)) {
+        const double w = r_j / r_i;
+        extra_[i] += mag(a) * w * 0.5;
+        extra_[j] += mag(a) / w * 0.5;
+        absorbed = true;
+      } else {
+        others += product.upper();
+      }
+    } else {
+      others += product.upper();
+    }
   }
-  return std::isnan(bound) ? kInfinity : bound;
+  double kept = center_value.upper() + others + pairs;
+  double moved = center_value.upper() + others;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double sup = univariate_sup(i, 0.0);
+    kept += sup;
+    moved += absorbed ? (extra_[i] > 0 ? univariate_sup(i, extra_[i]) : sup) : 0.0;
+  }
+  const double bound = absorbed ? std::min(kept, moved) : kept;
+  return std::isnan(bound) || std::isnan(kept) ? kInfinity : bound;
 }
 
 TaylorStep::TaylorStep(const expr::Expr& f, std::size_t num_variables, bool eligible)
@@ -180,11 +226,18 @@ void TaylorStep::refine(const Box& box, const std::vector<double>& center, const
                         Interval& value) {
   if (!eligible_ || is_empty(value) || value.upper() < 0 || is_empty(center_value) || !(center_value.upper() < 0))
     return;
+  // The form's bound u_t lies above F(c) too; on the polynomial conditions measured (the scaling
+  // family n = 2..6, Van der Pol) it never shrank the excess u - F(c) of the bound known so far
+  // below 0.22 of it when it proved the box. A proof that needs more than kReach-fold is not tried.
+  const double at_center = center_value.upper();
+  if (value.upper() - at_center > kReach * -at_center) return;
   if (!form_) {
     try {
       // Expanding and compiling makes decimal constants, which needs round-to-nearest.
       NearestRounding nearest;
+      auto t0 = std::chrono::steady_clock::now();
       form_ = std::make_unique<TaylorForm>(f_, num_variables_);
+      if (std::getenv("TF_STATS")) std::fprintf(stderr, "compile %g ms order %d terms %zu\n", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count(), form_->order(), form_->num_terms());
     } catch (const std::invalid_argument&) {
       eligible_ = false;
       return;

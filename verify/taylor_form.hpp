@@ -75,6 +75,9 @@ class TaylorForm {
   std::vector<int> univariate_;
   std::vector<std::size_t> mixed_;  // the terms in two or more variables
   std::vector<Interval> side_;      // d_i's range
+  std::vector<Interval> coefficients_;  // [i * K + k - 1]: the coefficient of d_i^k
+  std::vector<int> degree_;             // of p_i
+  std::vector<double> extra_;           // curvature the product terms d_i d_j add to p_i
 };
 
 // The step of the box evaluator: the form, compiled on first use (a problem whose boxes the cheaper
@@ -84,8 +87,11 @@ class TaylorStep {
   // f: the condition; eligible: f is a polynomial (otherwise the step does nothing).
   TaylorStep(const expr::Expr& f, std::size_t num_variables, bool eligible);
   // Lowers value's upper bound to the form's bound when that is smaller. Skipped when F(c) >= 0
-  // might hold (nothing that contains c can then prove F < 0) or value is already below 0.
+  // might hold (nothing that contains c can then prove F < 0), when value is already below 0, and
+  // when a proof would need the form to shrink the gap between value's bound u and F(c) more than
+  // kReach-fold (measured: at most 1 / 0.22 when it proves). A skip never decides anything.
   void refine(const Box& box, const std::vector<double>& center, const Interval& center_value, Interval& value);
+  static constexpr double kReach = 5.0;
 
  private:
   expr::Expr f_;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <string>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -123,17 +125,50 @@ TaylorForm::TaylorForm(const expr::Expr& f, std::size_t num_variables, TaylorFor
     break;
   }
   if (order_ == 0) throw std::invalid_argument("Taylor form: too many derivatives for order 2");
+  exact_ = box_out_.empty();
+  // The slots: the terms, then every multi-index reached from one by dropping variables (where a
+  // fixed side's powers go when the form is restricted to a face).
+  std::map<std::string, int> index;  // exponents by variable, one char each
+  auto key = [&](const Term& t) {
+    std::string k(num_variables, '\0');
+    for (int v = 0; v < t.count; ++v) k[t.variable[v]] = static_cast<char>(t.exponent[v]);
+    return k;
+  };
+  slots_ = terms_;
+  for (std::size_t t = 0; t < slots_.size(); ++t) index.emplace(key(slots_[t]), static_cast<int>(t));
+  for (std::size_t t = 0; t < slots_.size(); ++t) {  // slots_ grows inside the loop
+    for (int v = 0; v < slots_[t].count; ++v) {
+      Term r;
+      for (int w = 0; w < slots_[t].count; ++w) {
+        if (w == v) continue;
+        r.variable[r.count] = slots_[t].variable[w];
+        r.exponent[r.count] = slots_[t].exponent[w];
+        ++r.count;
+      }
+      int target = -1;  // the constant
+      if (r.count > 0) {
+        const auto [it, inserted] = index.emplace(key(r), static_cast<int>(slots_.size()));
+        if (inserted) {
+          r.has_output = false;
+          slots_.push_back(r);
+        }
+        target = it->second;
+      }
+      slots_[t].dropped[v] = target;
+    }
+  }
   univariate_.assign(num_variables * (order_ + 1), -1);
-  for (std::size_t t = 0; t < terms_.size(); ++t) {
-    if (terms_[t].count == 1)
-      univariate_[terms_[t].variable[0] * (order_ + 1) + terms_[t].exponent[0]] = static_cast<int>(t);
+  for (std::size_t t = 0; t < slots_.size(); ++t) {
+    if (slots_[t].count == 1)
+      univariate_[slots_[t].variable[0] * (order_ + 1) + slots_[t].exponent[0]] = static_cast<int>(t);
     else
       mixed_.push_back(t);
   }
   side_.resize(num_variables);
-  coefficients_.resize(num_variables * order_);
-  degree_.resize(num_variables);
   extra_.resize(num_variables);
+  fixed_.resize(num_variables);
+  slope_.resize(num_variables);
+  coefficient_.resize(slots_.size());
 }
 
 double TaylorForm::upper_bound(const Box& box, const std::vector<double>& center, const Interval& center_value) {
@@ -143,18 +178,80 @@ double TaylorForm::upper_bound(const Box& box, const std::vector<double>& center
   for (std::size_t i = 0; i < n; ++i) point_[i] = Interval(center[i]);
   if (!center_out_.empty()) center_tape_.evaluate(point_.data(), center_out_.data(), center_ws_);
   if (!box_out_.empty()) box_tape_.evaluate(box.data(), box_out_.data(), box_ws_);
-  auto coefficient = [&](const Term& t) {
+  for (std::size_t s = 0; s < slots_.size(); ++s) {
+    const Term& t = slots_[s];
+    if (!t.has_output) {
+      coefficient_[s] = Interval(0.0);
+      continue;
+    }
     const Interval& d = t.at_center ? center_out_[t.output] : box_out_[t.output];
-    return t.factorial == 1 ? d : d / Interval(t.factorial);
-  };
+    coefficient_[s] = t.factorial == 1 ? d : d / Interval(t.factorial);
+  }
+  Interval constant = center_value;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double plus = box[i].upper() - center[i];  // rounded up: >= the true extent
+    const double minus = center[i] - box[i].lower();
+    if (!(plus >= 0) || !(minus >= 0)) return kInfinity;
+    side_[i] = Interval(-minus, plus, true);
+    fixed_[i] = false;
+  }
+  // Monotone sides (only where the expansion is F itself, so that its derivative is F's): where
+  // dF/dx_i has a sign on the box, sup F is on one face; d_i is fixed there and its powers move into
+  // the coefficients of the other monomials, which keeps their sign (a d_i d_j becomes the slope
+  // a d_i of d_j, added to the slope of d_j). Repeated while a round fixes a side.
+  for (int round = 0; exact_ && round < 3; ++round) {
+    for (std::size_t i = 0; i < n; ++i) slope_[i] = Interval(0.0);
+    for (std::size_t s = 0; s < slots_.size(); ++s) {
+      const Term& t = slots_[s];
+      if (coefficient_[s].lower() == 0 && coefficient_[s].upper() == 0) continue;
+      for (int v = 0; v < t.count; ++v) {
+        const std::size_t i = t.variable[v];
+        if (fixed_[i]) continue;
+        Interval g = coefficient_[s] * Interval(static_cast<double>(t.exponent[v]));
+        for (int w = 0; w < t.count; ++w)
+          g *= pow_int(side_[t.variable[w]], w == v ? t.exponent[w] - 1 : t.exponent[w]);
+        slope_[i] += g;
+      }
+    }
+    bool changed = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (fixed_[i] || is_empty(slope_[i]) || width(box[i]) == 0) continue;
+      const bool up = slope_[i].lower() >= 0, down = slope_[i].upper() <= 0;
+      if (!up && !down) continue;
+      // d_i on the face: hi - c or lo - c, enclosed.
+      const Interval at = (up ? Interval(box[i].upper()) : Interval(box[i].lower())) - Interval(center[i]);
+      fixed_[i] = true;
+      side_[i] = at;
+      changed = true;
+      for (std::size_t s = 0; s < slots_.size(); ++s) {
+        const Term& t = slots_[s];
+        for (int v = 0; v < t.count; ++v) {
+          if (t.variable[v] != i) continue;
+          const Interval moved = coefficient_[s] * pow_int(at, t.exponent[v]);
+          if (t.dropped[v] < 0) constant += moved;
+          else coefficient_[t.dropped[v]] += moved;
+          coefficient_[s] = Interval(0.0);
+        }
+      }
+    }
+    if (!changed) break;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (fixed_[i]) side_[i] = Interval(0.0);  // its powers are in the other coefficients now
+    extra_[i] = 0;
+  }
 
   const int K = order_;
   // The one-variable parts: p_i(d) = sum_k a_ik d^k, with `extra` added to a_i2.
   auto univariate_sup = [&](std::size_t i, double extra) {
-    const int degree = std::max(degree_[i], extra > 0 ? 2 : 0);
-    if (degree == 0) return 0.0;
     std::array<Interval, kMaxOrder> a, reflected;
-    for (int k = 1; k <= degree; ++k) a[k - 1] = coefficients_[i * K + k - 1];
+    int degree = extra > 0 ? 2 : 0;
+    for (int k = 1; k <= K; ++k) {
+      const int t = univariate_[i * (K + 1) + k];
+      a[k - 1] = t < 0 ? Interval(0.0) : coefficient_[t];
+      if (t >= 0 && !(a[k - 1].lower() == 0 && a[k - 1].upper() == 0)) degree = std::max(degree, k);
+    }
+    if (degree == 0) return 0.0;
     if (extra > 0) a[1] += Interval(extra);
     for (int k = 1; k <= degree; ++k) reflected[k - 1] = k % 2 == 1 ? -a[k - 1] : a[k - 1];
     const double plus = side_[i].upper(), minus = -side_[i].lower();
@@ -168,19 +265,6 @@ double TaylorForm::upper_bound(const Box& box, const std::vector<double>& center
     }
     return sup;
   };
-  for (std::size_t i = 0; i < n; ++i) {
-    const double plus = box[i].upper() - center[i];  // rounded up: >= the true extent
-    const double minus = center[i] - box[i].lower();
-    if (!(plus >= 0) || !(minus >= 0)) return kInfinity;
-    side_[i] = Interval(-minus, plus, true);
-    degree_[i] = 0;
-    extra_[i] = 0;
-    for (int k = 1; k <= K; ++k) {
-      const int t = univariate_[i * (K + 1) + k];
-      coefficients_[i * K + k - 1] = t < 0 ? Interval(0.0) : coefficient(terms_[t]);
-      if (t >= 0) degree_[i] = k;
-    }
-  }
   // Mixed terms by interval products (an even power of a side holding 0 is >= 0). A product term
   // a d_i d_j is also bounded by |a| (w d_i^2 + d_j^2 / w) / 2 for any w > 0 (w = r_j / r_i: equal
   // at the corners), which moves it into the curvature of p_i and p_j: where those are concave with
@@ -188,8 +272,9 @@ double TaylorForm::upper_bound(const Box& box, const std::vector<double>& center
   double pairs = 0, others = 0;
   bool absorbed = false;
   for (std::size_t m : mixed_) {
-    const Term& t = terms_[m];
-    const Interval a = coefficient(t);
+    const Term& t = slots_[m];
+    const Interval& a = coefficient_[m];
+    if (a.lower() == 0 && a.upper() == 0) continue;
     Interval product = a;
     for (int v = 0; v < t.count; ++v) product *= pow_int(side_[t.variable[v]], t.exponent[v]);
     if (t.count == 2 && t.exponent[0] == 1 && t.exponent[1] == 1) {
@@ -208,8 +293,8 @@ double TaylorForm::upper_bound(const Box& box, const std::vector<double>& center
       others += product.upper();
     }
   }
-  double kept = center_value.upper() + others + pairs;
-  double moved = center_value.upper() + others;
+  double kept = constant.upper() + others + pairs;
+  double moved = constant.upper() + others;
   for (std::size_t i = 0; i < n; ++i) {
     const double sup = univariate_sup(i, 0.0);
     kept += sup;

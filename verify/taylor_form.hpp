@@ -61,23 +61,28 @@ class TaylorForm {
     std::array<std::uint8_t, kMaxOrder> exponent{};
     std::uint8_t count = 0;     // distinct variables
     bool at_center = true;      // order < K (or F of degree <= K): enclosed at c; else over the box
+    bool has_output = true;     // false: a slot for moved coefficients only (starts at 0)
     std::uint32_t output = 0;   // output index in its tape
     double factorial = 1;       // a!
+    std::array<int, kMaxOrder> dropped{};  // the slot without variable v (-1: the constant)
   };
   std::size_t n_ = 0;
   int order_ = 0;
   std::vector<Term> terms_;
+  std::vector<Term> slots_;  // terms_, then the multi-indices made by dropping variables
+  bool exact_ = false;       // no order-K term over the box: the expansion is F itself
   expr::Tape center_tape_, box_tape_;
   expr::Workspace<Interval> center_ws_, box_ws_;
   Box point_;
   std::vector<Interval> center_out_, box_out_;
-  // univariate_[i * (K + 1) + k]: the term of d_i^k (an index into terms_), or -1.
+  // univariate_[i * (K + 1) + k]: the slot of d_i^k, or -1.
   std::vector<int> univariate_;
-  std::vector<std::size_t> mixed_;  // the terms in two or more variables
+  std::vector<std::size_t> mixed_;  // the slots in two or more variables
   std::vector<Interval> side_;      // d_i's range
-  std::vector<Interval> coefficients_;  // [i * K + k - 1]: the coefficient of d_i^k
-  std::vector<int> degree_;             // of p_i
-  std::vector<double> extra_;           // curvature the product terms d_i d_j add to p_i
+  std::vector<Interval> coefficient_;  // per slot
+  std::vector<Interval> slope_;        // dF/dx_i over the box, from the expansion
+  std::vector<bool> fixed_;            // side fixed on a face
+  std::vector<double> extra_;          // curvature the product terms d_i d_j add to p_i
 };
 
 // The step of the box evaluator: the form, compiled on first use (a problem whose boxes the cheaper

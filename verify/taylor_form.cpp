@@ -5,9 +5,6 @@
 #include <limits>
 #include <map>
 #include <string>
-#include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <stdexcept>
 
 #include "numerics/polynomial_form.hpp"
@@ -320,9 +317,7 @@ void TaylorStep::refine(const Box& box, const std::vector<double>& center, const
     try {
       // Expanding and compiling makes decimal constants, which needs round-to-nearest.
       NearestRounding nearest;
-      auto t0 = std::chrono::steady_clock::now();
       form_ = std::make_unique<TaylorForm>(f_, num_variables_);
-      if (std::getenv("TF_STATS")) std::fprintf(stderr, "compile %g ms order %d terms %zu\n", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count(), form_->order(), form_->num_terms());
     } catch (const std::invalid_argument&) {
       eligible_ = false;
       return;

@@ -32,6 +32,19 @@ double binomial(int n, int k) {
   return b;
 }
 
+// C(j, k) / C(degree, k) enclosed, made once (inside the caller's upward-rounding scope).
+const Interval& bernstein_weight(int degree, int j, int k) {
+  constexpr int K = TaylorForm::kMaxOrder + 1;
+  static const std::vector<Interval> table = [] {
+    std::vector<Interval> t(K * K * K, Interval(0.0));
+    for (int d = 1; d < K; ++d)
+      for (int j = 0; j <= d; ++j)
+        for (int k = 0; k <= j; ++k) t[(d * K + j) * K + k] = Interval(binomial(j, k)) / Interval(binomial(d, k));
+    return t;
+  }();
+  return table[(degree * K + j) * K + k];
+}
+
 }  // namespace
 
 double parabola_sup(double a_lo, double a_hi, double h, double minus, double plus) {
@@ -56,7 +69,7 @@ double bernstein_sup(const Interval* coefficients, int degree, double s) {
   double best = 0.0;
   for (int j = 1; j <= degree; ++j) {
     Interval b(0.0);
-    for (int k = 1; k <= j; ++k) b += c[k] * Interval(binomial(j, k)) / Interval(binomial(degree, k));
+    for (int k = 1; k <= j; ++k) b += c[k] * bernstein_weight(degree, j, k);
     if (is_empty(b)) return kInfinity;
     best = std::max(best, b.upper());
   }
@@ -166,6 +179,9 @@ TaylorForm::TaylorForm(const expr::Expr& f, std::size_t num_variables, TaylorFor
   fixed_.resize(num_variables);
   slope_.resize(num_variables);
   coefficient_.resize(slots_.size());
+  powers_.resize(num_variables * (order_ + 1));
+  UpwardRounding up;
+  for (Term& t : slots_) t.inverse_factorial = Interval(1.0) / Interval(t.factorial);
 }
 
 double TaylorForm::upper_bound(const Box& box, const std::vector<double>& center, const Interval& center_value) {
@@ -182,7 +198,7 @@ double TaylorForm::upper_bound(const Box& box, const std::vector<double>& center
       continue;
     }
     const Interval& d = t.at_center ? center_out_[t.output] : box_out_[t.output];
-    coefficient_[s] = t.factorial == 1 ? d : d / Interval(t.factorial);
+    coefficient_[s] = t.factorial == 1 ? d : d * t.inverse_factorial;
   }
   Interval constant = center_value;
   for (std::size_t i = 0; i < n; ++i) {
@@ -196,7 +212,17 @@ double TaylorForm::upper_bound(const Box& box, const std::vector<double>& center
   // dF/dx_i has a sign on the box, sup F is on one face; d_i is fixed there and its powers move into
   // the coefficients of the other monomials, which keeps their sign (a d_i d_j becomes the slope
   // a d_i of d_j, added to the slope of d_j). Repeated while a round fixes a side.
+  const int K = order_;
+  auto make_powers = [&] {
+    for (std::size_t i = 0; i < n; ++i) {
+      Interval* p = &powers_[i * (K + 1)];
+      p[0] = Interval(1.0);
+      for (int e = 1; e <= K; ++e) p[e] = e == 1 ? side_[i] : pow_int(side_[i], e);
+    }
+  };
+  auto power = [&](std::size_t i, int e) -> const Interval& { return powers_[i * (K + 1) + e]; };
   for (int round = 0; exact_ && round < 3; ++round) {
+    make_powers();
     for (std::size_t i = 0; i < n; ++i) slope_[i] = Interval(0.0);
     for (std::size_t s = 0; s < slots_.size(); ++s) {
       const Term& t = slots_[s];
@@ -206,7 +232,7 @@ double TaylorForm::upper_bound(const Box& box, const std::vector<double>& center
         if (fixed_[i]) continue;
         Interval g = coefficient_[s] * Interval(static_cast<double>(t.exponent[v]));
         for (int w = 0; w < t.count; ++w)
-          g *= pow_int(side_[t.variable[w]], w == v ? t.exponent[w] - 1 : t.exponent[w]);
+          g *= power(t.variable[w], w == v ? t.exponent[w] - 1 : t.exponent[w]);
         slope_[i] += g;
       }
     }
@@ -237,8 +263,7 @@ double TaylorForm::upper_bound(const Box& box, const std::vector<double>& center
     if (fixed_[i]) side_[i] = Interval(0.0);  // its powers are in the other coefficients now
     extra_[i] = 0;
   }
-
-  const int K = order_;
+  make_powers();
   // The one-variable parts: p_i(d) = sum_k a_ik d^k, with `extra` added to a_i2.
   auto univariate_sup = [&](std::size_t i, double extra) {
     std::array<Interval, kMaxOrder> a, reflected;
@@ -257,7 +282,7 @@ double TaylorForm::upper_bound(const Box& box, const std::vector<double>& center
     // Or the exact maximum of the quadratic part plus the higher powers' interval bounds.
     if (degree >= 2 && !is_empty(a[0]) && !is_empty(a[1])) {
       double other = parabola_sup(a[0].lower(), a[0].upper(), 2 * a[1].upper(), minus, plus);
-      for (int k = 3; k <= degree; ++k) other += (a[k - 1] * pow_int(side_[i], k)).upper();
+      for (int k = 3; k <= degree; ++k) other += (a[k - 1] * power(i, k)).upper();
       if (!std::isnan(other)) sup = std::min(sup, other);
     }
     return sup;
@@ -273,7 +298,7 @@ double TaylorForm::upper_bound(const Box& box, const std::vector<double>& center
     const Interval& a = coefficient_[m];
     if (a.lower() == 0 && a.upper() == 0) continue;
     Interval product = a;
-    for (int v = 0; v < t.count; ++v) product *= pow_int(side_[t.variable[v]], t.exponent[v]);
+    for (int v = 0; v < t.count; ++v) product *= power(t.variable[v], t.exponent[v]);
     if (t.count == 2 && t.exponent[0] == 1 && t.exponent[1] == 1) {
       pairs += product.upper();
       const std::size_t i = t.variable[0], j = t.variable[1];

@@ -64,6 +64,7 @@ class TaylorForm {
     bool has_output = true;     // false: a slot for moved coefficients only (starts at 0)
     std::uint32_t output = 0;   // output index in its tape
     double factorial = 1;       // a!
+    Interval inverse_factorial{1.0};  // 1 / a!, enclosed
     std::array<int, kMaxOrder> dropped{};  // the slot without variable v (-1: the constant)
   };
   std::size_t n_ = 0;
@@ -83,6 +84,7 @@ class TaylorForm {
   std::vector<Interval> slope_;        // dF/dx_i over the box, from the expansion
   std::vector<bool> fixed_;            // side fixed on a face
   std::vector<double> extra_;          // curvature the product terms d_i d_j add to p_i
+  std::vector<Interval> powers_;       // [i * (K + 1) + e]: d_i^e over the side
 };
 
 // The step of the box evaluator: the form, compiled on first use (a problem whose boxes the cheaper

@@ -327,7 +327,7 @@ double TaylorForm::upper_bound(const Box& box, const std::vector<double>& center
 }
 
 TaylorStep::TaylorStep(const expr::Expr& f, std::size_t num_variables, bool eligible)
-    : f_(f), num_variables_(num_variables), eligible_(eligible) {}
+    : f_(f), num_variables_(num_variables), eligible_(eligible && num_variables >= kMinVariables) {}
 
 void TaylorStep::refine(const Box& box, const std::vector<double>& center, const Interval& center_value,
                         Interval& value) {

@@ -91,7 +91,9 @@ class TaylorForm {
 // enclosures all decide never pays for it), applied only where it may prove the box.
 class TaylorStep {
  public:
-  // f: the condition; eligible: f is a polynomial (otherwise the step does nothing).
+  // f: the condition; eligible: f is a polynomial (otherwise the step does nothing). Also nothing
+  // below kMinVariables variables: on the two-variable problems measured (family n = 2, Van der
+  // Pol) it saved 15-35 % of the boxes but cost more than it saved (compiling, and each try).
   TaylorStep(const expr::Expr& f, std::size_t num_variables, bool eligible);
   // Lowers value's upper bound to the form's bound when that is smaller. Skipped when F(c) >= 0
   // might hold (nothing that contains c can then prove F < 0), when value is already below 0, and
@@ -99,6 +101,7 @@ class TaylorStep {
   // kReach-fold (measured: at most 1 / 0.22 when it proves). A skip never decides anything.
   void refine(const Box& box, const std::vector<double>& center, const Interval& center_value, Interval& value);
   static constexpr double kReach = 5.0;
+  static constexpr std::size_t kMinVariables = 3;
 
  private:
   expr::Expr f_;

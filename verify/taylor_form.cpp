@@ -1,0 +1,355 @@
+#include "verify/taylor_form.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <string>
+#include <stdexcept>
+
+#include "numerics/polynomial_form.hpp"
+
+namespace sliver::verify {
+
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// sup over e in [0, r] of a e + 1/2 h e^2, rounded upward (finite a, h, r with r >= 0). Every step
+// is monotone in the operand that is itself an upper bound, so upward rounding keeps it one.
+double one_sided_sup(double a, double h, double r) {
+  if (h >= 0) return std::max(0.0, a * r + h * r * r * 0.5);  // convex: an end of the side
+  if (a <= 0) return 0.0;                                     // decreasing from e = 0
+  // Concave with its vertex at e* = a / |h| > 0. When a >= |h| r (checked with |h| r rounded up,
+  // so it holds exactly), e* >= r and the parabola increases on the whole side.
+  if (a >= -h * r) return a * r + h * r * r * 0.5;
+  return a * a / -h * 0.5;  // the vertex value a^2 / (2 |h|), an upper bound wherever e* lies
+}
+
+double binomial(int n, int k) {
+  double b = 1;
+  for (int i = 1; i <= k; ++i) b = b * (n - k + i) / i;  // exact: small integers
+  return b;
+}
+
+// C(j, k) / C(degree, k) enclosed, made once (inside the caller's upward-rounding scope).
+const Interval& bernstein_weight(int degree, int j, int k) {
+  constexpr int K = TaylorForm::kMaxOrder + 1;
+  static const std::vector<Interval> table = [] {
+    std::vector<Interval> t(K * K * K, Interval(0.0));
+    for (int d = 1; d < K; ++d)
+      for (int j = 0; j <= d; ++j)
+        for (int k = 0; k <= j; ++k) t[(d * K + j) * K + k] = Interval(binomial(j, k)) / Interval(binomial(d, k));
+    return t;
+  }();
+  return table[(degree * K + j) * K + k];
+}
+
+}  // namespace
+
+double parabola_sup(double a_lo, double a_hi, double h, double minus, double plus) {
+  if (!std::isfinite(a_lo) || !std::isfinite(a_hi) || !std::isfinite(h) || !std::isfinite(minus) ||
+      !std::isfinite(plus))
+    return kInfinity;
+  // d >= 0 is worst with the largest slope, d = -e <= 0 with the smallest.
+  return std::max(one_sided_sup(a_hi, h, plus), one_sided_sup(-a_lo, h, minus));
+}
+
+double bernstein_sup(const Interval* coefficients, int degree, double s) {
+  if (!(s >= 0) || !std::isfinite(s) || degree < 1 || degree > TaylorForm::kMaxOrder) return kInfinity;
+  if (s == 0) return 0.0;
+  // q(s u) = sum_k c_k u^k on u in [0, 1] with c_k = a_k s^k; its Bernstein coefficients are
+  // b_j = sum_{k <= j} C(j, k) / C(degree, k) c_k, and q lies below max_j b_j (b_0 = q(0) = 0).
+  std::array<Interval, TaylorForm::kMaxOrder + 1> c;
+  Interval power(1.0);
+  for (int k = 1; k <= degree; ++k) {
+    power *= Interval(s);
+    c[k] = coefficients[k - 1] * power;
+  }
+  double best = 0.0;
+  for (int j = 1; j <= degree; ++j) {
+    Interval b(0.0);
+    for (int k = 1; k <= j; ++k) b += c[k] * bernstein_weight(degree, j, k);
+    if (is_empty(b)) return kInfinity;
+    best = std::max(best, b.upper());
+  }
+  return std::isnan(best) ? kInfinity : best;
+}
+
+TaylorForm::TaylorForm(const expr::Expr& f, std::size_t num_variables, TaylorFormOptions options)
+    : n_(num_variables) {
+  const int n = static_cast<int>(num_variables);
+  const std::vector<bool> all(num_variables, true);
+  // The derivatives by order, each multi-index made once: from a parent whose variables are all
+  // <= the one differentiated (x0 x1 from x0, never from x1).
+  struct Pending {
+    Term term;
+    expr::Expr derivative;
+    int last = 0;  // largest variable in the multi-index
+  };
+  for (int order = std::min(options.max_order, kMaxOrder); order >= 2; --order) {
+    terms_.clear();
+    std::vector<expr::Expr> center_outputs, box_outputs;
+    std::vector<Pending> level{{Term{}, f, 0}};
+    bool fits = true;
+    for (int k = 1; k <= order && fits && !level.empty(); ++k) {
+      std::vector<Pending> next;
+      for (const Pending& p : level) {
+        for (int j = p.last; j < n && fits; ++j) {
+          expr::Expr d = expr::differentiate(p.derivative, j);
+          if (d.is_zero()) continue;
+          // Of order K and not constant: F has degree > K, and D^a F is taken over the box, where
+          // its normal form is tighter. Point values need no normal form (and making it costs).
+          const bool over_box = k == order && !d.is_constant_expression();
+          if (over_box) {
+            d = expr::collect_polynomial(d, all);
+            if (d.is_zero()) continue;
+          }
+          Pending q{p.term, d, j};
+          Term& t = q.term;
+          if (t.count > 0 && t.variable[t.count - 1] == j) {
+            ++t.exponent[t.count - 1];
+          } else {
+            t.variable[t.count] = static_cast<std::uint16_t>(j);
+            t.exponent[t.count] = 1;
+            ++t.count;
+          }
+          t.factorial *= t.exponent[t.count - 1];
+          t.at_center = !over_box;
+          std::vector<expr::Expr>& outputs = t.at_center ? center_outputs : box_outputs;
+          t.output = static_cast<std::uint32_t>(outputs.size());
+          outputs.push_back(d);
+          terms_.push_back(t);
+          if (terms_.size() > options.max_terms) fits = false;
+          next.push_back(std::move(q));
+        }
+      }
+      level = std::move(next);
+    }
+    if (!fits) continue;
+    order_ = order;
+    center_tape_ = expr::Tape::compile(center_outputs, n);
+    box_tape_ = expr::Tape::compile(box_outputs, n);
+    center_out_.resize(center_outputs.size());
+    box_out_.resize(box_outputs.size());
+    break;
+  }
+  if (order_ == 0) throw std::invalid_argument("Taylor form: too many derivatives for order 2");
+  exact_ = box_out_.empty();
+  // The slots: the terms, then every multi-index reached from one by dropping variables (where a
+  // fixed side's powers go when the form is restricted to a face).
+  std::map<std::string, int> index;  // exponents by variable, one char each
+  auto key = [&](const Term& t) {
+    std::string k(num_variables, '\0');
+    for (int v = 0; v < t.count; ++v) k[t.variable[v]] = static_cast<char>(t.exponent[v]);
+    return k;
+  };
+  slots_ = terms_;
+  for (std::size_t t = 0; t < slots_.size(); ++t) index.emplace(key(slots_[t]), static_cast<int>(t));
+  for (std::size_t t = 0; t < slots_.size(); ++t) {  // slots_ grows inside the loop
+    for (int v = 0; v < slots_[t].count; ++v) {
+      Term r;
+      for (int w = 0; w < slots_[t].count; ++w) {
+        if (w == v) continue;
+        r.variable[r.count] = slots_[t].variable[w];
+        r.exponent[r.count] = slots_[t].exponent[w];
+        ++r.count;
+      }
+      int target = -1;  // the constant
+      if (r.count > 0) {
+        const auto [it, inserted] = index.emplace(key(r), static_cast<int>(slots_.size()));
+        if (inserted) {
+          r.has_output = false;
+          slots_.push_back(r);
+        }
+        target = it->second;
+      }
+      slots_[t].dropped[v] = target;
+    }
+  }
+  univariate_.assign(num_variables * (order_ + 1), -1);
+  for (std::size_t t = 0; t < slots_.size(); ++t) {
+    if (slots_[t].count == 1)
+      univariate_[slots_[t].variable[0] * (order_ + 1) + slots_[t].exponent[0]] = static_cast<int>(t);
+    else
+      mixed_.push_back(t);
+  }
+  side_.resize(num_variables);
+  extra_.resize(num_variables);
+  fixed_.resize(num_variables);
+  slope_.resize(num_variables);
+  coefficient_.resize(slots_.size());
+  powers_.resize(num_variables * (order_ + 1));
+  UpwardRounding up;
+  for (Term& t : slots_) t.inverse_factorial = Interval(1.0) / Interval(t.factorial);
+}
+
+double TaylorForm::upper_bound(const Box& box, const std::vector<double>& center, const Interval& center_value) {
+  const std::size_t n = n_;
+  if (is_empty(center_value) || box.size() != n || center.size() != n) return kInfinity;
+  point_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) point_[i] = Interval(center[i]);
+  if (!center_out_.empty()) center_tape_.evaluate(point_.data(), center_out_.data(), center_ws_);
+  if (!box_out_.empty()) box_tape_.evaluate(box.data(), box_out_.data(), box_ws_);
+  for (std::size_t s = 0; s < slots_.size(); ++s) {
+    const Term& t = slots_[s];
+    if (!t.has_output) {
+      coefficient_[s] = Interval(0.0);
+      continue;
+    }
+    const Interval& d = t.at_center ? center_out_[t.output] : box_out_[t.output];
+    coefficient_[s] = t.factorial == 1 ? d : d * t.inverse_factorial;
+  }
+  Interval constant = center_value;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double plus = box[i].upper() - center[i];  // rounded up: >= the true extent
+    const double minus = center[i] - box[i].lower();
+    if (!(plus >= 0) || !(minus >= 0)) return kInfinity;
+    side_[i] = Interval(-minus, plus, true);
+    fixed_[i] = false;
+  }
+  // Monotone sides (only where the expansion is F itself, so that its derivative is F's): where
+  // dF/dx_i has a sign on the box, sup F is on one face; d_i is fixed there and its powers move into
+  // the coefficients of the other monomials, which keeps their sign (a d_i d_j becomes the slope
+  // a d_i of d_j, added to the slope of d_j). Repeated while a round fixes a side.
+  const int K = order_;
+  auto make_powers = [&] {
+    for (std::size_t i = 0; i < n; ++i) {
+      Interval* p = &powers_[i * (K + 1)];
+      p[0] = Interval(1.0);
+      for (int e = 1; e <= K; ++e) p[e] = e == 1 ? side_[i] : pow_int(side_[i], e);
+    }
+  };
+  auto power = [&](std::size_t i, int e) -> const Interval& { return powers_[i * (K + 1) + e]; };
+  for (int round = 0; exact_ && round < 3; ++round) {
+    make_powers();
+    for (std::size_t i = 0; i < n; ++i) slope_[i] = Interval(0.0);
+    for (std::size_t s = 0; s < slots_.size(); ++s) {
+      const Term& t = slots_[s];
+      if (coefficient_[s].lower() == 0 && coefficient_[s].upper() == 0) continue;
+      for (int v = 0; v < t.count; ++v) {
+        const std::size_t i = t.variable[v];
+        if (fixed_[i]) continue;
+        Interval g = coefficient_[s] * Interval(static_cast<double>(t.exponent[v]));
+        for (int w = 0; w < t.count; ++w)
+          g *= power(t.variable[w], w == v ? t.exponent[w] - 1 : t.exponent[w]);
+        slope_[i] += g;
+      }
+    }
+    bool changed = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (fixed_[i] || is_empty(slope_[i]) || width(box[i]) == 0) continue;
+      const bool up = slope_[i].lower() >= 0, down = slope_[i].upper() <= 0;
+      if (!up && !down) continue;
+      // d_i on the face: hi - c or lo - c, enclosed.
+      const Interval at = (up ? Interval(box[i].upper()) : Interval(box[i].lower())) - Interval(center[i]);
+      fixed_[i] = true;
+      side_[i] = at;
+      changed = true;
+      for (std::size_t s = 0; s < slots_.size(); ++s) {
+        const Term& t = slots_[s];
+        for (int v = 0; v < t.count; ++v) {
+          if (t.variable[v] != i) continue;
+          const Interval moved = coefficient_[s] * pow_int(at, t.exponent[v]);
+          if (t.dropped[v] < 0) constant += moved;
+          else coefficient_[t.dropped[v]] += moved;
+          coefficient_[s] = Interval(0.0);
+        }
+      }
+    }
+    if (!changed) break;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (fixed_[i]) side_[i] = Interval(0.0);  // its powers are in the other coefficients now
+    extra_[i] = 0;
+  }
+  make_powers();
+  // The one-variable parts: p_i(d) = sum_k a_ik d^k, with `extra` added to a_i2.
+  auto univariate_sup = [&](std::size_t i, double extra) {
+    std::array<Interval, kMaxOrder> a, reflected;
+    int degree = extra > 0 ? 2 : 0;
+    for (int k = 1; k <= K; ++k) {
+      const int t = univariate_[i * (K + 1) + k];
+      a[k - 1] = t < 0 ? Interval(0.0) : coefficient_[t];
+      if (t >= 0 && !(a[k - 1].lower() == 0 && a[k - 1].upper() == 0)) degree = std::max(degree, k);
+    }
+    if (degree == 0) return 0.0;
+    if (extra > 0) a[1] += Interval(extra);
+    for (int k = 1; k <= degree; ++k) reflected[k - 1] = k % 2 == 1 ? -a[k - 1] : a[k - 1];
+    const double plus = side_[i].upper(), minus = -side_[i].lower();
+    // p_i(d) on [0, plus] and, with d = -e, on e in [0, minus].
+    double sup = std::max(bernstein_sup(a.data(), degree, plus), bernstein_sup(reflected.data(), degree, minus));
+    // Or the exact maximum of the quadratic part plus the higher powers' interval bounds.
+    if (degree >= 2 && !is_empty(a[0]) && !is_empty(a[1])) {
+      double other = parabola_sup(a[0].lower(), a[0].upper(), 2 * a[1].upper(), minus, plus);
+      for (int k = 3; k <= degree; ++k) other += (a[k - 1] * power(i, k)).upper();
+      if (!std::isnan(other)) sup = std::min(sup, other);
+    }
+    return sup;
+  };
+  // Mixed terms by interval products (an even power of a side holding 0 is >= 0). A product term
+  // a d_i d_j is also bounded by |a| (w d_i^2 + d_j^2 / w) / 2 for any w > 0 (w = r_j / r_i: equal
+  // at the corners), which moves it into the curvature of p_i and p_j: where those are concave with
+  // their vertex inside the side, that is tighter than the constant |a| r_i r_j.
+  double pairs = 0, others = 0;
+  bool absorbed = false;
+  for (std::size_t m : mixed_) {
+    const Term& t = slots_[m];
+    const Interval& a = coefficient_[m];
+    if (a.lower() == 0 && a.upper() == 0) continue;
+    Interval product = a;
+    for (int v = 0; v < t.count; ++v) product *= power(t.variable[v], t.exponent[v]);
+    if (t.count == 2 && t.exponent[0] == 1 && t.exponent[1] == 1) {
+      pairs += product.upper();
+      const std::size_t i = t.variable[0], j = t.variable[1];
+      const double r_i = mag(side_[i]), r_j = mag(side_[j]);
+      if (r_i > 0 && r_j > 0 && !is_empty(a)) {
+        const double w = r_j / r_i;
+        extra_[i] += mag(a) * w * 0.5;
+        extra_[j] += mag(a) / w * 0.5;
+        absorbed = true;
+      } else {
+        others += product.upper();
+      }
+    } else {
+      others += product.upper();
+    }
+  }
+  double kept = constant.upper() + others + pairs;
+  double moved = constant.upper() + others;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double sup = univariate_sup(i, 0.0);
+    kept += sup;
+    moved += absorbed ? (extra_[i] > 0 ? univariate_sup(i, extra_[i]) : sup) : 0.0;
+  }
+  const double bound = absorbed ? std::min(kept, moved) : kept;
+  return std::isnan(bound) || std::isnan(kept) ? kInfinity : bound;
+}
+
+TaylorStep::TaylorStep(const expr::Expr& f, std::size_t num_variables, bool eligible)
+    : f_(f), num_variables_(num_variables), eligible_(eligible && num_variables >= kMinVariables) {}
+
+void TaylorStep::refine(const Box& box, const std::vector<double>& center, const Interval& center_value,
+                        Interval& value) {
+  if (!eligible_ || is_empty(value) || value.upper() < 0 || is_empty(center_value) || !(center_value.upper() < 0))
+    return;
+  // The form's bound u_t lies above F(c) too; on the polynomial conditions measured (the scaling
+  // family n = 2..6, Van der Pol) it never shrank the excess u - F(c) of the bound known so far
+  // below 0.22 of it when it proved the box. A proof that needs more than kReach-fold is not tried.
+  const double at_center = center_value.upper();
+  if (value.upper() - at_center > kReach * -at_center) return;
+  if (!form_) {
+    try {
+      // Expanding and compiling makes decimal constants, which needs round-to-nearest.
+      NearestRounding nearest;
+      form_ = std::make_unique<TaylorForm>(f_, num_variables_);
+    } catch (const std::invalid_argument&) {
+      eligible_ = false;
+      return;
+    }
+  }
+  const double u = form_->upper_bound(box, center, center_value);
+  if (u < value.upper()) value = Interval(value.lower(), std::max(value.lower(), u), true);
+}
+
+}  // namespace sliver::verify

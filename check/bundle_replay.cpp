@@ -140,7 +140,7 @@ void check_positivity_shape(const Json& cert) {
     }
 }
 
-// Both certificates are about the same W on the same states.
+// Both certificates are about the same W on the same region of the same states.
 void check_same_function(const Json& positivity, const Json& decrease) {
   const Json& p = field(positivity, "problem", "positivity");
   const Json& d = field(decrease, "problem", "decrease");
@@ -155,6 +155,9 @@ void check_same_function(const Json& positivity, const Json& decrease) {
   const Json none = Json::array();
   if ((p.contains("exclude") ? p.at("exclude") : none) != (d.contains("exclude") ? d.at("exclude") : none))
     throw Rejected{"the two certificates have different exclude boxes"};
+  // A constraint would prove the decrease on part of the region only, a diffusion another claim.
+  if (!empty_or_absent(d, "constraints")) throw Rejected{"decrease: the problem has constraints"};
+  if (!empty_or_absent(d, "diffusion")) throw Rejected{"decrease: the problem has a diffusion"};
 }
 
 // Replays one member certificate; it must be a confirmed verify certificate with status proved.

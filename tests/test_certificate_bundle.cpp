@@ -113,6 +113,13 @@ TEST_CASE("tampered certificate bundles are rejected naming the member") {
     }));
     CHECK(why.find("not a homogeneous polynomial") != std::string::npos);
   }
+  SECTION("a decrease proved on part of the region only") {
+    const std::string why = rejection(tampered([](Json& m) {
+      m[1]["decrease"]["problem"]["constraints"] = Json::array({"z1 - 0.9"});
+    }));
+    CHECK(why.find("member 1") != std::string::npos);
+    CHECK(why.find("decrease: the problem has constraints") != std::string::npos);
+  }
   SECTION("a decrease certificate whose claim the leaves do not carry") {
     const std::string why = rejection(tampered([](Json& m) {
       Json& rho = m[0]["decrease"]["problem"]["params"][2];

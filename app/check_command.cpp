@@ -22,20 +22,26 @@ struct CheckOptions {
   std::size_t max_boxes_per_leaf = 4096;
 };
 
+int print_rejection(const std::string& failure) {
+  std::cerr << "sliver check: rejected: " << failure << "\n";
+  std::cout << "certificate: rejected\n";
+  return 1;
+}
+
+void print_cost(std::size_t bytes, std::size_t leaves, double seconds, double proof_seconds) {
+  std::cout << "bytes per leaf: " << format_double(leaves ? static_cast<double>(bytes) / static_cast<double>(leaves) : 0.0)
+            << "\n"
+            << "replay seconds: " << format_double(seconds) << " (proof: " << format_double(proof_seconds) << ")\n";
+}
+
 int report_bundle(const check::BundleReport& r, std::size_t bytes) {
-  if (!r.confirmed) {
-    std::cerr << "sliver check: rejected: " << r.failure << "\n";
-    std::cout << "certificate: rejected\n";
-    return 1;
-  }
+  if (!r.confirmed) return print_rejection(r.failure);
   std::cout << "certificate: confirmed (bundle " << r.kind << ": " << r.members << " members, "
             << r.certificates << " certificates proved)\n"
             << "covered: " << format_double(r.covered_fraction) << " of the paved box\n"
             << "leaves: " << r.leaves << "\n"
-            << "checker boxes: " << r.checker_boxes << "\n"
-            << "bytes per leaf: " << format_double(r.leaves ? static_cast<double>(bytes) / static_cast<double>(r.leaves) : 0.0)
-            << "\n"
-            << "replay seconds: " << format_double(r.seconds) << " (proof: " << format_double(r.proof_seconds) << ")\n";
+            << "checker boxes: " << r.checker_boxes << "\n";
+  print_cost(bytes, r.leaves, r.seconds, r.proof_seconds);
   return kExitOk;
 }
 
@@ -61,18 +67,12 @@ int run_check(const CheckOptions& o) {
     std::cerr << "sliver check: " << o.file << ": " << e.what() << "\n";
     return kExitBadInput;
   }
-  if (!r.confirmed) {
-    std::cerr << "sliver check: rejected: " << r.failure << "\n";
-    std::cout << "certificate: rejected\n";
-    return 1;
-  }
+  if (!r.confirmed) return print_rejection(r.failure);
   std::cout << "certificate: confirmed (" << r.command << ": " << r.status << ")\n"
             << "leaves: " << r.leaves << " (" << r.counts[0] << " proved, " << r.counts[1] + r.counts[5] << " refuted, "
             << r.counts[2] << " excluded, " << r.counts[3] << " constraint, " << r.counts[4] << " undecided)\n"
-            << "checker boxes: " << r.checker_boxes << " (" << r.split_leaves << " leaves split further)\n"
-            << "bytes per leaf: " << format_double(r.leaves ? static_cast<double>(text.size()) / static_cast<double>(r.leaves) : 0.0)
-            << "\n"
-            << "replay seconds: " << format_double(r.seconds) << " (proof: " << format_double(r.proof_seconds) << ")\n";
+            << "checker boxes: " << r.checker_boxes << " (" << r.split_leaves << " leaves split further)\n";
+  print_cost(text.size(), r.leaves, r.seconds, r.proof_seconds);
   return kExitOk;
 }
 

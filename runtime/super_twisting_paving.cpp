@@ -27,13 +27,13 @@ struct Paver {
     return k1_hi < least - 0.02;
   }
 
-  bool certify(double a, double b, double c, double d) {
+  // With record_certificates, `kept` receives the box's two replayable certificates.
+  bool certify(double a, double b, double c, double d, QuarticBoxCertificates& kept) {
     const SuperTwistingQuartic f = super_twisting_quartic_box(o.L, a, b, c, d, 100);
     if (!(f.sampled_margin > 0) || !(f.sampled_min > 0)) return false;
     CertificateOptions co;
     co.max_boxes = o.max_boxes;
     co.threads = 1;
-    QuarticBoxCertificates kept;
     ++out.verifier_calls;
     LoopProblem dec;
     dec.problem = super_twisting_quartic_gain_problem(f, o.L, a, b, c, d);
@@ -45,12 +45,7 @@ struct Paver {
     co.replay = o.record_certificates ? &kept.positivity : nullptr;
     const Certificate positive = certify_loop(super_twisting_quartic_positivity(f, super_twisting_quartic_positivity_rate(f)), co);
     out.seconds += positive.result.seconds;
-    if (positive.result.status != verify::CertificateStatus::proved) return false;
-    if (o.record_certificates) {
-      kept.box = out.boxes.size();  // the index pave() gives the box next
-      out.certificates.push_back(std::move(kept));
-    }
-    return true;
+    return positive.result.status == verify::CertificateStatus::proved;
   }
 
   void pave(double a, double b, double c, double d) {
@@ -58,7 +53,12 @@ struct Paver {
       out.boxes.push_back({a, b, c, d, QuarticBoxClass::skipped_unstable});
       return;
     }
-    if (certify(a, b, c, d)) {
+    QuarticBoxCertificates kept;
+    if (certify(a, b, c, d, kept)) {
+      if (o.record_certificates) {
+        kept.box = out.boxes.size();
+        out.certificates.push_back(std::move(kept));
+      }
       out.boxes.push_back({a, b, c, d, QuarticBoxClass::certified});
       return;
     }

@@ -31,7 +31,9 @@ BoxEvaluator::BoxEvaluator(const CompiledCondition& condition, EnclosureOptions 
       options_(options),
       constraint_ws_(condition.constraints.size()),
       dense_affine_(condition.num_variables <= DenseAffine::kMaxSymbols && polynomial_tape(condition.value)),
-      taylor_(condition.condition, condition.num_variables, options.taylor && polynomial_tape(condition.value)) {}
+      taylor_(condition.taylor ? condition.taylor
+                               : std::make_shared<const SharedTaylorForm>(condition.condition, condition.num_variables),
+              condition.num_variables, options.taylor && polynomial_tape(condition.value)) {}
 
 bool BoxEvaluator::defined_on(const Box& box) {
   return domain_holds(condition_.domain, box, guard_values_, guard_ws_);
@@ -113,6 +115,10 @@ bool BoxEvaluator::affine_can_decide(const BoxEnclosure& e) const {
 void BoxEvaluator::refine_with_affine(const Box& box, BoxEnclosure& e) {
   if (!options_.affine || condition_.single_use || is_empty(e.value) || e.value.upper() < 0) return;
   if (!affine_can_decide(e)) return;
+  // After the exact Taylor form the affine bound never proved a box it had left (the scaling family
+  // n = 2..6 and Van der Pol: it was tried on 9593 boxes at n = 6, 301 at n = 4, 60 at n = 2 and
+  // on Van der Pol, and proved none).
+  if (taylor_.tried() && taylor_.exact()) return;
   const std::size_t n = box.size();
   if (dense_affine_ && n <= DenseAffine::kMaxSymbols) {
     // One coefficient per variable and one accumulated error: O(n) per operation, no allocation.

@@ -1,4 +1,5 @@
 #include "verify/ito_problem.hpp"
+#include "verify/taylor_form.hpp"
 
 #include <stdexcept>
 
@@ -125,6 +126,7 @@ CompiledCondition compile_condition(const ItoProblem& problem) {
         {parse_in(problem, problem.constraints[k], "constraints[" + std::to_string(k) + "]")}, num_vars));
   c.region = std::make_shared<const RegionContractor>(problem);
   c.positive_definite = compile_positive_definite(problem);
+  c.taylor = std::make_shared<const SharedTaylorForm>(c.condition, c.num_variables);
   return c;
 }
 

@@ -57,6 +57,7 @@ struct ItoProblem {
 
 class RegionContractor;
 struct PositiveDefiniteTapes;
+class SharedTaylorForm;
 
 // F and its derivatives, compiled once. Variables: the states in order, then the parameters.
 struct CompiledCondition {
@@ -77,6 +78,9 @@ struct CompiledCondition {
   // V's compiled pieces for the positive definiteness check (verify/positive_definite); null: each
   // run compiles its own.
   std::shared_ptr<const PositiveDefiniteTapes> positive_definite;
+  // F's Taylor form (verify/taylor_form), compiled by the first run that needs it and then shared by
+  // the later runs; null: each run makes its own.
+  std::shared_ptr<const SharedTaylorForm> taylor;
 };
 
 // V as an expression over the states then the parameters (V itself, or 1/2 x^T P x).

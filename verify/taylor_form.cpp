@@ -130,12 +130,12 @@ TaylorForm::TaylorForm(const expr::Expr& f, std::size_t num_variables, TaylorFor
     order_ = order;
     center_tape_ = expr::Tape::compile(center_outputs, n);
     box_tape_ = expr::Tape::compile(box_outputs, n);
-    center_out_.resize(center_outputs.size());
-    box_out_.resize(box_outputs.size());
+    num_center_outputs_ = center_outputs.size();
+    num_box_outputs_ = box_outputs.size();
     break;
   }
   if (order_ == 0) throw std::invalid_argument("Taylor form: too many derivatives for order 2");
-  exact_ = box_out_.empty();
+  exact_ = num_box_outputs_ == 0;
   // The slots: the terms, then every multi-index reached from one by dropping variables (where a
   // fixed side's powers go when the form is restricted to a face).
   std::map<std::string, int> index;  // exponents by variable, one char each
@@ -174,23 +174,34 @@ TaylorForm::TaylorForm(const expr::Expr& f, std::size_t num_variables, TaylorFor
     else
       mixed_.push_back(t);
   }
-  side_.resize(num_variables);
-  extra_.resize(num_variables);
-  fixed_.resize(num_variables);
-  slope_.resize(num_variables);
-  coefficient_.resize(slots_.size());
-  powers_.resize(num_variables * (order_ + 1));
   UpwardRounding up;
   for (Term& t : slots_) t.inverse_factorial = Interval(1.0) / Interval(t.factorial);
 }
 
-double TaylorForm::upper_bound(const Box& box, const std::vector<double>& center, const Interval& center_value) {
+double TaylorForm::upper_bound(const Box& box, const std::vector<double>& center, const Interval& center_value,
+                               Scratch& scratch) const {
   const std::size_t n = n_;
   if (is_empty(center_value) || box.size() != n || center.size() != n) return kInfinity;
-  point_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) point_[i] = Interval(center[i]);
-  if (!center_out_.empty()) center_tape_.evaluate(point_.data(), center_out_.data(), center_ws_);
-  if (!box_out_.empty()) box_tape_.evaluate(box.data(), box_out_.data(), box_ws_);
+  std::vector<Interval>& side_ = scratch.side;
+  std::vector<double>& extra_ = scratch.extra;
+  std::vector<bool>& fixed_ = scratch.fixed;
+  std::vector<Interval>& slope_ = scratch.slope;
+  std::vector<Interval>& coefficient_ = scratch.coefficient;
+  std::vector<Interval>& powers_ = scratch.powers;
+  std::vector<Interval>& center_out_ = scratch.center_out;
+  std::vector<Interval>& box_out_ = scratch.box_out;
+  side_.resize(n);
+  extra_.resize(n);
+  fixed_.resize(n);
+  slope_.resize(n);
+  coefficient_.resize(slots_.size());
+  powers_.resize(n * (order_ + 1));
+  center_out_.resize(num_center_outputs_);
+  box_out_.resize(num_box_outputs_);
+  scratch.point.resize(n);
+  for (std::size_t i = 0; i < n; ++i) scratch.point[i] = Interval(center[i]);
+  if (!center_out_.empty()) center_tape_.evaluate(scratch.point.data(), center_out_.data(), scratch.center_ws);
+  if (!box_out_.empty()) box_tape_.evaluate(box.data(), box_out_.data(), scratch.box_ws);
   for (std::size_t s = 0; s < slots_.size(); ++s) {
     const Term& t = slots_[s];
     if (!t.has_output) {
@@ -326,11 +337,25 @@ double TaylorForm::upper_bound(const Box& box, const std::vector<double>& center
   return std::isnan(bound) || std::isnan(kept) ? kInfinity : bound;
 }
 
-TaylorStep::TaylorStep(const expr::Expr& f, std::size_t num_variables, bool eligible)
-    : f_(f), num_variables_(num_variables), eligible_(eligible && num_variables >= kMinVariables) {}
+const TaylorForm* SharedTaylorForm::get() const {
+  std::call_once(once_, [&] {
+    try {
+      // Expanding and compiling makes decimal constants, which needs round-to-nearest.
+      NearestRounding nearest;
+      form_ = std::make_unique<const TaylorForm>(f_, num_variables_);
+    } catch (const std::invalid_argument&) {
+      form_.reset();  // too many derivatives: the step stays off
+    }
+  });
+  return form_.get();
+}
+
+TaylorStep::TaylorStep(std::shared_ptr<const SharedTaylorForm> form, std::size_t num_variables, bool eligible)
+    : form_(std::move(form)), num_variables_(num_variables), eligible_(eligible && form_ != nullptr) {}
 
 void TaylorStep::refine(const Box& box, const std::vector<double>& center, const Interval& center_value,
                         Interval& value) {
+  tried_ = false;
   if (!eligible_ || is_empty(value) || value.upper() < 0 || is_empty(center_value) || !(center_value.upper() < 0))
     return;
   // The form's bound u_t lies above F(c) too; on the polynomial conditions measured (the scaling
@@ -338,17 +363,16 @@ void TaylorStep::refine(const Box& box, const std::vector<double>& center, const
   // below 0.22 of it when it proved the box. A proof that needs more than kReach-fold is not tried.
   const double at_center = center_value.upper();
   if (value.upper() - at_center > kReach * -at_center) return;
-  if (!form_) {
-    try {
-      // Expanding and compiling makes decimal constants, which needs round-to-nearest.
-      NearestRounding nearest;
-      form_ = std::make_unique<TaylorForm>(f_, num_variables_);
-    } catch (const std::invalid_argument&) {
+  if (!compiled_) {
+    compiled_ = form_->get();
+    if (!compiled_ || compiled_->num_variables() != num_variables_) {
+      compiled_ = nullptr;
       eligible_ = false;
       return;
     }
   }
-  const double u = form_->upper_bound(box, center, center_value);
+  tried_ = true;
+  const double u = compiled_->upper_bound(box, center, center_value, scratch_);
   if (u < value.upper()) value = Interval(value.lower(), std::max(value.lower(), u), true);
 }
 

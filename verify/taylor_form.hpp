@@ -26,6 +26,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "numerics/expression.hpp"
@@ -47,12 +48,34 @@ class TaylorForm {
   // when no order >= 2 fits the budget.
   TaylorForm(const expr::Expr& f, std::size_t num_variables, TaylorFormOptions options = {});
 
+  // The per-evaluation storage (tape workspaces and per-box vectors): one per thread, so that one
+  // compiled form serves every thread.
+  struct Scratch {
+    expr::Workspace<Interval> center_ws, box_ws;
+    Box point;
+    std::vector<Interval> center_out, box_out;
+    std::vector<Interval> side;         // d_i's range
+    std::vector<Interval> coefficient;  // per slot
+    std::vector<Interval> slope;        // dF/dx_i over the box, from the expansion
+    std::vector<bool> fixed;            // side fixed on a face
+    std::vector<double> extra;          // curvature the product terms d_i d_j add to p_i
+    std::vector<Interval> powers;       // [i * (K + 1) + e]: d_i^e over the side
+  };
+
   // Upper bound of F over `box` from the expansion at `center` (a point of the box, double
   // coordinates) with F(center) enclosed in `center_value`.
-  double upper_bound(const Box& box, const std::vector<double>& center, const Interval& center_value);
+  double upper_bound(const Box& box, const std::vector<double>& center, const Interval& center_value,
+                     Scratch& scratch) const;
+  // The same with storage of the form's own (not for concurrent use).
+  double upper_bound(const Box& box, const std::vector<double>& center, const Interval& center_value) {
+    return upper_bound(box, center, center_value, own_);
+  }
+  // Whether the expansion is F itself (F of degree <= order()): no remainder term over the box.
+  bool exact() const { return exact_; }
 
   int order() const { return order_; }
   std::size_t num_terms() const { return terms_.size(); }
+  std::size_t num_variables() const { return n_; }
 
  private:
   // One nonzero derivative D^a F / a!: up to K (variable, exponent) pairs.
@@ -73,41 +96,55 @@ class TaylorForm {
   std::vector<Term> slots_;  // terms_, then the multi-indices made by dropping variables
   bool exact_ = false;       // no order-K term over the box: the expansion is F itself
   expr::Tape center_tape_, box_tape_;
-  expr::Workspace<Interval> center_ws_, box_ws_;
-  Box point_;
-  std::vector<Interval> center_out_, box_out_;
+  std::size_t num_center_outputs_ = 0, num_box_outputs_ = 0;
   // univariate_[i * (K + 1) + k]: the slot of d_i^k, or -1.
   std::vector<int> univariate_;
   std::vector<std::size_t> mixed_;  // the slots in two or more variables
-  std::vector<Interval> side_;      // d_i's range
-  std::vector<Interval> coefficient_;  // per slot
-  std::vector<Interval> slope_;        // dF/dx_i over the box, from the expansion
-  std::vector<bool> fixed_;            // side fixed on a face
-  std::vector<double> extra_;          // curvature the product terms d_i d_j add to p_i
-  std::vector<Interval> powers_;       // [i * (K + 1) + e]: d_i^e over the side
+  Scratch own_;
+};
+
+// A condition's Taylor form, compiled on first use and then shared: by the threads of a run and by
+// every run on the same compiled condition (a paving or a bisection runs the verifier many times).
+// Thread-safe.
+class SharedTaylorForm {
+ public:
+  SharedTaylorForm(expr::Expr f, std::size_t num_variables) : f_(std::move(f)), num_variables_(num_variables) {}
+  // The form, compiled by the first caller; null when no order >= 2 fits the budget.
+  const TaylorForm* get() const;
+
+ private:
+  expr::Expr f_;
+  std::size_t num_variables_;
+  mutable std::once_flag once_;
+  mutable std::unique_ptr<const TaylorForm> form_;
 };
 
 // The step of the box evaluator: the form, compiled on first use (a problem whose boxes the cheaper
 // enclosures all decide never pays for it), applied only where it may prove the box.
 class TaylorStep {
  public:
-  // f: the condition; eligible: f is a polynomial (otherwise the step does nothing). Also nothing
-  // below kMinVariables variables: on the two-variable problems measured (family n = 2, Van der
-  // Pol) it saved 15-35 % of the boxes but cost more than it saved (compiling, and each try).
-  TaylorStep(const expr::Expr& f, std::size_t num_variables, bool eligible);
+  // form: the condition's shared form; eligible: the condition is a polynomial (otherwise the step
+  // does nothing).
+  TaylorStep(std::shared_ptr<const SharedTaylorForm> form, std::size_t num_variables, bool eligible);
   // Lowers value's upper bound to the form's bound when that is smaller. Skipped when F(c) >= 0
   // might hold (nothing that contains c can then prove F < 0), when value is already below 0, and
   // when a proof would need the form to shrink the gap between value's bound u and F(c) more than
   // kReach-fold (measured: at most 1 / 0.22 when it proves). A skip never decides anything.
   void refine(const Box& box, const std::vector<double>& center, const Interval& center_value, Interval& value);
   static constexpr double kReach = 5.0;
-  static constexpr std::size_t kMinVariables = 3;
+
+  // Whether the last refine computed the form's bound (the affine step then has nothing to add
+  // when the form is exact: see BoxEvaluator::refine_with_affine).
+  bool tried() const { return tried_; }
+  bool exact() const { return compiled_ && compiled_->exact(); }
 
  private:
-  expr::Expr f_;
+  std::shared_ptr<const SharedTaylorForm> form_;
   std::size_t num_variables_ = 0;
   bool eligible_ = false;
-  std::unique_ptr<TaylorForm> form_;
+  bool tried_ = false;
+  const TaylorForm* compiled_ = nullptr;
+  TaylorForm::Scratch scratch_;
 };
 
 // sup over d in [-minus, plus] (minus, plus >= 0) of a d + 1/2 h d^2 for every a in [a_lo, a_hi]

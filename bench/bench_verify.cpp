@@ -2,8 +2,9 @@
 // counted), boxes processed, with all enclosures versus the natural interval extension only, and with
 // 1 versus 2 threads; the largest certified Van der Pol level c by bisection; the Itô paving; the
 // scaling family bench/scaling/family_nN.json (N = 2..8 states): boxes, seconds per box, and the growth
-// of the box count per added state (boxes(N) / boxes(N - 1)), on 1 and 2 threads; and, for N = 5,
-// the box count and cost per box with each enclosure switched off.
+// of the box count per added state (boxes(N) / boxes(N - 1)), on 1 and 2 threads; for N = 5, the box
+// count and cost per box with each enclosure switched off; and for N = 2, 4, 5 the same with the region
+// contraction off, deciding only, or shrinking.
 // Run: build/bench/bench_verify --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -41,9 +42,11 @@ std::string vanderpol_at_level(const std::string& c) {
   return text;
 }
 
-void certify(benchmark::State& state, const std::string& text, verify::EnclosureOptions enclosure, int threads) {
+void certify(benchmark::State& state, const std::string& text, verify::EnclosureOptions enclosure, int threads,
+             verify::RegionContraction contraction = verify::RegionContraction::shrink) {
   const Problem p = load(text);
   verify::CertifyOptions o;
+  o.contraction = contraction;
   o.min_width = p.problem.min_width;
   o.quiet = true;
   o.threads = threads;
@@ -131,6 +134,16 @@ void BM_Family_enclosures(benchmark::State& state) {
       benchmark::Counter(state.counters["boxes"], benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
+// What the region contraction buys: family n = range(0) on one thread with it off (range(1) = 0),
+// deciding only (1) or also shrinking the box the condition is evaluated on (2, the default).
+void BM_Family_contraction(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const auto mode = static_cast<verify::RegionContraction>(state.range(1));
+  certify(state, family_text(n), verify::EnclosureOptions{}, 1, mode);
+  state.counters["s_per_box"] =
+      benchmark::Counter(state.counters["boxes"], benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
 void BM_ItoPaving_1e4(benchmark::State& state) {
   const Problem p = load(app::builtin_spec_text("ito-scalar-pave"));
   verify::PaveOptions o;
@@ -162,4 +175,5 @@ BENCHMARK(BM_VanDerPol_largest_c)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Family)->ArgNames({"n", "threads"})->ArgsProduct({{2, 3, 4, 5, 6}, {1, 2}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Family)->ArgNames({"n", "threads"})->ArgsProduct({{7, 8}, {1, 2}})->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Family_enclosures)->ArgNames({"n", "affine_centered"})->ArgsProduct({{5}, {0, 1, 2, 3}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Family_contraction)->ArgNames({"n", "contraction"})->ArgsProduct({{2, 4, 5}, {0, 1, 2}})->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -45,12 +45,20 @@ Loaded spec(const std::string& states, const std::string& exclude, const std::st
 }  // namespace
 
 TEST_CASE("region contraction never removes a point of the region (scaling family, MPFR points)") {
-  for (int n : {3, 5}) {
-    const Loaded l = load(read_text(std::string(SLIVER_SOURCE_DIR) + "/bench/scaling/family_n" + std::to_string(n) + ".json"));
+  std::vector<Loaded> problems;
+  for (int n : {3, 5})
+    problems.push_back(
+        load(read_text(std::string(SLIVER_SOURCE_DIR) + "/bench/scaling/family_n" + std::to_string(n) + ".json")));
+  // An off-centre ellipse with linear terms and a parameter in a product (all of degree 2).
+  problems.push_back(load(R"({"states": {"x": [-2, 2], "y": [-2, 2]}, "params": {"p": [0, 1]},
+      "drift": ["-x", "-y"], "V": "x^2",
+      "constraints": ["(x - 0.3)^2 + 0.5*x*y + y^2 + 0.2*y + 0.1*p*x - 1"]})"));
+  for (std::size_t which = 0; which < problems.size(); ++which) {
+    const Loaded& l = problems[which];
     RegionContractor contractor(l.problem);
     REQUIRE(contractor.num_constraints() == 1);
     const Box root = initial_box(l.problem);
-    std::mt19937_64 rng(42 + n);
+    std::mt19937_64 rng(45 + 2 * which);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     std::size_t emptied = 0, shrunk = 0, points_in_region = 0;
     UpwardRounding up;

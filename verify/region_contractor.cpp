@@ -65,6 +65,41 @@ Interval power_preimage(const Interval& a, const Interval& z, int n) {
 
 }  // namespace
 
+// h's coefficients when h is a polynomial of total degree <= 2 (its second derivatives constants);
+// null otherwise. Each coefficient is a constant expression, enclosed in interval arithmetic.
+std::shared_ptr<const RegionContractor::QuadraticForm> RegionContractor::quadratic_form(const Expr& h,
+                                                                                        std::size_t n) {
+  auto form = std::make_shared<QuadraticForm>();
+  for (std::size_t v = 0; v < n; ++v)
+    if (h.depends_on(static_cast<int>(v))) form->vars.push_back(static_cast<std::uint32_t>(v));
+  const std::size_t m = form->vars.size();
+  std::vector<Expr> outputs{h};
+  std::vector<Expr> first(m);
+  for (std::size_t j = 0; j < m; ++j) {
+    first[j] = expr::differentiate(h, static_cast<int>(form->vars[j]));
+    outputs.push_back(first[j]);
+  }
+  for (std::size_t j = 0; j < m; ++j) {
+    for (std::size_t k = j; k < m; ++k) {
+      const Expr d2 = expr::differentiate(first[j], static_cast<int>(form->vars[k]));
+      if (!d2.is_constant_expression()) return nullptr;
+      outputs.push_back(j == k ? expr::constant("0.5") * d2 : d2);
+    }
+  }
+  // At x = 0: h(0) = c0, dh/dx_j(0) = l_j; the second derivatives are constants.
+  const std::vector<Interval> values = expr::evaluate_intervals(expr::Tape::compile(outputs, static_cast<int>(n)),
+                                                                std::vector<Interval>(n, Interval(0.0)));
+  for (const Interval& v : values)
+    if (is_empty(v) || !std::isfinite(v.lower()) || !std::isfinite(v.upper())) return nullptr;
+  form->c0 = values[0];
+  form->linear.assign(values.begin() + 1, values.begin() + 1 + static_cast<std::ptrdiff_t>(m));
+  form->quadratic.assign(m * m, Interval(0.0));
+  std::size_t at = 1 + m;
+  for (std::size_t j = 0; j < m; ++j)
+    for (std::size_t k = j; k < m; ++k) form->quadratic[j * m + k] = values[at++];
+  return form;
+}
+
 // Flattens e into nodes (post-order, each shared node once); false when e uses an op not built here.
 bool RegionContractor::flatten(const Expr& e, Nodes& nodes) {
   std::unordered_map<const void*, std::uint32_t> index;
@@ -109,7 +144,8 @@ RegionContractor::RegionContractor(const ItoProblem& problem, int max_rounds)
     if (!e.is_total()) continue;
     Constraint c;
     if (!flatten(e, c.nodes) || c.nodes.back().op == Op::constant) continue;
-    for (std::size_t v = 0; v < names.size(); ++v) {
+    c.form = quadratic_form(e, names.size());
+    for (std::size_t v = 0; v < names.size() && !c.form; ++v) {
       const int iv = static_cast<int>(v);
       if (!e.depends_on(iv)) continue;
       const Expr d1 = expr::collect_polynomial(expr::differentiate(e, iv), all);
@@ -211,15 +247,7 @@ RegionContractor::Revise RegionContractor::revise(const Constraint& c, Box& box)
   return Revise::narrowed;
 }
 
-bool RegionContractor::solve_quadratic(const Constraint& c, const Quadratic& q, Box& box) {
-  const Interval side = box[q.var];
-  scratch_ = box;
-  scratch_[q.var] = Interval(0.0);
-  const Interval r = forward(c.nodes, scratch_);
-  const Interval b = forward(q.first, scratch_);
-  const Interval a2 = forward(q.second, scratch_);
-  if (is_empty(r) || is_empty(b) || is_empty(a2)) return true;
-  const Interval a = a2 * Interval(0.5);
+bool RegionContractor::cut_side(const Interval& a, const Interval& b, const Interval& r, Interval& side) {
   // For x >= 0 the smallest value of a x^2 + b x + r over the coefficient boxes is
   // a.lo x^2 + b.lo x + r.lo (b.hi for x <= 0): a point of the region makes it <= 0.
   if (!(a.lower() > 0) || !std::isfinite(a.lower()) || !std::isfinite(b.lower()) || !std::isfinite(b.upper()) ||
@@ -238,7 +266,54 @@ bool RegionContractor::solve_quadratic(const Constraint& c, const Quadratic& q, 
   const Interval pos = intersect(intersect(side, Interval(0.0, kInf)), between_roots(b.lower()));
   const Interval neg = intersect(intersect(side, Interval(-kInf, 0.0)), between_roots(b.upper()));
   if (is_empty(pos) && is_empty(neg)) return false;
-  box[q.var] = is_empty(pos) ? neg : is_empty(neg) ? pos : hull(pos, neg);
+  side = is_empty(pos) ? neg : is_empty(neg) ? pos : hull(pos, neg);
+  return true;
+}
+
+bool RegionContractor::solve_quadratic(const Constraint& c, const Quadratic& q, Box& box) {
+  scratch_ = box;
+  scratch_[q.var] = Interval(0.0);
+  const Interval r = forward(c.nodes, scratch_);
+  const Interval b = forward(q.first, scratch_);
+  const Interval a2 = forward(q.second, scratch_);
+  if (is_empty(r) || is_empty(b) || is_empty(a2)) return true;
+  return cut_side(a2 * Interval(0.5), b, r, box[q.var]);
+}
+
+bool RegionContractor::solve_quadratic_form(const QuadraticForm& form, Box& box) {
+  const std::size_t m = form.vars.size();
+  auto x = [&](std::size_t j) -> Interval& { return box[form.vars[j]]; };
+  // terms_[j * m + k] = q_jk x_j x_k (q_jj x_j^2 for j = k), terms_[m * m + j] = l_j x_j.
+  terms_.resize(m * m + m);
+  auto update = [&](std::size_t j) {
+    for (std::size_t k = 0; k < m; ++k) {
+      const std::size_t lo = std::min(j, k), hi = std::max(j, k);
+      const Interval& q = form.quadratic[lo * m + hi];
+      terms_[lo * m + hi] = lo == hi ? q * sqr(x(j)) : q * (x(lo) * x(hi));
+    }
+    terms_[m * m + j] = form.linear[j] * x(j);
+  };
+  for (std::size_t j = 0; j < m; ++j) {
+    if (is_empty(x(j))) return true;
+    update(j);
+  }
+  for (std::size_t i = 0; i < m; ++i) {
+    const Interval& a = form.quadratic[i * m + i];
+    if (!(a.lower() > 0)) continue;
+    // h = a x_i^2 + b x_i + r with b, r over the other sides.
+    Interval b = form.linear[i], r = form.c0;
+    for (std::size_t j = 0; j < m; ++j) {
+      if (j == i) continue;
+      b += form.quadratic[std::min(i, j) * m + std::max(i, j)] * x(j);
+      r += terms_[m * m + j];
+      for (std::size_t k = j; k < m; ++k)
+        if (k != i) r += terms_[j * m + k];
+    }
+    if (is_empty(b) || is_empty(r)) continue;
+    const Interval before = x(i);
+    if (!cut_side(a, b, r, x(i))) return false;
+    if (x(i).lower() != before.lower() || x(i).upper() != before.upper()) update(i);
+  }
   return true;
 }
 
@@ -271,9 +346,14 @@ bool RegionContractor::contract(Box& box) {
       const Revise r = revise(c, box);
       if (r == Revise::empty) return false;
       // A constraint met on the whole box cuts nothing off.
-      if (r == Revise::narrowed)
-        for (const Quadratic& q : c.quadratics)
-          if (!solve_quadratic(c, q, box)) return false;
+      if (r == Revise::narrowed) {
+        if (c.form) {
+          if (!solve_quadratic_form(*c.form, box)) return false;
+        } else {
+          for (const Quadratic& q : c.quadratics)
+            if (!solve_quadratic(c, q, box)) return false;
+        }
+      }
       for (std::size_t i = 0; i < box.size(); ++i) shrunk = shrunk || width(box[i]) < 0.9 * widths_[i];
     }
     widths_.resize(box.size());

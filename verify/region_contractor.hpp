@@ -15,7 +15,9 @@
 // with a, b, r polynomials in the other variables (their interval enclosures A, B, R over the box), a
 // point of the region has  A.lo x^2 + B.lo x + R.lo <= 0  (x >= 0) or  A.lo x^2 + B.hi x + R.lo <= 0
 // (x <= 0), and side i is cut to the hull of those roots (interval-rounded). Unlike the projections
-// of the sum, this keeps the cross terms x_i x_j exact in x_i, which matters for V = x^T P x.
+// of the sum, this keeps the cross terms x_i x_j exact in x_i, which matters for V = x^T P x. When the
+// constraint has total degree <= 2 (a quadratic V), A, B and R are sums of its monomials' values over
+// the box, each product made once per box, instead of three evaluations of polynomials per variable.
 // Only constraints defined everywhere (Expr::is_total) made of + - * neg sqr pow_int exp are used;
 // others are left to the branch and bound's own test (a missing projection only weakens the contraction).
 // Every bound is outward rounded: call from inside an UpwardRounding scope. One contractor per thread.
@@ -71,15 +73,31 @@ class RegionContractor {
     std::uint32_t var = 0;
     Nodes first, second;  // dh/dx_i and d2h/dx_i^2, collected
   };
+  // h of total degree <= 2: h = c0 + sum_j l_j x_j + sum_{j <= k} q_jk x_j x_k, the coefficients
+  // enclosed. Then the coefficients of each x_i come from the monomials' values, which costs far
+  // less than evaluating h and its derivatives once per variable.
+  struct QuadraticForm {
+    std::vector<std::uint32_t> vars;  // the variables h depends on; j, k below index this list
+    Interval c0;
+    std::vector<Interval> linear;     // l_j
+    std::vector<Interval> quadratic;  // q_jk at j * m + k, j <= k (m = vars.size())
+  };
   struct Constraint {
     Nodes nodes;
     std::vector<Quadratic> quadratics;
+    std::shared_ptr<const QuadraticForm> form;  // null: h has degree > 2
   };
+  static std::shared_ptr<const QuadraticForm> quadratic_form(const expr::Expr& h, std::size_t n);
   // Flattens e into nodes; false when e uses an op not built here.
   static bool flatten(const expr::Expr& e, Nodes& nodes);
   // Forward evaluation over box (values_ then holds every node's value); empty: some node is empty.
   Interval forward(const Nodes& nodes, const Box& box);
   bool solve_quadratic(const Constraint& c, const Quadratic& q, Box& box);
+  // The same cut, A x_i^2 + B x_i + R <= 0 with A, B, R enclosed over the other sides; false when no
+  // point of the side is left.
+  static bool cut_side(const Interval& a, const Interval& b, const Interval& r, Interval& side);
+  // Every side's cut from a QuadraticForm; false: the box holds no point of the region.
+  bool solve_quadratic_form(const QuadraticForm& form, Box& box);
   enum class Revise { empty, satisfied, narrowed };
   // One HC4-revise of constraint c on box: proved empty, met on the whole box, or (maybe) narrowed.
   Revise revise(const Constraint& c, Box& box);
@@ -99,6 +117,7 @@ class RegionContractor {
   std::vector<Interval> values_;  // node values of the current revise (reused)
   std::vector<double> widths_;    // side widths before a revise (reused)
   Box scratch_;                   // the box with x_i = 0 (reused)
+  std::vector<Interval> terms_;   // q_jk x_j x_k over the box (QuadraticForm cuts; reused)
 };
 
 }  // namespace sliver::verify

@@ -60,20 +60,30 @@ double bernstein_sup(const Interval* coefficients, int degree, double s) {
   if (s == 0) return 0.0;
   // q(s u) = sum_k c_k u^k on u in [0, 1] with c_k = a_k s^k; its Bernstein coefficients are
   // b_j = sum_{k <= j} C(j, k) / C(degree, k) c_k, and q lies below max_j b_j (b_0 = q(0) = 0).
-  std::array<Interval, TaylorForm::kMaxOrder + 1> c;
-  Interval power(1.0);
+  // Only upper bounds are needed, so each is one upward-rounded product of doubles (the CPU rounds
+  // upward here) instead of an interval product: sup (a s^k) is a.hi times an upper bound of s^k when
+  // a.hi >= 0, else times a lower bound; sup (w c) over a positive weight w is w.hi c.hi or w.lo c.hi.
+  std::array<double, TaylorForm::kMaxOrder + 1> c_hi;
+  double power_hi = 1.0, minus_power_lo = -1.0;  // s^k <= power_hi, s^k >= -minus_power_lo
   for (int k = 1; k <= degree; ++k) {
-    power *= Interval(s);
-    c[k] = coefficients[k - 1] * power;
+    const Interval& a = coefficients[k - 1];
+    if (is_empty(a)) return kInfinity;
+    power_hi *= s;
+    minus_power_lo *= s;  // rounded up: -minus_power_lo is rounded down
+    const double hi = a.upper();
+    c_hi[k] = hi >= 0 ? hi * power_hi : hi * -minus_power_lo;
   }
   double best = 0.0;
   for (int j = 1; j <= degree; ++j) {
-    Interval b(0.0);
-    for (int k = 1; k <= j; ++k) b += c[k] * bernstein_weight(degree, j, k);
-    if (is_empty(b)) return kInfinity;
-    best = std::max(best, b.upper());
+    double b = 0.0;
+    for (int k = 1; k <= j; ++k) {
+      const Interval& w = bernstein_weight(degree, j, k);
+      b += c_hi[k] >= 0 ? w.upper() * c_hi[k] : w.lower() * c_hi[k];
+    }
+    if (std::isnan(b)) return kInfinity;
+    best = std::max(best, b);
   }
-  return std::isnan(best) ? kInfinity : best;
+  return best;
 }
 
 TaylorForm::TaylorForm(const expr::Expr& f, std::size_t num_variables, TaylorFormOptions options)

@@ -242,8 +242,10 @@ double TaylorForm::upper_bound(const Box& box, const std::vector<double>& center
     }
   };
   auto power = [&](std::size_t i, int e) -> const Interval& { return powers_[i * (K + 1) + e]; };
+  bool powers_current = false;  // powers_ were made from side_ as it is now
   for (int round = 0; exact_ && round < 3; ++round) {
     make_powers();
+    powers_current = true;
     for (std::size_t i = 0; i < n; ++i) slope_[i] = Interval(0.0);
     for (std::size_t s = 0; s < slots_.size(); ++s) {
       const Term& t = slots_[s];
@@ -251,9 +253,11 @@ double TaylorForm::upper_bound(const Box& box, const std::vector<double>& center
       for (int v = 0; v < t.count; ++v) {
         const std::size_t i = t.variable[v];
         if (fixed_[i]) continue;
-        Interval g = coefficient_[s] * Interval(static_cast<double>(t.exponent[v]));
-        for (int w = 0; w < t.count; ++w)
-          g *= power(t.variable[w], w == v ? t.exponent[w] - 1 : t.exponent[w]);
+        Interval g = t.exponent[v] == 1 ? coefficient_[s] : coefficient_[s] * Interval(static_cast<double>(t.exponent[v]));
+        for (int w = 0; w < t.count; ++w) {
+          const int e = w == v ? t.exponent[w] - 1 : t.exponent[w];
+          if (e > 0) g *= power(t.variable[w], e);
+        }
         slope_[i] += g;
       }
     }
@@ -264,14 +268,17 @@ double TaylorForm::upper_bound(const Box& box, const std::vector<double>& center
       if (!up && !down) continue;
       // d_i on the face: hi - c or lo - c, enclosed.
       const Interval at = (up ? Interval(box[i].upper()) : Interval(box[i].lower())) - Interval(center[i]);
+      std::array<Interval, kMaxOrder + 1> at_power;
+      for (int e = 1; e <= K; ++e) at_power[e] = e == 1 ? at : pow_int(at, e);
       fixed_[i] = true;
       side_[i] = at;
       changed = true;
+      powers_current = false;
       for (std::size_t s = 0; s < slots_.size(); ++s) {
         const Term& t = slots_[s];
         for (int v = 0; v < t.count; ++v) {
           if (t.variable[v] != i) continue;
-          const Interval moved = coefficient_[s] * pow_int(at, t.exponent[v]);
+          const Interval moved = coefficient_[s] * at_power[t.exponent[v]];
           if (t.dropped[v] < 0) constant += moved;
           else coefficient_[t.dropped[v]] += moved;
           coefficient_[s] = Interval(0.0);
@@ -284,7 +291,7 @@ double TaylorForm::upper_bound(const Box& box, const std::vector<double>& center
     if (fixed_[i]) side_[i] = Interval(0.0);  // its powers are in the other coefficients now
     extra_[i] = 0;
   }
-  make_powers();
+  if (!powers_current) make_powers();
   // The one-variable parts: p_i(d) = sum_k a_ik d^k, with `extra` added to a_i2.
   auto univariate_sup = [&](std::size_t i, double extra) {
     std::array<Interval, kMaxOrder> a, reflected;

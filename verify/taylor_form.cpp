@@ -192,6 +192,7 @@ double TaylorForm::upper_bound(const Box& box, const std::vector<double>& center
                                Scratch& scratch) const {
   const std::size_t n = n_;
   if (is_empty(center_value) || box.size() != n || center.size() != n) return kInfinity;
+  // Per-call storage lives in the caller's scratch, so that one compiled form is shared read-only.
   std::vector<Interval>& side_ = scratch.side;
   std::vector<double>& extra_ = scratch.extra;
   std::vector<bool>& fixed_ = scratch.fixed;

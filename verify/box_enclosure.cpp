@@ -33,7 +33,7 @@ BoxEvaluator::BoxEvaluator(const CompiledCondition& condition, EnclosureOptions 
       dense_affine_(condition.num_variables <= DenseAffine::kMaxSymbols && polynomial_tape(condition.value)),
       taylor_(condition.taylor ? condition.taylor
                                : std::make_shared<const SharedTaylorForm>(condition.condition, condition.num_variables),
-              condition.num_variables, options.taylor && polynomial_tape(condition.value)) {}
+              options.taylor && polynomial_tape(condition.value)) {}
 
 bool BoxEvaluator::defined_on(const Box& box) {
   return domain_holds(condition_.domain, box, guard_values_, guard_ws_);

@@ -1,11 +1,11 @@
 #include "verify/ito_problem.hpp"
-#include "verify/taylor_form.hpp"
 
 #include <stdexcept>
 
 #include "numerics/polynomial_form.hpp"
 #include "verify/positive_definite.hpp"
 #include "verify/region_contractor.hpp"
+#include "verify/taylor_form.hpp"
 
 namespace sliver::verify {
 

@@ -368,8 +368,8 @@ const TaylorForm* SharedTaylorForm::get() const {
   return form_.get();
 }
 
-TaylorStep::TaylorStep(std::shared_ptr<const SharedTaylorForm> form, std::size_t num_variables, bool eligible)
-    : form_(std::move(form)), num_variables_(num_variables), eligible_(eligible && form_ != nullptr) {}
+TaylorStep::TaylorStep(std::shared_ptr<const SharedTaylorForm> form, bool eligible)
+    : form_(std::move(form)), eligible_(eligible && form_ != nullptr) {}
 
 void TaylorStep::refine(const Box& box, const std::vector<double>& center, const Interval& center_value,
                         Interval& value) {
@@ -383,8 +383,7 @@ void TaylorStep::refine(const Box& box, const std::vector<double>& center, const
   if (value.upper() - at_center > kReach * -at_center) return;
   if (!compiled_) {
     compiled_ = form_->get();
-    if (!compiled_ || compiled_->num_variables() != num_variables_) {
-      compiled_ = nullptr;
+    if (!compiled_) {
       eligible_ = false;
       return;
     }

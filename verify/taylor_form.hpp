@@ -75,7 +75,6 @@ class TaylorForm {
 
   int order() const { return order_; }
   std::size_t num_terms() const { return terms_.size(); }
-  std::size_t num_variables() const { return n_; }
 
  private:
   // One nonzero derivative D^a F / a!: up to K (variable, exponent) pairs.
@@ -125,7 +124,7 @@ class TaylorStep {
  public:
   // form: the condition's shared form; eligible: the condition is a polynomial (otherwise the step
   // does nothing).
-  TaylorStep(std::shared_ptr<const SharedTaylorForm> form, std::size_t num_variables, bool eligible);
+  TaylorStep(std::shared_ptr<const SharedTaylorForm> form, bool eligible);
   // Lowers value's upper bound to the form's bound when that is smaller. Skipped when F(c) >= 0
   // might hold (nothing that contains c can then prove F < 0), when value is already below 0, and
   // when a proof would need the form to shrink the gap between value's bound u and F(c) more than
@@ -140,7 +139,6 @@ class TaylorStep {
 
  private:
   std::shared_ptr<const SharedTaylorForm> form_;
-  std::size_t num_variables_ = 0;
   bool eligible_ = false;
   bool tried_ = false;
   const TaylorForm* compiled_ = nullptr;

@@ -3,8 +3,9 @@
 // 1 versus 2 threads; the largest certified Van der Pol level c by bisection; the Itô paving; the
 // scaling family bench/scaling/family_nN.json (N = 2..8 states): boxes, seconds per box, and the growth
 // of the box count per added state (boxes(N) / boxes(N - 1)), on 1 and 2 threads; for N = 5, the box
-// count and cost per box with each enclosure switched off; and for N = 2, 4, 5 the same with the region
-// contraction off, deciding only, or shrinking.
+// count and cost per box with each enclosure switched off; for N = 2, 4, 5 the same with the region
+// contraction off, deciding only, or shrinking; and for N = 2, 4, 6 with the Taylor step's
+// constraint multipliers off or on.
 // Run: build/bench/bench_verify --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -144,6 +145,17 @@ void BM_Family_contraction(benchmark::State& state) {
       benchmark::Counter(state.counters["boxes"], benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
+// What the Taylor step's constraint multipliers buy: family n = range(0) on one thread with them
+// off (range(1) = 0) or on (1, the default).
+void BM_Family_multipliers(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  verify::EnclosureOptions enclosure;
+  enclosure.multipliers = state.range(1) != 0;
+  certify(state, family_text(n), enclosure, 1);
+  state.counters["s_per_box"] =
+      benchmark::Counter(state.counters["boxes"], benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
 void BM_ItoPaving_1e4(benchmark::State& state) {
   const Problem p = load(app::builtin_spec_text("ito-scalar-pave"));
   verify::PaveOptions o;
@@ -176,4 +188,5 @@ BENCHMARK(BM_Family)->ArgNames({"n", "threads"})->ArgsProduct({{2, 3, 4, 5, 6}, 
 BENCHMARK(BM_Family)->ArgNames({"n", "threads"})->ArgsProduct({{7, 8}, {1, 2}})->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Family_enclosures)->ArgNames({"n", "affine_centered"})->ArgsProduct({{5}, {0, 1, 2, 3}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Family_contraction)->ArgNames({"n", "contraction"})->ArgsProduct({{2, 4, 5}, {0, 1, 2}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Family_multipliers)->ArgNames({"n", "multipliers"})->ArgsProduct({{2, 4, 6}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

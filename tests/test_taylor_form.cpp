@@ -2,7 +2,8 @@
 // (parabola, Bernstein) against MPFR values at sampled points, including the exact vertex of a
 // concave parabola; its inclusion of random polynomials on random boxes (orders 2..4, degrees up to
 // 5 so that the order-K terms are taken over the box), checked in 256-bit MPFR at corners and random
-// points; and, in the verifier, the same verdict with fewer boxes on a scaling-family problem, on
+// points; its region bound with multipliers of a constraint, checked at the sampled points where
+// the constraint holds; and, in the verifier, the same verdict with fewer boxes on a scaling-family problem, on
 // any thread count, with the proof re-checked by sampling.
 #include <catch2/catch.hpp>
 
@@ -166,6 +167,66 @@ TEST_CASE("the Taylor form encloses random polynomials on random boxes (MPFR at 
   CHECK(tighter > boxes / 2);
   WARN("Taylor form: " << checks << " MPFR checks, tighter than the natural extension on " << tighter << " of "
                        << boxes << " boxes");
+}
+
+TEST_CASE("the region bound with multipliers holds wherever the constraints hold (MPFR at sampled points)") {
+  // F - lambda h >= F where h <= 0: the bound must lie above F at every sampled point of the box
+  // with h <= 0 (and may lie below F elsewhere). Boxes straddle h = 0 so that the multipliers act.
+  std::mt19937_64 rng(20261218);
+  std::uniform_real_distribution<double> u(-1.5, 1.5), unit(0, 1);
+  const std::vector<std::string> vars{"x", "y", "z"};
+  int checks = 0, lowered = 0, boxes = 0;
+  for (int trial = 0; trial < 150; ++trial) {
+    const std::string f_text = random_polynomial(rng, 3 + trial % 9, 1 + trial % 4);
+    // An ellipsoid-like constraint with a random centre and a random linear part.
+    std::ostringstream h_text;
+    h_text << "0." << 1 + trial % 9 << "*(x - " << unit(rng) << ")^2 + 0." << 1 + (trial / 9) % 9 << "*y^2 + z^2 + "
+           << u(rng) << "*x*y - " << 0.2 + unit(rng);
+    INFO(f_text << " with " << h_text.str() << " <= 0");
+    const expr::Expr f = expr::parse_expression(f_text, vars), h = expr::parse_expression(h_text.str(), vars);
+    const expr::Tape f_tape = expr::Tape::compile({f}, 3), h_tape = expr::Tape::compile({h}, 3);
+    TaylorForm form(f, 3, TaylorFormOptions{}, {h});
+    REQUIRE(form.num_multipliers() == 1);
+    TaylorForm::Scratch scratch;
+    expr::Workspace<Interval> ws;
+    for (int b = 0; b < 6; ++b) {
+      Box box(3);
+      std::vector<double> center(3);
+      double region_bound, plain_bound;
+      {
+        UpwardRounding up;
+        for (std::size_t i = 0; i < 3; ++i) {
+          const double lo = u(rng) * 0.8, w = (b % 3 == 0 ? 0.05 : 1.0) * unit(rng);
+          box[i] = Interval(lo, lo + w, true);
+          center[i] = midpoint(box[i]);
+        }
+        Box point(3);
+        for (std::size_t i = 0; i < 3; ++i) point[i] = Interval(center[i]);
+        Interval at_center;
+        f_tape.evaluate(point.data(), &at_center, ws);
+        region_bound = form.region_upper_bound(box, center, at_center, scratch);
+        plain_bound = form.upper_bound(box, center, at_center, scratch);
+      }
+      REQUIRE(region_bound <= plain_bound);
+      ++boxes;
+      if (region_bound < plain_bound) ++lowered;
+      MpfrPrecision precision(256);
+      for (int p = 0; p < 60; ++p) {
+        std::vector<MpfrFloat> x(3);
+        for (std::size_t i = 0; i < 3; ++i) {
+          const double t = p < 8 ? ((p >> i) & 1) : unit(rng);
+          x[i] = MpfrFloat(box[i].lower()) + (MpfrFloat(box[i].upper()) - MpfrFloat(box[i].lower())) * t;
+        }
+        if (h_tape.evaluate(x)[0] > 0) continue;  // outside the region: no claim
+        ++checks;
+        REQUIRE(f_tape.evaluate(x)[0] <= MpfrFloat(region_bound));
+      }
+    }
+  }
+  // The multipliers must act on some of the boxes the plain bound does not prove.
+  CHECK(lowered > boxes / 20);
+  WARN("region bound: " << checks << " MPFR checks in the region, below the plain bound on " << lowered << " of "
+                        << boxes << " boxes");
 }
 
 TEST_CASE("a concave quadratic's maximum on a box is found exactly") {

@@ -24,6 +24,15 @@ bool polynomial_tape(const expr::Tape& tape) {
   return true;
 }
 
+// value := value intersected with a (an enclosure of F over the box). value's upper bound may hold
+// only over the box's part in the region (the Taylor step's multipliers), and lie below a: an empty
+// intersection then says that part is empty, and value is kept.
+void narrow(Interval& value, const Interval& a) {
+  if (is_empty(a)) return;
+  const Interval both = intersect(value, a);
+  if (!is_empty(both)) value = both;
+}
+
 }  // namespace
 
 BoxEvaluator::BoxEvaluator(const CompiledCondition& condition, EnclosureOptions options)
@@ -33,7 +42,7 @@ BoxEvaluator::BoxEvaluator(const CompiledCondition& condition, EnclosureOptions 
       dense_affine_(condition.num_variables <= DenseAffine::kMaxSymbols && polynomial_tape(condition.value)),
       taylor_(condition.taylor ? condition.taylor
                                : std::make_shared<const SharedTaylorForm>(condition.condition, condition.num_variables),
-              options.taylor && polynomial_tape(condition.value)) {}
+              options.taylor && polynomial_tape(condition.value), options.multipliers) {}
 
 bool BoxEvaluator::defined_on(const Box& box) {
   return domain_holds(condition_.domain, box, guard_values_, guard_ws_);
@@ -126,8 +135,7 @@ void BoxEvaluator::refine_with_affine(const Box& box, BoxEnclosure& e) {
     for (std::size_t i = 0; i < n; ++i) dense_inputs_[i] = DenseAffine::input(box[i], i);
     DenseAffine out;
     condition_.value.evaluate(dense_inputs_.data(), &out, dense_ws_);
-    const Interval a = out.to_interval();
-    if (!is_empty(a)) e.value = intersect(e.value, a);
+    narrow(e.value, out.to_interval());
     return;
   }
   AffineNoiseScope scope(n + 1);
@@ -135,8 +143,7 @@ void BoxEvaluator::refine_with_affine(const Box& box, BoxEnclosure& e) {
   for (std::size_t i = 0; i < n; ++i) affine_inputs_[i] = Affine::from_interval(box[i], i + 1);
   Affine out;
   condition_.value.evaluate(affine_inputs_.data(), &out, affine_ws_);
-  const Interval a = out.to_interval();
-  if (!is_empty(a)) e.value = intersect(e.value, a);
+  narrow(e.value, out.to_interval());
 }
 
 }  // namespace sliver::verify

@@ -21,10 +21,15 @@ struct EnclosureOptions {
   bool affine = true;    // affine arithmetic on F
   bool centered = true;  // mean-value form F(c) + G(B)(B - c), and the monotonicity reduction
   bool taylor = true;     // polynomial F: its Taylor expansion at the midpoint (verify/taylor_form.hpp)
+  // The Taylor step bounds F only over the box's part in the region, with multipliers of the
+  // polynomial constraints (TaylorForm::region_upper_bound).
+  bool multipliers = true;
 };
 
 struct BoxEnclosure {
-  Interval value;                  // encloses F over the box
+  // Encloses F over the box; with EnclosureOptions::multipliers its upper bound may hold only over
+  // the box's part in the region (which is all a proof needs).
+  Interval value;
   std::vector<Interval> gradient;  // encloses dF/dv over the box (natural extension)
   Interval center_value;           // F at the box midpoint (an enclosure of the exact value)
   std::vector<double> center;      // that midpoint

@@ -282,7 +282,11 @@ CertifyResult certify_ito_condition(const ItoProblem& problem, const CompiledCon
         const RegionContraction contraction = options.tree && options.contraction == RegionContraction::shrink
                                                   ? RegionContraction::decide
                                                   : options.contraction;
-        return BoxProcessor(problem, condition, options.enclosure, options.min_width, contraction, contractor);
+        // A recorded tree is replayed by the checker with its own enclosures, which bound F over the
+        // whole leaf: the multipliers' region-only bounds are then left out.
+        EnclosureOptions enclosure = options.enclosure;
+        if (options.tree) enclosure.multipliers = false;
+        return BoxProcessor(problem, condition, enclosure, options.min_width, contraction, contractor);
       });
   auto decide = [](BoxProcessor& p, const Box& b) { return p.process(b); };
   if (executor.is_worker()) {

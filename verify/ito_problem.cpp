@@ -121,12 +121,14 @@ CompiledCondition compile_condition(const ItoProblem& problem) {
   std::vector<expr::Expr> outputs{f};
   for (int k = 0; k < num_vars; ++k) outputs.push_back(expr::differentiate(f, k));
   c.value_and_gradient = expr::Tape::compile(outputs, num_vars);
-  for (std::size_t k = 0; k < problem.constraints.size(); ++k)
-    c.constraints.push_back(expr::Tape::compile(
-        {parse_in(problem, problem.constraints[k], "constraints[" + std::to_string(k) + "]")}, num_vars));
+  std::vector<expr::Expr> constraints;
+  for (std::size_t k = 0; k < problem.constraints.size(); ++k) {
+    constraints.push_back(parse_in(problem, problem.constraints[k], "constraints[" + std::to_string(k) + "]"));
+    c.constraints.push_back(expr::Tape::compile({constraints.back()}, num_vars));
+  }
   c.region = std::make_shared<const RegionContractor>(problem);
   c.positive_definite = compile_positive_definite(problem);
-  c.taylor = std::make_shared<const SharedTaylorForm>(c.condition, c.num_variables);
+  c.taylor = std::make_shared<const SharedTaylorForm>(c.condition, c.num_variables, std::move(constraints));
   return c;
 }
 

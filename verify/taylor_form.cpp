@@ -86,68 +86,98 @@ double bernstein_sup(const Interval* coefficients, int degree, double s) {
   return best;
 }
 
-TaylorForm::TaylorForm(const expr::Expr& f, std::size_t num_variables, TaylorFormOptions options)
-    : n_(num_variables) {
-  const int n = static_cast<int>(num_variables);
-  const std::vector<bool> all(num_variables, true);
-  // The derivatives by order, each multi-index made once: from a parent whose variables are all
-  // <= the one differentiated (x0 x1 from x0, never from x1).
+namespace {
+
+// Every nonzero derivative D^a f of order 1..order of f (a polynomial), each multi-index made once:
+// from a parent whose variables are all <= the one differentiated (x0 x1 from x0, never from x1).
+// A derivative of order `order` that is not constant goes to box_outputs (taken over the box, in its
+// normal form) unless `exact_only`, which then fails; so do more than max_terms derivatives.
+template <class TermT>
+bool enumerate_derivatives(const expr::Expr& f, int n, int order, std::size_t max_terms, bool exact_only,
+                           std::vector<TermT>& terms, std::vector<expr::Expr>& center_outputs,
+                           std::vector<expr::Expr>& box_outputs) {
   struct Pending {
-    Term term;
+    TermT term;
     expr::Expr derivative;
     int last = 0;  // largest variable in the multi-index
   };
+  const std::vector<bool> all(static_cast<std::size_t>(n), true);
+  std::vector<Pending> level{{TermT{}, f, 0}};
+  for (int k = 1; k <= order && !level.empty(); ++k) {
+    std::vector<Pending> next;
+    for (const Pending& p : level) {
+      for (int j = p.last; j < n; ++j) {
+        expr::Expr d = expr::differentiate(p.derivative, j);
+        if (d.is_zero()) continue;
+        // Of order K and not constant: f has degree > K, and D^a f is taken over the box, where
+        // its normal form is tighter. Point values need no normal form (and making it costs).
+        const bool over_box = k == order && !d.is_constant_expression();
+        if (over_box) {
+          if (exact_only) return false;
+          d = expr::collect_polynomial(d, all);
+          if (d.is_zero()) continue;
+        }
+        Pending q{p.term, d, j};
+        TermT& t = q.term;
+        if (t.count > 0 && t.variable[t.count - 1] == j) {
+          ++t.exponent[t.count - 1];
+        } else {
+          t.variable[t.count] = static_cast<std::uint16_t>(j);
+          t.exponent[t.count] = 1;
+          ++t.count;
+        }
+        t.factorial *= t.exponent[t.count - 1];
+        t.at_center = !over_box;
+        std::vector<expr::Expr>& outputs = t.at_center ? center_outputs : box_outputs;
+        t.output = static_cast<std::uint32_t>(outputs.size());
+        outputs.push_back(d);
+        terms.push_back(t);
+        if (terms.size() > max_terms) return false;
+        next.push_back(std::move(q));
+      }
+    }
+    level = std::move(next);
+  }
+  return true;
+}
+
+}  // namespace
+
+TaylorForm::TaylorForm(const expr::Expr& f, std::size_t num_variables, TaylorFormOptions options,
+                       const std::vector<expr::Expr>& constraints)
+    : n_(num_variables) {
+  const int n = static_cast<int>(num_variables);
+  std::vector<expr::Expr> center_outputs, box_outputs;
   for (int order = std::min(options.max_order, kMaxOrder); order >= 2; --order) {
     terms_.clear();
-    std::vector<expr::Expr> center_outputs, box_outputs;
-    std::vector<Pending> level{{Term{}, f, 0}};
-    bool fits = true;
-    for (int k = 1; k <= order && fits && !level.empty(); ++k) {
-      std::vector<Pending> next;
-      for (const Pending& p : level) {
-        for (int j = p.last; j < n && fits; ++j) {
-          expr::Expr d = expr::differentiate(p.derivative, j);
-          if (d.is_zero()) continue;
-          // Of order K and not constant: F has degree > K, and D^a F is taken over the box, where
-          // its normal form is tighter. Point values need no normal form (and making it costs).
-          const bool over_box = k == order && !d.is_constant_expression();
-          if (over_box) {
-            d = expr::collect_polynomial(d, all);
-            if (d.is_zero()) continue;
-          }
-          Pending q{p.term, d, j};
-          Term& t = q.term;
-          if (t.count > 0 && t.variable[t.count - 1] == j) {
-            ++t.exponent[t.count - 1];
-          } else {
-            t.variable[t.count] = static_cast<std::uint16_t>(j);
-            t.exponent[t.count] = 1;
-            ++t.count;
-          }
-          t.factorial *= t.exponent[t.count - 1];
-          t.at_center = !over_box;
-          std::vector<expr::Expr>& outputs = t.at_center ? center_outputs : box_outputs;
-          t.output = static_cast<std::uint32_t>(outputs.size());
-          outputs.push_back(d);
-          terms_.push_back(t);
-          if (terms_.size() > options.max_terms) fits = false;
-          next.push_back(std::move(q));
-        }
-      }
-      level = std::move(next);
-    }
-    if (!fits) continue;
+    center_outputs.clear();
+    box_outputs.clear();
+    if (!enumerate_derivatives(f, n, order, options.max_terms, false, terms_, center_outputs, box_outputs)) continue;
     order_ = order;
-    center_tape_ = expr::Tape::compile(center_outputs, n);
-    box_tape_ = expr::Tape::compile(box_outputs, n);
-    num_center_outputs_ = center_outputs.size();
-    num_box_outputs_ = box_outputs.size();
     break;
   }
   if (order_ == 0) throw std::invalid_argument("Taylor form: too many derivatives for order 2");
-  exact_ = num_box_outputs_ == 0;
-  // The slots: the terms, then every multi-index reached from one by dropping variables (where a
-  // fixed side's powers go when the form is restricted to a face).
+  exact_ = box_outputs.empty();
+  // The constraints of degree <= K, expanded at the same point: h_k itself, then its derivatives.
+  std::vector<std::vector<Term>> constraint_terms;
+  for (std::size_t k = 0; k < constraints.size() && exact_; ++k) {
+    std::vector<Term> terms;
+    std::vector<expr::Expr> outputs{constraints[k]}, unused;
+    if (!enumerate_derivatives(constraints[k], n, order_, options.max_terms, true, terms, outputs, unused)) continue;
+    Multiplier m;
+    m.constraint = k;
+    m.value_output = static_cast<std::uint32_t>(center_outputs.size());
+    for (Term& t : terms) t.output += m.value_output;  // after h_k itself, in the shared tape
+    center_outputs.insert(center_outputs.end(), outputs.begin(), outputs.end());
+    multipliers_.push_back(m);
+    constraint_terms.push_back(std::move(terms));
+  }
+  center_tape_ = expr::Tape::compile(center_outputs, n);
+  box_tape_ = expr::Tape::compile(box_outputs, n);
+  num_center_outputs_ = center_outputs.size();
+  num_box_outputs_ = box_outputs.size();
+  // The slots: the terms, the constraints' multi-indices, then every multi-index reached from one by
+  // dropping variables (where a fixed side's powers go when the form is restricted to a face).
   std::map<std::string, int> index;  // exponents by variable, one char each
   auto key = [&](const Term& t) {
     std::string k(num_variables, '\0');
@@ -156,6 +186,17 @@ TaylorForm::TaylorForm(const expr::Expr& f, std::size_t num_variables, TaylorFor
   };
   slots_ = terms_;
   for (std::size_t t = 0; t < slots_.size(); ++t) index.emplace(key(slots_[t]), static_cast<int>(t));
+  for (std::size_t m = 0; m < multipliers_.size(); ++m) {
+    for (const Term& t : constraint_terms[m]) {
+      const auto [it, inserted] = index.emplace(key(t), static_cast<int>(slots_.size()));
+      if (inserted) {
+        Term slot = t;
+        slot.has_output = false;
+        slots_.push_back(slot);
+      }
+      multipliers_[m].terms.push_back({static_cast<std::uint32_t>(it->second), t.output});
+    }
+  }
   for (std::size_t t = 0; t < slots_.size(); ++t) {  // slots_ grows inside the loop
     for (int v = 0; v < slots_[t].count; ++v) {
       Term r;
@@ -188,10 +229,88 @@ TaylorForm::TaylorForm(const expr::Expr& f, std::size_t num_variables, TaylorFor
   for (Term& t : slots_) t.inverse_factorial = Interval(1.0) / Interval(t.factorial);
 }
 
+bool TaylorForm::load(const Box& box, const std::vector<double>& center, Scratch& scratch) const {
+  const std::size_t n = n_;
+  if (box.size() != n || center.size() != n) return false;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(box[i].upper() - center[i] >= 0) || !(center[i] - box[i].lower() >= 0)) return false;
+  scratch.base.resize(slots_.size());
+  scratch.center_out.resize(num_center_outputs_);
+  scratch.box_out.resize(num_box_outputs_);
+  scratch.point.resize(n);
+  for (std::size_t i = 0; i < n; ++i) scratch.point[i] = Interval(center[i]);
+  if (!scratch.center_out.empty())
+    center_tape_.evaluate(scratch.point.data(), scratch.center_out.data(), scratch.center_ws);
+  if (!scratch.box_out.empty()) box_tape_.evaluate(box.data(), scratch.box_out.data(), scratch.box_ws);
+  for (std::size_t s = 0; s < slots_.size(); ++s) {
+    const Term& t = slots_[s];
+    if (!t.has_output) {
+      scratch.base[s] = Interval(0.0);
+      continue;
+    }
+    const Interval& d = t.at_center ? scratch.center_out[t.output] : scratch.box_out[t.output];
+    scratch.base[s] = t.factorial == 1 ? d : d * t.inverse_factorial;
+  }
+  return true;
+}
+
 double TaylorForm::upper_bound(const Box& box, const std::vector<double>& center, const Interval& center_value,
                                Scratch& scratch) const {
+  if (is_empty(center_value) || !load(box, center, scratch)) return kInfinity;
+  scratch.coefficient = scratch.base;
+  return bound(box, center, center_value, scratch);
+}
+
+double TaylorForm::region_upper_bound(const Box& box, const std::vector<double>& center,
+                                      const Interval& center_value, Scratch& scratch) const {
+  if (is_empty(center_value) || !load(box, center, scratch)) return kInfinity;
+  scratch.coefficient = scratch.base;
+  double best = bound(box, center, center_value, scratch);
+  for (const Multiplier& m : multipliers_) {
+    if (best < 0) break;
+    // The first multiplier from the gradients at c: at a maximum of F on the boundary h_k = 0,
+    // grad F = lambda grad h_k with lambda >= 0, and G = F - lambda h_k is stationary there.
+    double dot = 0, norm = 0;
+    for (const auto& [slot, output] : m.terms) {
+      const Term& t = slots_[slot];
+      if (t.count != 1 || t.exponent[0] != 1) continue;
+      const double g_h = midpoint(scratch.center_out[output]), g_f = midpoint(scratch.base[slot]);
+      dot += g_f * g_h;
+      norm += g_h * g_h;
+    }
+    double lambda = norm > 0 ? dot / norm : 0.0;
+    if (!(lambda > 0) || !std::isfinite(lambda)) continue;
+    // Then larger ones (a larger multiplier makes G more concave, which the vertex bounds reward)
+    // while the bound can still fall below 0. It is convex in lambda (a sum of suprema of functions
+    // affine in lambda), so its slope between two tries bounds how much it can fall further; once
+    // it grows it has passed its minimum. Any lambda >= 0 is sound: this only picks one.
+    const double last = lambda * std::pow(kMultiplierStep, kMultiplierTries - 1);
+    double previous = best, previous_lambda = 0;
+    for (int attempt = 0; attempt < kMultiplierTries && std::isfinite(lambda); ++attempt, lambda *= kMultiplierStep) {
+      const Interval l(lambda);
+      scratch.coefficient = scratch.base;
+      for (const auto& [slot, output] : m.terms) {
+        const Term& t = slots_[slot];
+        const Interval& d = scratch.center_out[output];
+        scratch.coefficient[slot] -= l * (t.factorial == 1 ? d : d * t.inverse_factorial);
+      }
+      const Interval constant = center_value - l * scratch.center_out[m.value_output];
+      if (is_empty(constant)) break;
+      const double u = bound(box, center, constant, scratch);
+      best = std::min(best, u);
+      if (best < 0 || !(u < previous)) break;
+      const double slope = (previous - u) / (lambda - previous_lambda);
+      if (!(u - slope * (last - lambda) < 0)) break;
+      previous = u;
+      previous_lambda = lambda;
+    }
+  }
+  return best;
+}
+
+double TaylorForm::bound(const Box& box, const std::vector<double>& center, const Interval& center_value,
+                         Scratch& scratch) const {
   const std::size_t n = n_;
-  if (is_empty(center_value) || box.size() != n || center.size() != n) return kInfinity;
   // Per-call storage lives in the caller's scratch, so that one compiled form is shared read-only.
   std::vector<Interval>& side_ = scratch.side;
   std::vector<double>& extra_ = scratch.extra;
@@ -199,34 +318,15 @@ double TaylorForm::upper_bound(const Box& box, const std::vector<double>& center
   std::vector<Interval>& slope_ = scratch.slope;
   std::vector<Interval>& coefficient_ = scratch.coefficient;
   std::vector<Interval>& powers_ = scratch.powers;
-  std::vector<Interval>& center_out_ = scratch.center_out;
-  std::vector<Interval>& box_out_ = scratch.box_out;
   side_.resize(n);
   extra_.resize(n);
   fixed_.resize(n);
   slope_.resize(n);
-  coefficient_.resize(slots_.size());
   powers_.resize(n * (order_ + 1));
-  center_out_.resize(num_center_outputs_);
-  box_out_.resize(num_box_outputs_);
-  scratch.point.resize(n);
-  for (std::size_t i = 0; i < n; ++i) scratch.point[i] = Interval(center[i]);
-  if (!center_out_.empty()) center_tape_.evaluate(scratch.point.data(), center_out_.data(), scratch.center_ws);
-  if (!box_out_.empty()) box_tape_.evaluate(box.data(), box_out_.data(), scratch.box_ws);
-  for (std::size_t s = 0; s < slots_.size(); ++s) {
-    const Term& t = slots_[s];
-    if (!t.has_output) {
-      coefficient_[s] = Interval(0.0);
-      continue;
-    }
-    const Interval& d = t.at_center ? center_out_[t.output] : box_out_[t.output];
-    coefficient_[s] = t.factorial == 1 ? d : d * t.inverse_factorial;
-  }
   Interval constant = center_value;
   for (std::size_t i = 0; i < n; ++i) {
     const double plus = box[i].upper() - center[i];  // rounded up: >= the true extent
     const double minus = center[i] - box[i].lower();
-    if (!(plus >= 0) || !(minus >= 0)) return kInfinity;
     side_[i] = Interval(-minus, plus, true);
     fixed_[i] = false;
   }
@@ -360,7 +460,7 @@ const TaylorForm* SharedTaylorForm::get() const {
     try {
       // Expanding and compiling makes decimal constants, which needs round-to-nearest.
       NearestRounding nearest;
-      form_ = std::make_unique<const TaylorForm>(f_, num_variables_);
+      form_ = std::make_unique<const TaylorForm>(f_, num_variables_, TaylorFormOptions{}, constraints_);
     } catch (const std::invalid_argument&) {
       form_.reset();  // too many derivatives: the step stays off
     }
@@ -368,8 +468,8 @@ const TaylorForm* SharedTaylorForm::get() const {
   return form_.get();
 }
 
-TaylorStep::TaylorStep(std::shared_ptr<const SharedTaylorForm> form, bool eligible)
-    : form_(std::move(form)), eligible_(eligible && form_ != nullptr) {}
+TaylorStep::TaylorStep(std::shared_ptr<const SharedTaylorForm> form, bool eligible, bool region)
+    : form_(std::move(form)), eligible_(eligible && form_ != nullptr), region_(region) {}
 
 void TaylorStep::refine(const Box& box, const std::vector<double>& center, const Interval& center_value,
                         Interval& value) {
@@ -389,7 +489,9 @@ void TaylorStep::refine(const Box& box, const std::vector<double>& center, const
     }
   }
   tried_ = true;
-  const double u = compiled_->upper_bound(box, center, center_value, scratch_);
+  const double u = region_ && compiled_->num_multipliers() > 0
+                       ? compiled_->region_upper_bound(box, center, center_value, scratch_)
+                       : compiled_->upper_bound(box, center, center_value, scratch_);
   if (u < value.upper()) value = Interval(value.lower(), std::max(value.lower(), u), true);
 }
 

@@ -16,6 +16,11 @@
 // exactly) or less when the multi-indices of order <= K would be more than a budget (then K = 2 is
 // the second-order centred form F(c) + g(c).d + 1/2 d^T H(B) d with the diagonal's sign kept).
 //
+// Over a region {h_k <= 0} with polynomial h_k of degree <= K and F expanded exactly, the bound of
+// G = F - lambda h_k (lambda >= 0) also bounds F on the box's part in the region, since G >= F there;
+// G is expanded at the same point (h_k's derivatives share F's tape), and where F rises across the
+// boundary h_k = 0, G does not: boxes the region cuts are proved without splitting down to it.
+//
 // Only for polynomial F (sums, products, non-negative integer powers): F is then C^infinity and its
 // symbolic derivatives are polynomials, brought to their normal form once. Every bound is rounded
 // upward; the caller holds an UpwardRounding scope. The bound is +inf when the form gives nothing
@@ -46,7 +51,10 @@ class TaylorForm {
   static constexpr int kMaxOrder = 4;
   // f: the condition (a polynomial in variables 0 .. num_variables - 1). Throws std::invalid_argument
   // when no order >= 2 fits the budget.
-  TaylorForm(const expr::Expr& f, std::size_t num_variables, TaylorFormOptions options = {});
+  // constraints: the region's h_k (h_k <= 0 in the region); those of degree <= order() get a
+  // multiplier in region_upper_bound when F's expansion is exact.
+  TaylorForm(const expr::Expr& f, std::size_t num_variables, TaylorFormOptions options = {},
+             const std::vector<expr::Expr>& constraints = {});
 
   // The per-evaluation storage (tape workspaces and per-box vectors): one per thread, so that one
   // compiled form serves every thread.
@@ -55,7 +63,8 @@ class TaylorForm {
     Box point;
     std::vector<Interval> center_out, box_out;
     std::vector<Interval> side;         // d_i's range
-    std::vector<Interval> coefficient;  // per slot
+    std::vector<Interval> base;         // per slot: F's coefficients at the center
+    std::vector<Interval> coefficient;  // per slot: those of the bounded polynomial
     std::vector<Interval> slope;        // dF/dx_i over the box, from the expansion
     std::vector<bool> fixed;            // side fixed on a face
     std::vector<double> extra;          // curvature the product terms d_i d_j add to p_i
@@ -66,6 +75,17 @@ class TaylorForm {
   // coordinates) with F(center) enclosed in `center_value`.
   double upper_bound(const Box& box, const std::vector<double>& center, const Interval& center_value,
                      Scratch& scratch) const;
+  // Upper bound of F over the points of `box` where the constraints with a multiplier hold: the
+  // smaller of upper_bound and the bound of G = F - lambda_k h_k (lambda_k >= 0, so G >= F where
+  // h_k <= 0; G's expansion is F's minus lambda_k times h_k's), tried for each such constraint when
+  // the first bound is not below 0.
+  double region_upper_bound(const Box& box, const std::vector<double>& center, const Interval& center_value,
+                            Scratch& scratch) const;
+  std::size_t num_multipliers() const { return multipliers_.size(); }
+  // Multipliers tried per constraint: the first from the gradients at the center, then each
+  // kMultiplierStep times the one before.
+  static constexpr int kMultiplierTries = 5;
+  static constexpr double kMultiplierStep = 4.0;
   // The same with storage of the form's own (not for concurrent use).
   double upper_bound(const Box& box, const std::vector<double>& center, const Interval& center_value) {
     return upper_bound(box, center, center_value, own_);
@@ -89,8 +109,23 @@ class TaylorForm {
     Interval inverse_factorial{1.0};  // 1 / a!, enclosed
     std::array<int, kMaxOrder> dropped{};  // the slot without variable v (-1: the constant)
   };
+  // A constraint h_k of degree <= K: h_k(c) at center output value_output, and (slot, center
+  // output) for each nonzero D^a h_k.
+  struct Multiplier {
+    std::size_t constraint = 0;
+    std::uint32_t value_output = 0;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> terms;
+  };
+  // Evaluates the tapes at `center` (and over `box`) into scratch.base; false when the center is
+  // not in the box or the sizes differ.
+  bool load(const Box& box, const std::vector<double>& center, Scratch& scratch) const;
+  // The bound of the polynomial with coefficients scratch.coefficient (changed) and constant term
+  // center_value.
+  double bound(const Box& box, const std::vector<double>& center, const Interval& center_value,
+               Scratch& scratch) const;
   std::size_t n_ = 0;
   int order_ = 0;
+  std::vector<Multiplier> multipliers_;
   std::vector<Term> terms_;
   std::vector<Term> slots_;  // terms_, then the multi-indices made by dropping variables
   bool exact_ = false;       // no order-K term over the box: the expansion is F itself
@@ -107,13 +142,15 @@ class TaylorForm {
 // Thread-safe.
 class SharedTaylorForm {
  public:
-  SharedTaylorForm(expr::Expr f, std::size_t num_variables) : f_(std::move(f)), num_variables_(num_variables) {}
+  SharedTaylorForm(expr::Expr f, std::size_t num_variables, std::vector<expr::Expr> constraints = {})
+      : f_(std::move(f)), num_variables_(num_variables), constraints_(std::move(constraints)) {}
   // The form, compiled by the first caller; null when no order >= 2 fits the budget.
   const TaylorForm* get() const;
 
  private:
   expr::Expr f_;
   std::size_t num_variables_;
+  std::vector<expr::Expr> constraints_;
   mutable std::once_flag once_;
   mutable std::unique_ptr<const TaylorForm> form_;
 };
@@ -124,7 +161,8 @@ class TaylorStep {
  public:
   // form: the condition's shared form; eligible: the condition is a polynomial (otherwise the step
   // does nothing).
-  TaylorStep(std::shared_ptr<const SharedTaylorForm> form, bool eligible);
+  // region: bound F over the box's part in the region (TaylorForm::region_upper_bound).
+  TaylorStep(std::shared_ptr<const SharedTaylorForm> form, bool eligible, bool region = false);
   // Lowers value's upper bound to the form's bound when that is smaller. Skipped when F(c) >= 0
   // might hold (nothing that contains c can then prove F < 0), when value is already below 0, and
   // when a proof would need the form to shrink the gap between value's bound u and F(c) more than
@@ -140,6 +178,7 @@ class TaylorStep {
  private:
   std::shared_ptr<const SharedTaylorForm> form_;
   bool eligible_ = false;
+  bool region_ = false;
   bool tried_ = false;
   const TaylorForm* compiled_ = nullptr;
   TaylorForm::Scratch scratch_;

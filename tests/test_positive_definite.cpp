@@ -127,8 +127,8 @@ TEST_CASE("memory budget: a search that outgrows it ends unknown with the reason
     "exclude": {"x1": [-0.05, 0.05], "x2": [-0.05, 0.05]}, "drift": ["-x2", "x1 - (1 - x1^2)*x2"],
     "V": "1.5*x1^2 - x1*x2 + x2^2", "constraints": ["1.5*x1^2 - x1*x2 + x2^2 - 2"]})json";
   CHECK(certify(vanderpol, o).status == CertificateStatus::proved);
-  // The same proof needs waves of more boxes than 8 KiB hold.
-  o.max_memory = 8 * 1024;
+  // The same proof needs waves of more boxes than 2 KiB hold.
+  o.max_memory = 2 * 1024;
   const CertifyResult r = certify(vanderpol, o);
   CHECK(r.status == CertificateStatus::unknown);
   CHECK(r.budget_exhausted == "memory");

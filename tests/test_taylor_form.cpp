@@ -2,7 +2,8 @@
 // (parabola, Bernstein) against MPFR values at sampled points, including the exact vertex of a
 // concave parabola; its inclusion of random polynomials on random boxes (orders 2..4, degrees up to
 // 5 so that the order-K terms are taken over the box), checked in 256-bit MPFR at corners and random
-// points; its region bound with multipliers of a constraint, checked at the sampled points where
+// points (boxes with two free sides included, where the whole polynomial's Bernstein coefficients
+// bound it); its region bound with multipliers of a constraint, checked at the sampled points where
 // the constraint holds; and, in the verifier, the same verdict with fewer boxes on a scaling-family problem, on
 // any thread count, with the proof re-checked by sampling.
 #include <catch2/catch.hpp>
@@ -135,7 +136,8 @@ TEST_CASE("the Taylor form encloses random polynomials on random boxes (MPFR at 
         UpwardRounding up;
         for (std::size_t i = 0; i < 3; ++i) {
           const double lo = u(rng), w = (b % 3 == 0 ? 1e-3 : 1.0) * unit(rng);
-          box[i] = b == 5 && i == 1 ? Interval(lo) : Interval(lo, lo + w, true);
+          // Boxes 4 and 5 have a point side: two free sides, where the tensor Bernstein bound acts.
+          box[i] = (b == 5 && i == 1) || (b == 4 && i == 2) ? Interval(lo) : Interval(lo, lo + w, true);
           center[i] = midpoint(box[i]);
         }
         Box point(3);
@@ -227,6 +229,21 @@ TEST_CASE("the region bound with multipliers holds wherever the constraints hold
   CHECK(lowered > boxes / 20);
   WARN("region bound: " << checks << " MPFR checks in the region, below the plain bound on " << lowered << " of "
                         << boxes << " boxes");
+}
+
+TEST_CASE("on two free sides the whole polynomial's Bernstein bound keeps the mixed terms' signs") {
+  // x^2 y - x^2 - y^2 = x^2 (y - 1) - y^2 <= 0 on [-1, 1]^2 (0 along y = 0). Bounded term by term
+  // the bound is 1: 0 for each of -x^2, -y^2 and 1 for x^2 y (the interval product [0, 1] [-1, 1]).
+  // The Bernstein coefficients of the whole polynomial (degree 4 in each side) give 2/3.
+  const std::vector<std::string> vars{"x", "y"};
+  const expr::Expr f = expr::parse_expression("x^2*y - x^2 - y^2", vars);
+  TaylorForm form(f, 2);
+  UpwardRounding up;
+  const Box box{Interval(-1.0, 1.0), Interval(-1.0, 1.0)};
+  const double bound = form.upper_bound(box, {0, 0}, Interval(0.0));
+  CHECK(bound >= 0);
+  CHECK(bound < 0.7);
+  WARN("tensor Bernstein bound of x^2 y - x^2 - y^2 on [-1, 1]^2: " << bound << " (sup 0)");
 }
 
 TEST_CASE("a concave quadratic's maximum on a box is found exactly") {

@@ -95,7 +95,7 @@ TEST_CASE("verify: an empty region is vacuous (exit 30), never proved") {
 }
 
 TEST_CASE("verify: --max-memory gives an unknown verdict when reached, and rejects bad sizes") {
-  const CliRun r = run_sliver("verify builtin:vanderpol --quiet --json --max-memory 8K");
+  const CliRun r = run_sliver("verify builtin:vanderpol --quiet --json --max-memory 2K");
   CHECK(r.code == 20);
   CHECK(json_of(r.out)["budget_exhausted"] == "memory");
   CHECK(run_sliver("verify builtin:vanderpol --quiet --max-memory 64M").code == 0);

@@ -32,9 +32,12 @@ double binomial(int n, int k) {
   return b;
 }
 
-// C(j, k) / C(degree, k) enclosed, made once (inside the caller's upward-rounding scope).
-const Interval& bernstein_weight(int degree, int j, int k) {
-  constexpr int K = TaylorForm::kMaxOrder + 1;
+// weights(degree)[j * kWeightStride + k] = C(j, k) / C(degree, k) enclosed (k <= j <= degree), made
+// once (inside the caller's upward-rounding scope). One lookup per bound, not per weight: the
+// table's initialisation guard is checked once.
+constexpr int kWeightStride = TaylorForm::kMaxOrder + 1;
+const Interval* bernstein_weights(int degree) {
+  constexpr int K = kWeightStride;
   static const std::vector<Interval> table = [] {
     std::vector<Interval> t(K * K * K, Interval(0.0));
     for (int d = 1; d < K; ++d)
@@ -42,7 +45,7 @@ const Interval& bernstein_weight(int degree, int j, int k) {
         for (int k = 0; k <= j; ++k) t[(d * K + j) * K + k] = Interval(binomial(j, k)) / Interval(binomial(d, k));
     return t;
   }();
-  return table[(degree * K + j) * K + k];
+  return &table[degree * K * K];
 }
 
 }  // namespace
@@ -74,10 +77,11 @@ double bernstein_sup(const Interval* coefficients, int degree, double s) {
     c_hi[k] = hi >= 0 ? hi * power_hi : hi * -minus_power_lo;
   }
   double best = 0.0;
+  const Interval* weights = bernstein_weights(degree);
   for (int j = 1; j <= degree; ++j) {
     double b = 0.0;
     for (int k = 1; k <= j; ++k) {
-      const Interval& w = bernstein_weight(degree, j, k);
+      const Interval& w = weights[j * kWeightStride + k];
       b += c_hi[k] >= 0 ? w.upper() * c_hi[k] : w.lower() * c_hi[k];
     }
     if (std::isnan(b)) return kInfinity;
@@ -258,16 +262,27 @@ double TaylorForm::upper_bound(const Box& box, const std::vector<double>& center
                                Scratch& scratch) const {
   if (is_empty(center_value) || !load(box, center, scratch)) return kInfinity;
   scratch.coefficient = scratch.base;
-  return bound(box, center, center_value, scratch);
+  return bound(box, center, center_value, scratch, true);
 }
 
 double TaylorForm::region_upper_bound(const Box& box, const std::vector<double>& center,
                                       const Interval& center_value, Scratch& scratch) const {
   if (is_empty(center_value) || !load(box, center, scratch)) return kInfinity;
-  scratch.coefficient = scratch.base;
-  double best = bound(box, center, center_value, scratch);
+  // G = F - lambda h_k into scratch.coefficient; returns G(c) enclosed.
+  auto make_g = [&](const Multiplier* m, double lambda) {
+    scratch.coefficient = scratch.base;
+    if (!m) return center_value;
+    const Interval l(lambda);
+    for (const auto& [slot, output] : m->terms) {
+      const Term& t = slots_[slot];
+      const Interval& d = scratch.center_out[output];
+      scratch.coefficient[slot] -= l * (t.factorial == 1 ? d : d * t.inverse_factorial);
+    }
+    return center_value - l * scratch.center_out[m->value_output];
+  };
+  double best = bound(box, center, make_g(nullptr, 0), scratch, true);
+  if (best < 0) return best;
   for (const Multiplier& m : multipliers_) {
-    if (best < 0) break;
     // The first multiplier from the gradients at c: at a maximum of F on the boundary h_k = 0,
     // grad F = lambda grad h_k with lambda >= 0, and G = F - lambda h_k is stationary there.
     double dot = 0, norm = 0;
@@ -285,22 +300,18 @@ double TaylorForm::region_upper_bound(const Box& box, const std::vector<double>&
     // affine in lambda), so its slope between two tries bounds how much it can fall further; once
     // it grows it has passed its minimum. Any lambda >= 0 is sound: this only picks one.
     const double last = lambda * std::pow(kMultiplierStep, kMultiplierTries - 1);
-    double previous = best, previous_lambda = 0;
+    double previous = kInfinity, previous_lambda = 0;
     for (int attempt = 0; attempt < kMultiplierTries && std::isfinite(lambda); ++attempt, lambda *= kMultiplierStep) {
-      const Interval l(lambda);
-      scratch.coefficient = scratch.base;
-      for (const auto& [slot, output] : m.terms) {
-        const Term& t = slots_[slot];
-        const Interval& d = scratch.center_out[output];
-        scratch.coefficient[slot] -= l * (t.factorial == 1 ? d : d * t.inverse_factorial);
-      }
-      const Interval constant = center_value - l * scratch.center_out[m.value_output];
+      const Interval constant = make_g(&m, lambda);
       if (is_empty(constant)) break;
-      const double u = bound(box, center, constant, scratch);
+      const double u = bound(box, center, constant, scratch, true);
       best = std::min(best, u);
-      if (best < 0 || !(u < previous)) break;
-      const double slope = (previous - u) / (lambda - previous_lambda);
-      if (!(u - slope * (last - lambda) < 0)) break;
+      if (best < 0) return best;
+      if (!(u < previous)) break;
+      if (std::isfinite(previous)) {
+        const double slope = (previous - u) / (lambda - previous_lambda);
+        if (!(u - slope * (last - lambda) < 0)) break;
+      }
       previous = u;
       previous_lambda = lambda;
     }
@@ -309,7 +320,7 @@ double TaylorForm::region_upper_bound(const Box& box, const std::vector<double>&
 }
 
 double TaylorForm::bound(const Box& box, const std::vector<double>& center, const Interval& center_value,
-                         Scratch& scratch) const {
+                         Scratch& scratch, bool tensor) const {
   const std::size_t n = n_;
   // Per-call storage lives in the caller's scratch, so that one compiled form is shared read-only.
   std::vector<Interval>& side_ = scratch.side;
@@ -451,8 +462,89 @@ double TaylorForm::bound(const Box& box, const std::vector<double>& center, cons
     kept += sup;
     moved += absorbed ? (extra_[i] > 0 ? univariate_sup(i, extra_[i]) : sup) : 0.0;
   }
-  const double bound = absorbed ? std::min(kept, moved) : kept;
-  return std::isnan(bound) || std::isnan(kept) ? kInfinity : bound;
+  double bound = absorbed ? std::min(kept, moved) : kept;
+  if (std::isnan(bound) || std::isnan(kept)) bound = kInfinity;
+  if (tensor && !(bound < 0)) bound = std::min(bound, tensor_bernstein_sup(constant, scratch));
+  return bound;
+}
+
+double TaylorForm::tensor_bernstein_sup(const Interval& constant, Scratch& scratch) const {
+  // The sides still free (fixed sides are [0, 0] now: their monomials vanish).
+  std::array<std::size_t, kTensorMaxVariables> free{};
+  int nf = 0;
+  std::vector<int>& axis = scratch.axis;
+  axis.assign(n_, -1);
+  for (std::size_t i = 0; i < n_; ++i) {
+    if (scratch.side[i].lower() == 0 && scratch.side[i].upper() == 0) continue;
+    if (nf == kTensorMaxVariables) return kInfinity;
+    axis[i] = nf;
+    free[nf++] = i;
+  }
+  if (nf == 0) return kInfinity;
+  const int K = order_, stride = K + 1;
+  std::size_t size = 1;
+  for (int a = 0; a < nf; ++a) size *= stride;
+  std::vector<Interval>& T = scratch.tensor;
+  T.assign(size, Interval(0.0));
+  T[0] = constant;
+  for (std::size_t s = 0; s < slots_.size(); ++s) {
+    const Interval& a = scratch.coefficient[s];
+    if (a.lower() == 0 && a.upper() == 0) continue;
+    const Term& t = slots_[s];
+    std::size_t at = 0;
+    bool vanishes = false;
+    for (int v = 0; v < t.count; ++v) {
+      const int ax = axis[t.variable[v]];
+      if (ax < 0) {
+        vanishes = true;
+        break;
+      }
+      std::size_t place = t.exponent[v];
+      for (int b = 0; b < ax; ++b) place *= stride;
+      at += place;
+    }
+    if (!vanishes) T[at] += a;
+  }
+  // Along each free side d in [-m, p]: d = -m + w u with u in [0, 1] and w = m + p (enclosed; the
+  // exact w is inside), then the Bernstein coefficients of degree K in u. The polynomial lies below
+  // the largest coefficient on the box.
+  std::array<Interval, kMaxOrder + 1> c, b;
+  const Interval* weights = bernstein_weights(K);
+  std::size_t step = 1;
+  for (int ax = 0; ax < nf; ++ax, step *= stride) {
+    const Interval& side = scratch.side[free[ax]];
+    const Interval shift(side.lower()), w = Interval(-side.lower()) + Interval(side.upper());
+    for (std::size_t base = 0; base < size; ++base) {
+      if ((base / step) % stride != 0) continue;  // one fiber per base index with digit 0 on this axis
+      int top = 0;  // the fiber's degree: the work below is for powers up to it only
+      for (int k = 0; k <= K; ++k) {
+        c[k] = T[base + k * step];
+        if (!(c[k].lower() == 0 && c[k].upper() == 0)) top = k;
+      }
+      if (top == 0) {  // a constant: every Bernstein coefficient is c_0
+        for (int k = 1; k <= K; ++k) T[base + k * step] = c[0];
+        continue;
+      }
+      for (int i = 0; i < top; ++i)  // Taylor shift: coefficients of p(e + shift) in e
+        for (int j = top - 1; j >= i; --j) c[j] += shift * c[j + 1];
+      Interval wk(1.0);
+      for (int k = 1; k <= top; ++k) {
+        wk *= w;
+        c[k] *= wk;
+      }
+      for (int j = 0; j <= K; ++j) {
+        b[j] = c[0];
+        for (int k = 1; k <= std::min(j, top); ++k) b[j] += weights[j * kWeightStride + k] * c[k];
+      }
+      for (int k = 0; k <= K; ++k) T[base + k * step] = b[k];
+    }
+  }
+  double sup = -kInfinity;
+  for (const Interval& x : T) {
+    if (is_empty(x) || std::isnan(x.upper())) return kInfinity;
+    sup = std::max(sup, x.upper());
+  }
+  return sup;
 }
 
 const TaylorForm* SharedTaylorForm::get() const {

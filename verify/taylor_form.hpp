@@ -12,6 +12,9 @@
 // a d_i^k d_j^l ... is bounded by the interval product, in which an even power of a side holding 0
 // is >= 0. Then
 //     sup_B F <= sup F(c) + sum_i sup p_i + sum_mixed sup (a d^a).
+// Where that is not below 0 and at most two sides are still free (a small problem, or one whose
+// other sides the monotone faces fixed), the whole polynomial's Bernstein coefficients on the box
+// (degree K in each free side) bound it too: the mixed terms then keep their signs.
 // K = 4 (F of degree <= 4, such as the derivative of a quadratic V along a cubic drift, is expanded
 // exactly) or less when the multi-indices of order <= K would be more than a budget (then K = 2 is
 // the second-order centred form F(c) + g(c).d + 1/2 d^T H(B) d with the diagonal's sign kept).
@@ -69,6 +72,8 @@ class TaylorForm {
     std::vector<bool> fixed;            // side fixed on a face
     std::vector<double> extra;          // curvature the product terms d_i d_j add to p_i
     std::vector<Interval> powers;       // [i * (K + 1) + e]: d_i^e over the side
+    std::vector<int> axis;              // per variable: its axis in the tensor, or -1
+    std::vector<Interval> tensor;       // (K + 1)^free coefficients
   };
 
   // Upper bound of F over `box` from the expansion at `center` (a point of the box, double
@@ -116,13 +121,19 @@ class TaylorForm {
     std::uint32_t value_output = 0;
     std::vector<std::pair<std::uint32_t, std::uint32_t>> terms;
   };
+  // At most this many free sides for the tensor Bernstein bound ((K + 1)^free coefficients).
+  static constexpr int kTensorMaxVariables = 2;
+  // sup of constant + sum coefficient_s d^a over the sides in scratch, from the Bernstein
+  // coefficients of the whole polynomial on the box (mixed terms included); +inf when more than
+  // kTensorMaxVariables sides are free.
+  double tensor_bernstein_sup(const Interval& constant, Scratch& scratch) const;
   // Evaluates the tapes at `center` (and over `box`) into scratch.base; false when the center is
   // not in the box or the sizes differ.
   bool load(const Box& box, const std::vector<double>& center, Scratch& scratch) const;
   // The bound of the polynomial with coefficients scratch.coefficient (changed) and constant term
-  // center_value.
+  // center_value; with `tensor`, also its tensor Bernstein bound where the others are not below 0.
   double bound(const Box& box, const std::vector<double>& center, const Interval& center_value,
-               Scratch& scratch) const;
+               Scratch& scratch, bool tensor) const;
   std::size_t n_ = 0;
   int order_ = 0;
   std::vector<Multiplier> multipliers_;

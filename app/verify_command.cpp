@@ -49,7 +49,7 @@ int run_verify(const VerifyOptions& o) {
   options.max_boxes = o.max_boxes;
   options.threads = o.threads;
   options.quiet = o.quiet;
-  if (o.natural_only) options.enclosure = {false, false};
+  if (o.natural_only) options.enclosure = verify::EnclosureOptions::natural_only();
   verify::CertificateTree tree;
   if (!o.certificate.empty()) options.tree = &tree;
   options.distributed = true;
@@ -119,7 +119,7 @@ void add_verify_command(CLI::App& cli, Action& action) {
   cmd->add_option("--certificate", o->certificate,
                   "Write a replayable certificate (the box tree with verdicts and witnesses) to this file; "
                   "`sliver check FILE` replays it");
-  cmd->add_flag("--natural-only", o->natural_only, "Use only the natural interval extension (no affine, no centered form)");
+  cmd->add_flag("--natural-only", o->natural_only, "Use only the natural interval extension (no affine, centered or Taylor form)");
   cmd->callback([&action, o] { action = [o] { return run_verify(*o); }; });
 }
 

@@ -64,7 +64,7 @@ void certify(benchmark::State& state, const std::string& text, verify::Enclosure
 }
 
 void certify(benchmark::State& state, const std::string& text, bool natural_only, int threads) {
-  certify(state, text, natural_only ? verify::EnclosureOptions{false, false} : verify::EnclosureOptions{}, threads);
+  certify(state, text, natural_only ? verify::EnclosureOptions::natural_only() : verify::EnclosureOptions{}, threads);
 }
 
 void BM_VanDerPol_c2(benchmark::State& s) { certify(s, app::builtin_spec_text("vanderpol"), false, 1); }

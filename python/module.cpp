@@ -201,7 +201,7 @@ py::dict verify_spec(const std::string& spec, int threads, std::size_t max_boxes
   options.max_boxes = max_boxes;
   options.threads = threads;
   options.quiet = true;
-  if (natural_only) options.enclosure = {false, false};
+  if (natural_only) options.enclosure = sliver::verify::EnclosureOptions::natural_only();
   verify::CertifyResult r;
   {
     py::gil_scoped_release release;

@@ -24,6 +24,8 @@ struct EnclosureOptions {
   // The Taylor step bounds F only over the box's part in the region, with multipliers of the
   // polynomial constraints (TaylorForm::region_upper_bound).
   bool multipliers = true;
+  // The natural interval extension alone (every other enclosure off).
+  static EnclosureOptions natural_only() { return {false, false, false, false}; }
 };
 
 struct BoxEnclosure {

@@ -169,7 +169,6 @@ TaylorForm::TaylorForm(const expr::Expr& f, std::size_t num_variables, TaylorFor
     std::vector<expr::Expr> outputs{constraints[k]}, unused;
     if (!enumerate_derivatives(constraints[k], n, order_, options.max_terms, true, terms, outputs, unused)) continue;
     Multiplier m;
-    m.constraint = k;
     m.value_output = static_cast<std::uint32_t>(center_outputs.size());
     for (Term& t : terms) t.output += m.value_output;  // after h_k itself, in the shared tape
     center_outputs.insert(center_outputs.end(), outputs.begin(), outputs.end());

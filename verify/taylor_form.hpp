@@ -117,7 +117,6 @@ class TaylorForm {
   // A constraint h_k of degree <= K: h_k(c) at center output value_output, and (slot, center
   // output) for each nonzero D^a h_k.
   struct Multiplier {
-    std::size_t constraint = 0;
     std::uint32_t value_output = 0;
     std::vector<std::pair<std::uint32_t, std::uint32_t>> terms;
   };

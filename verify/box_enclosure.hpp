@@ -26,6 +26,13 @@ struct EnclosureOptions {
   bool multipliers = true;
   // The natural interval extension alone (every other enclosure off).
   static EnclosureOptions natural_only() { return {false, false, false, false}; }
+  // These options for a run that records a certificate tree: the checker replays each leaf with its
+  // own enclosures, which bound F over the whole leaf, so the multipliers' region-only bounds are off.
+  EnclosureOptions for_recorded_tree() const {
+    EnclosureOptions e = *this;
+    e.multipliers = false;
+    return e;
+  }
 };
 
 struct BoxEnclosure {

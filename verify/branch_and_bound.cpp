@@ -282,10 +282,7 @@ CertifyResult certify_ito_condition(const ItoProblem& problem, const CompiledCon
         const RegionContraction contraction = options.tree && options.contraction == RegionContraction::shrink
                                                   ? RegionContraction::decide
                                                   : options.contraction;
-        // A recorded tree is replayed by the checker with its own enclosures, which bound F over the
-        // whole leaf: the multipliers' region-only bounds are then left out.
-        EnclosureOptions enclosure = options.enclosure;
-        if (options.tree) enclosure.multipliers = false;
+        const EnclosureOptions enclosure = options.tree ? options.enclosure.for_recorded_tree() : options.enclosure;
         return BoxProcessor(problem, condition, enclosure, options.min_width, contraction, contractor);
       });
   auto decide = [](BoxProcessor& p, const Box& b) { return p.process(b); };

@@ -54,20 +54,14 @@ void decode(distributed::ByteReader& r, InnerOutcome& o) {
   o.whole = r.get<std::uint8_t>() != 0;
 }
 
-// A recorded tree is replayed by the checker with its own enclosures, which bound F over the whole
-// leaf: the multipliers' region-only bounds are then left out.
-EnclosureOptions leaf_enclosure(const PaveOptions& options) {
-  EnclosureOptions e = options.enclosure;
-  if (options.tree) e.multipliers = false;
-  return e;
-}
-
 class InnerSolver {
  public:
   InnerSolver(const ItoProblem& problem, const CompiledCondition& condition, const PaveOptions& options,
               const RegionContractor& contractor)
-      : problem_(problem), options_(options), processor_(problem, condition, leaf_enclosure(options), options.min_width,
-                                                       options.tree ? RegionContraction::decide : RegionContraction::shrink, contractor),
+      : problem_(problem),
+        options_(options),
+        processor_(problem, condition, options.tree ? options.enclosure.for_recorded_tree() : options.enclosure,
+                   options.min_width, options.tree ? RegionContraction::decide : RegionContraction::shrink, contractor),
         base_(initial_box(problem)) {}
 
   InnerOutcome run(const Box& paved_box) {

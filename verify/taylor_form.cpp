@@ -232,6 +232,10 @@ TaylorForm::TaylorForm(const expr::Expr& f, std::size_t num_variables, TaylorFor
   for (Term& t : slots_) t.inverse_factorial = Interval(1.0) / Interval(t.factorial);
 }
 
+Interval TaylorForm::divided_by_factorial(const Term& t, const Interval& derivative) {
+  return t.factorial == 1 ? derivative : derivative * t.inverse_factorial;
+}
+
 bool TaylorForm::load(const Box& box, const std::vector<double>& center, Scratch& scratch) const {
   const std::size_t n = n_;
   if (box.size() != n || center.size() != n) return false;
@@ -252,7 +256,7 @@ bool TaylorForm::load(const Box& box, const std::vector<double>& center, Scratch
       continue;
     }
     const Interval& d = t.at_center ? scratch.center_out[t.output] : scratch.box_out[t.output];
-    scratch.base[s] = t.factorial == 1 ? d : d * t.inverse_factorial;
+    scratch.base[s] = divided_by_factorial(t, d);
   }
   return true;
 }
@@ -275,7 +279,7 @@ double TaylorForm::region_upper_bound(const Box& box, const std::vector<double>&
     for (const auto& [slot, output] : m->terms) {
       const Term& t = slots_[slot];
       const Interval& d = scratch.center_out[output];
-      scratch.coefficient[slot] -= l * (t.factorial == 1 ? d : d * t.inverse_factorial);
+      scratch.coefficient[slot] -= l * divided_by_factorial(t, d);
     }
     return center_value - l * scratch.center_out[m->value_output];
   };

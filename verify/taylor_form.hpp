@@ -126,6 +126,8 @@ class TaylorForm {
   // coefficients of the whole polynomial on the box (mixed terms included); +inf when more than
   // kTensorMaxVariables sides are free.
   double tensor_bernstein_sup(const Interval& constant, Scratch& scratch) const;
+  // D^a f / a! from D^a f (a = t's multi-index), enclosed.
+  static Interval divided_by_factorial(const Term& t, const Interval& derivative);
   // Evaluates the tapes at `center` (and over `box`) into scratch.base; false when the center is
   // not in the box or the sizes differ.
   bool load(const Box& box, const std::vector<double>& center, Scratch& scratch) const;

@@ -138,7 +138,8 @@ TEST_CASE("the Taylor form encloses random polynomials on random boxes (MPFR at 
           const double lo = u(rng), w = (b % 3 == 0 ? 1e-3 : 1.0) * unit(rng);
           // Boxes 4 and 5 have a point side: two free sides, where the tensor Bernstein bound acts.
           box[i] = (b == 5 && i == 1) || (b == 4 && i == 2) ? Interval(lo) : Interval(lo, lo + w, true);
-          center[i] = midpoint(box[i]);
+          // Off the midpoint on those two: the orthants around the center then differ in size.
+          center[i] = b >= 4 ? box[i].lower() + 0.25 * width(box[i]) : midpoint(box[i]);
         }
         Box point(3);
         for (std::size_t i = 0; i < 3; ++i) point[i] = Interval(center[i]);
@@ -234,7 +235,9 @@ TEST_CASE("the region bound with multipliers holds wherever the constraints hold
 TEST_CASE("on two free sides the whole polynomial's Bernstein bound keeps the mixed terms' signs") {
   // x^2 y - x^2 - y^2 = x^2 (y - 1) - y^2 <= 0 on [-1, 1]^2 (0 along y = 0). Bounded term by term
   // the bound is 1: 0 for each of -x^2, -y^2 and 1 for x^2 y (the interval product [0, 1] [-1, 1]).
-  // The Bernstein coefficients of the whole polynomial (degree 4 in each side) give 2/3.
+  // The Bernstein coefficients of the whole polynomial (degree 4 in each side) on the box give 2/3,
+  // on each quadrant around the center 0: there every coefficient of x^2 y - x^2 - y^2 in u is <= 0
+  // or is outweighed.
   const std::vector<std::string> vars{"x", "y"};
   const expr::Expr f = expr::parse_expression("x^2*y - x^2 - y^2", vars);
   TaylorForm form(f, 2);
@@ -242,7 +245,7 @@ TEST_CASE("on two free sides the whole polynomial's Bernstein bound keeps the mi
   const Box box{Interval(-1.0, 1.0), Interval(-1.0, 1.0)};
   const double bound = form.upper_bound(box, {0, 0}, Interval(0.0));
   CHECK(bound >= 0);
-  CHECK(bound < 0.7);
+  CHECK(bound < 0.01);
   WARN("tensor Bernstein bound of x^2 y - x^2 - y^2 on [-1, 1]^2: " << bound << " (sup 0)");
 }
 

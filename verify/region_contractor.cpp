@@ -97,6 +97,8 @@ std::shared_ptr<const RegionContractor::QuadraticForm> RegionContractor::quadrat
   std::size_t at = 1 + m;
   for (std::size_t j = 0; j < m; ++j)
     for (std::size_t k = j; k < m; ++k) form->quadratic[j * m + k] = values[at++];
+  form->solves_every_side = true;
+  for (std::size_t j = 0; j < m; ++j) form->solves_every_side &= form->quadratic[j * m + j].lower() > 0;
   return form;
 }
 
@@ -280,7 +282,7 @@ bool RegionContractor::solve_quadratic(const Constraint& c, const Quadratic& q, 
   return cut_side(a2 * Interval(0.5), b, r, box[q.var]);
 }
 
-bool RegionContractor::solve_quadratic_form(const QuadraticForm& form, Box& box) {
+RegionContractor::Revise RegionContractor::solve_quadratic_form(const QuadraticForm& form, Box& box) {
   const std::size_t m = form.vars.size();
   auto x = [&](std::size_t j) -> Interval& { return box[form.vars[j]]; };
   // terms_[j * m + k] = q_jk x_j x_k (q_jj x_j^2 for j = k), terms_[m * m + j] = l_j x_j.
@@ -294,9 +296,18 @@ bool RegionContractor::solve_quadratic_form(const QuadraticForm& form, Box& box)
     terms_[m * m + j] = form.linear[j] * x(j);
   };
   for (std::size_t j = 0; j < m; ++j) {
-    if (is_empty(x(j))) return true;
+    if (is_empty(x(j))) return Revise::narrowed;
     update(j);
   }
+  // h over the box, the sum of its monomials' values (what the forward pass of a revise gives).
+  Interval h = form.c0;
+  for (std::size_t j = 0; j < m; ++j) {
+    h += terms_[m * m + j];
+    for (std::size_t k = j; k < m; ++k) h += terms_[j * m + k];
+  }
+  if (is_empty(h)) return Revise::narrowed;
+  if (h.upper() <= 0) return Revise::satisfied;
+  if (h.lower() > 0) return Revise::empty;
   for (std::size_t i = 0; i < m; ++i) {
     const Interval& a = form.quadratic[i * m + i];
     if (!(a.lower() > 0)) continue;
@@ -311,10 +322,10 @@ bool RegionContractor::solve_quadratic_form(const QuadraticForm& form, Box& box)
     }
     if (is_empty(b) || is_empty(r)) continue;
     const Interval before = x(i);
-    if (!cut_side(a, b, r, x(i))) return false;
+    if (!cut_side(a, b, r, x(i))) return Revise::empty;
     if (x(i).lower() != before.lower() || x(i).upper() != before.upper()) update(i);
   }
-  return true;
+  return Revise::narrowed;
 }
 
 bool RegionContractor::revise_exclude(Box& box) const {
@@ -343,12 +354,16 @@ bool RegionContractor::contract(Box& box) {
     for (const Constraint& c : *constraints_) {
       widths_.resize(box.size());
       for (std::size_t i = 0; i < box.size(); ++i) widths_[i] = width(box[i]);
-      const Revise r = revise(c, box);
+      // A quadratic h with every x_i^2 coefficient > 0 (a positive definite V) is solved for each
+      // side in turn, which keeps the x_i terms together and cuts at least as much as the
+      // projections of a revise through its sum (each x_i term alone); a revise adds nothing there.
+      const bool form_only = c.form && c.form->solves_every_side;
+      const Revise r = form_only ? solve_quadratic_form(*c.form, box) : revise(c, box);
       if (r == Revise::empty) return false;
       // A constraint met on the whole box cuts nothing off.
-      if (r == Revise::narrowed) {
+      if (r == Revise::narrowed && !form_only) {
         if (c.form) {
-          if (!solve_quadratic_form(*c.form, box)) return false;
+          if (solve_quadratic_form(*c.form, box) == Revise::empty) return false;
         } else {
           for (const Quadratic& q : c.quadratics)
             if (!solve_quadratic(c, q, box)) return false;

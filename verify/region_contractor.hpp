@@ -81,6 +81,7 @@ class RegionContractor {
     Interval c0;
     std::vector<Interval> linear;     // l_j
     std::vector<Interval> quadratic;  // q_jk at j * m + k, j <= k (m = vars.size())
+    bool solves_every_side = false;   // every q_jj > 0: each side gets a cut
   };
   struct Constraint {
     Nodes nodes;
@@ -96,9 +97,10 @@ class RegionContractor {
   // The same cut, A x_i^2 + B x_i + R <= 0 with A, B, R enclosed over the other sides; false when no
   // point of the side is left.
   static bool cut_side(const Interval& a, const Interval& b, const Interval& r, Interval& side);
-  // Every side's cut from a QuadraticForm; false: the box holds no point of the region.
-  bool solve_quadratic_form(const QuadraticForm& form, Box& box);
   enum class Revise { empty, satisfied, narrowed };
+  // Every side's cut from a QuadraticForm, after h's range over the box (from the same monomial
+  // values) shows it is neither met everywhere nor nowhere on the box.
+  Revise solve_quadratic_form(const QuadraticForm& form, Box& box);
   // One HC4-revise of constraint c on box: proved empty, met on the whole box, or (maybe) narrowed.
   Revise revise(const Constraint& c, Box& box);
   bool revise_exclude(Box& box) const;

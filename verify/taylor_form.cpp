@@ -48,6 +48,42 @@ const Interval* bernstein_weights(int degree) {
   return &table[degree * K * K];
 }
 
+// Pascal's rule along the first axis of the (K + 1) x (K + 1) table u (u[k1 * (K + 1) + k0]), or
+// of its first row only, and with `both` along the second axis too: afterwards each entry is
+// sum_j C(k0, j0) C(k1, j1) times the entry j before (f[k] += f[k - 1] for k = K .. i, i = 1 .. K).
+// Sums of upper bounds rounded upward stay upper bounds.
+template <int K>
+void pascal_rule(double* u, bool both) {
+  constexpr int S = K + 1;
+  for (int row = 0; row < (both ? S : 1); ++row) {
+    double* f = u + row * S;
+    for (int i = 1; i <= K; ++i)
+      for (int k = K; k >= i; --k) f[k] += f[k - 1];
+  }
+  if (!both) return;
+  for (int i = 1; i <= K; ++i)
+    for (int k = K; k >= i; --k)
+      for (int j = 0; j < S; ++j) u[k * S + j] += u[(k - 1) * S + j];
+}
+
+// p[e] = x^e for e = 0 .. K, enclosed. Where x holds 0 (a free side around the center) the even
+// powers are [0, max(|lo|, hi)^e] and the odd ones [-|lo|^e, hi^e], each bound one product per power
+// rounded upward (the CPU rounds upward here); elsewhere pow_int.
+void side_powers(const Interval& x, int K, Interval* p) {
+  p[0] = Interval(1.0);
+  if (is_empty(x) || !(x.lower() <= 0 && x.upper() >= 0) || !is_bounded(x)) {
+    for (int e = 1; e <= K; ++e) p[e] = pow_int(x, e);
+    return;
+  }
+  const double a = -x.lower(), b = x.upper();
+  double a_e = 1.0, b_e = 1.0;
+  for (int e = 1; e <= K; ++e) {
+    a_e *= a;
+    b_e *= b;
+    p[e] = e % 2 == 0 ? Interval(0.0, std::max(a_e, b_e), true) : Interval(-a_e, b_e, true);
+  }
+}
+
 }  // namespace
 
 double parabola_sup(double a_lo, double a_hi, double h, double minus, double plus) {
@@ -350,11 +386,7 @@ double TaylorForm::bound(const Box& box, const std::vector<double>& center, cons
   // a d_i of d_j, added to the slope of d_j). Repeated while a round fixes a side.
   const int K = order_;
   auto make_powers = [&] {
-    for (std::size_t i = 0; i < n; ++i) {
-      Interval* p = &powers_[i * (K + 1)];
-      p[0] = Interval(1.0);
-      for (int e = 1; e <= K; ++e) p[e] = e == 1 ? side_[i] : pow_int(side_[i], e);
-    }
+    for (std::size_t i = 0; i < n; ++i) side_powers(side_[i], K, &powers_[i * (K + 1)]);
   };
   auto power = [&](std::size_t i, int e) -> const Interval& { return powers_[i * (K + 1) + e]; };
   bool powers_current = false;  // powers_ were made from side_ as it is now
@@ -467,11 +499,11 @@ double TaylorForm::bound(const Box& box, const std::vector<double>& center, cons
   }
   double bound = absorbed ? std::min(kept, moved) : kept;
   if (std::isnan(bound) || std::isnan(kept)) bound = kInfinity;
-  if (tensor && !(bound < 0)) bound = std::min(bound, tensor_bernstein_sup(constant, scratch));
+  if (tensor && !(bound < 0)) bound = std::min(bound, tensor_bernstein_sup(constant, scratch, bound));
   return bound;
 }
 
-double TaylorForm::tensor_bernstein_sup(const Interval& constant, Scratch& scratch) const {
+double TaylorForm::tensor_bernstein_sup(const Interval& constant, Scratch& scratch, double cutoff) const {
   // The sides still free (fixed sides are [0, 0] now: their monomials vanish).
   std::array<std::size_t, kTensorMaxVariables> free{};
   int nf = 0;
@@ -508,44 +540,80 @@ double TaylorForm::tensor_bernstein_sup(const Interval& constant, Scratch& scrat
     }
     if (!vanishes) T[at] += a;
   }
-  // Along each free side d in [-m, p]: d = -m + w u with u in [0, 1] and w = m + p (enclosed; the
-  // exact w is inside), then the Bernstein coefficients of degree K in u. The polynomial lies below
-  // the largest coefficient on the box.
-  std::array<Interval, kMaxOrder + 1> c, b;
-  const Interval* weights = bernstein_weights(K);
-  std::size_t step = 1;
-  for (int ax = 0; ax < nf; ++ax, step *= stride) {
-    const Interval& side = scratch.side[free[ax]];
-    const Interval shift(side.lower()), w = Interval(-side.lower()) + Interval(side.upper());
-    for (std::size_t base = 0; base < size; ++base) {
-      if ((base / step) % stride != 0) continue;  // one fiber per base index with digit 0 on this axis
-      int top = 0;  // the fiber's degree: the work below is for powers up to it only
+  // The box is cut at the center into 2^free orthants, each [0, r] or [-r, 0] along a free side;
+  // there d = +-r u with u in [0, 1], and the polynomial in u lies below the largest of its
+  // Bernstein coefficients of degree K per side (the subdivision property: no larger than those of
+  // the whole box, and no Taylor shift is needed). With c~ the coefficients in u divided by
+  // C(K, k) per side, b_j = sum_k C(j, k) c~_k is a sum with positive integer weights, made by
+  // Pascal's rule with additions only. Only upper bounds are needed from there on, so each is one
+  // double rounded upward (the CPU rounds upward here): sup c~ first, then sums of those.
+  static_assert(kTensorMaxVariables == 2, "the orthant loops below are written for two sides");
+  // r^k / C(K, k) per side and half (0: [0, r], 1: [-r, 0]), enclosed in [-minus_lo, hi]; the
+  // sides beyond nf scale by 1 (an axis with one entry).
+  std::array<std::array<std::array<double, kMaxOrder + 1>, 2>, 2> scale_hi, scale_minus_lo;
+  const Interval* weights = bernstein_weights(K);  // weights[k * kWeightStride + k] = 1 / C(K, k)
+  for (int a = 0; a < 2; ++a) {
+    for (int h = 0; h < 2; ++h) {
+      const double r = a >= nf ? 1.0 : h == 0 ? scratch.side[free[a]].upper() : -scratch.side[free[a]].lower();
+      double hi = 1.0, minus_lo = -1.0;
       for (int k = 0; k <= K; ++k) {
-        c[k] = T[base + k * step];
-        if (!(c[k].lower() == 0 && c[k].upper() == 0)) top = k;
+        if (k > 0) {
+          hi *= r;
+          minus_lo *= r;  // rounded up: -minus_lo is rounded down
+        }
+        const Interval& inverse = weights[k * kWeightStride + k];
+        scale_hi[a][h][k] = hi * inverse.upper();
+        scale_minus_lo[a][h][k] = minus_lo * inverse.lower();
       }
-      if (top == 0) {  // a constant: every Bernstein coefficient is c_0
-        for (int k = 1; k <= K; ++k) T[base + k * step] = c[0];
-        continue;
-      }
-      for (int i = 0; i < top; ++i)  // Taylor shift: coefficients of p(e + shift) in e
-        for (int j = top - 1; j >= i; --j) c[j] += shift * c[j + 1];
-      Interval wk(1.0);
-      for (int k = 1; k <= top; ++k) {
-        wk *= w;
-        c[k] *= wk;
-      }
-      for (int j = 0; j <= K; ++j) {
-        b[j] = c[0];
-        for (int k = 1; k <= std::min(j, top); ++k) b[j] += weights[j * kWeightStride + k] * c[k];
-      }
-      for (int k = 0; k <= K; ++k) T[base + k * step] = b[k];
     }
   }
+  const int top1 = nf == 2 ? K : 0;  // the last index along the second axis
+  std::vector<double>& U = scratch.upper;
+  U.resize(size);
   double sup = -kInfinity;
-  for (const Interval& x : T) {
-    if (is_empty(x) || std::isnan(x.upper())) return kInfinity;
-    sup = std::max(sup, x.upper());
+  // The orthant the gradient at the center points into first: it is the likeliest to hold the
+  // maximum, and one orthant at or above the cutoff ends the search.
+  unsigned first = 0;
+  for (int a = 0; a < nf; ++a) {
+    const int slot = univariate_[free[a] * stride + 1];
+    if (slot >= 0 && scratch.coefficient[slot].upper() < 0) first |= 1u << a;
+  }
+  for (unsigned count = 0; count < (1u << nf); ++count) {
+    const unsigned orthant = count ^ first;
+    const unsigned h0 = orthant & 1u, h1 = (orthant >> 1) & 1u;
+    // A half of length 0 is the center, which the other half holds.
+    if (scale_hi[0][h0][1] == 0 || (nf == 2 && scale_hi[1][h1][1] == 0)) continue;
+    for (int k1 = 0; k1 <= top1; ++k1) {
+      for (int k0 = 0; k0 <= K; ++k0) {
+        const std::size_t idx = static_cast<std::size_t>(k0 + stride * k1);
+        const Interval& c = T[idx];
+        if (c.lower() == 0 && c.upper() == 0) {
+          U[idx] = 0;
+          continue;
+        }
+        if (is_empty(c)) return kInfinity;
+        // The positive scale q in [q_lo, q_hi]; e = c or -c (an odd power of a negative half);
+        // sup (e q) over e <= e_hi.
+        const double q_hi = scale_hi[0][h0][k0] * scale_hi[1][h1][k1];
+        const double q_lo = -(scale_minus_lo[0][h0][k0] * -scale_minus_lo[1][h1][k1]);
+        const bool negate = (((h0 & static_cast<unsigned>(k0)) ^ (h1 & static_cast<unsigned>(k1))) & 1u) != 0;
+        const double e_hi = negate ? -c.lower() : c.upper();
+        U[idx] = e_hi >= 0 ? e_hi * q_hi : e_hi * q_lo;
+      }
+    }
+    static_assert(kMaxOrder == 4, "one case per order 2 .. kMaxOrder");
+    switch (K) {
+      case 2: pascal_rule<2>(U.data(), nf == 2); break;
+      case 3: pascal_rule<3>(U.data(), nf == 2); break;
+      default: pascal_rule<4>(U.data(), nf == 2); break;
+    }
+    bool nan = false;
+    for (const double u : U) {
+      nan |= std::isnan(u);
+      sup = std::max(sup, u);
+    }
+    if (nan) return kInfinity;
+    if (!(sup < cutoff)) return kInfinity;
   }
   return sup;
 }

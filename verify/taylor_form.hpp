@@ -13,8 +13,9 @@
 // is >= 0. Then
 //     sup_B F <= sup F(c) + sum_i sup p_i + sum_mixed sup (a d^a).
 // Where that is not below 0 and at most two sides are still free (a small problem, or one whose
-// other sides the monotone faces fixed), the whole polynomial's Bernstein coefficients on the box
-// (degree K in each free side) bound it too: the mixed terms then keep their signs.
+// other sides the monotone faces fixed), the whole polynomial's Bernstein coefficients (degree K
+// in each free side) on each orthant of the box around c bound it too: the mixed terms then keep
+// their signs.
 // K = 4 (F of degree <= 4, such as the derivative of a quadratic V along a cubic drift, is expanded
 // exactly) or less when the multi-indices of order <= K would be more than a budget (then K = 2 is
 // the second-order centred form F(c) + g(c).d + 1/2 d^T H(B) d with the diagonal's sign kept).
@@ -74,6 +75,7 @@ class TaylorForm {
     std::vector<Interval> powers;       // [i * (K + 1) + e]: d_i^e over the side
     std::vector<int> axis;              // per variable: its axis in the tensor, or -1
     std::vector<Interval> tensor;       // (K + 1)^free coefficients
+    std::vector<double> upper;          // their Bernstein coefficients' upper bounds on one orthant
   };
 
   // Upper bound of F over `box` from the expansion at `center` (a point of the box, double
@@ -123,9 +125,10 @@ class TaylorForm {
   // At most this many free sides for the tensor Bernstein bound ((K + 1)^free coefficients).
   static constexpr int kTensorMaxVariables = 2;
   // sup of constant + sum coefficient_s d^a over the sides in scratch, from the Bernstein
-  // coefficients of the whole polynomial on the box (mixed terms included); +inf when more than
-  // kTensorMaxVariables sides are free.
-  double tensor_bernstein_sup(const Interval& constant, Scratch& scratch) const;
+  // coefficients of the whole polynomial (mixed terms included) on each orthant around the center;
+  // +inf when more than kTensorMaxVariables sides are free, or once the bound is not below `cutoff`
+  // (a bound already known, which this one could then not improve).
+  double tensor_bernstein_sup(const Interval& constant, Scratch& scratch, double cutoff) const;
   // D^a f / a! from D^a f (a = t's multi-index), enclosed.
   static Interval divided_by_factorial(const Term& t, const Interval& derivative);
   // Evaluates the tapes at `center` (and over `box`) into scratch.base; false when the center is

@@ -23,6 +23,14 @@ std::pair<Box, Box> bisect_box(const Box& box, std::size_t dim) {
   return {std::move(lower), std::move(upper)};
 }
 
+Box split_off_upper_half(Box& box, std::size_t dim) {
+  Box upper = box;
+  const double m = midpoint(box[dim]);
+  box[dim] = Interval(box[dim].lower(), m, true);
+  upper[dim] = Interval(m, upper[dim].upper(), true);
+  return upper;
+}
+
 Box point_box(const std::vector<double>& point) {
   Box b(point.size());
   for (std::size_t i = 0; i < point.size(); ++i) b[i] = Interval(point[i]);

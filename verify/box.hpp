@@ -16,6 +16,9 @@ double box_volume(const Box& box);
 std::vector<double> box_midpoint(const Box& box);
 // Split side `dim` at its midpoint into a lower and an upper half.
 std::pair<Box, Box> bisect_box(const Box& box, std::size_t dim);
+// The same split in place: `box` becomes the lower half and the upper half is returned (one copy
+// of the box instead of two).
+Box split_off_upper_half(Box& box, std::size_t dim);
 // Degenerate box at a point.
 Box point_box(const std::vector<double>& point);
 

@@ -193,6 +193,34 @@ void BoxProcessor::process(const Box& box, const std::vector<SideRole>& roles, B
     }
     if (contraction_ == RegionContraction::shrink) eval = &contracted_;
   }
+  // A box around the exclude box with F >= 0 at its center for sure cannot be proved (F's bound
+  // over the box is >= F(c)), and it is split at the exclude box anyway: after the center witness it
+  // is split there without the enclosures. The root of a search around an equilibrium (F(0) = 0) is
+  // such a box, and a paving searches from one for every parameter box.
+  if (overlaps_exclude_interior(box)) {
+    double at = 0;
+    if (const auto d = exclude_split(box, at)) {
+      candidate_.resize(eval->size());
+      witness_box_.resize(eval->size());
+      for (std::size_t i = 0; i < eval->size(); ++i) {
+        candidate_[i] = midpoint((*eval)[i]);
+        witness_box_[i] = Interval(candidate_[i]);
+      }
+      const Interval at_center = evaluator_.natural(witness_box_);
+      if (!is_empty(at_center) && at_center.lower() >= 0) {
+        if (auto w = check_witness(candidate_, box, {})) {
+          out.verdict = BoxVerdict::refuted;
+          out.witness = std::move(w);
+          out.method = LeafMethod::witness_center;
+          return;
+        }
+        out.verdict = BoxVerdict::split;
+        out.split_dim = *d;
+        set_children(out, box, *d, at);
+        return;
+      }
+    }
+  }
   BoxEnclosure& e = evaluator_.enclose(*eval);
   auto proved = [&] { return !is_empty(e.value) && e.value.upper() < 0 && evaluator_.defined_on(*eval); };
   if (proved()) {

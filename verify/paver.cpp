@@ -234,6 +234,7 @@ PaveResult pave_parameters(const ItoProblem& problem, const CompiledCondition& c
     throw_if_interrupted();
     processed += wave.size();
     std::vector<Box> next;
+    next.reserve(2 * wave.size());
     next_ids.clear();
     for (std::size_t i = 0; i < wave.size(); ++i) {
       InnerOutcome& o = outcomes[i];
@@ -246,18 +247,19 @@ PaveResult pave_parameters(const ItoProblem& problem, const CompiledCondition& c
         o.witness.reset();
       }
       if (o.split) {
-        auto [lo, hi] = bisect_box(wave[i], o.split_side);
+        const Box parent = tree ? full_box(wave[i]) : Box{};
+        Box hi = split_off_upper_half(wave[i], o.split_side);  // wave[i] is the lower half now
         if (tree) {
-          const auto [a, b] = tree->split(ids[i], full_box(wave[i]), full_box(lo), options.paved[o.split_side], problem.exclude);
+          const auto [a, b] = tree->split(ids[i], parent, full_box(wave[i]), options.paved[o.split_side], problem.exclude);
           next_ids.push_back(a);
           next_ids.push_back(b);
         }
-        next.push_back(std::move(lo));
+        next.push_back(std::move(wave[i]));
         next.push_back(std::move(hi));
         continue;
       }
       PavedBox pb;
-      pb.box = wave[i];
+      pb.box = std::move(wave[i]);  // a leaf: the wave's box is not used again
       pb.cls = o.cls;
       pb.margin = o.margin;
       pb.witness = std::move(o.witness);

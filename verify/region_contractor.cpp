@@ -255,15 +255,17 @@ bool RegionContractor::cut_side(const Interval& a, const Interval& b, const Inte
   if (!(a.lower() > 0) || !std::isfinite(a.lower()) || !std::isfinite(b.lower()) || !std::isfinite(b.upper()) ||
       !std::isfinite(r.lower()))
     return true;
-  const Interval A(a.lower()), R(r.lower());
-  // Roots of A x^2 + B x + R, enclosed: the solutions of <= 0 lie between them.
-  auto between_roots = [&](double bcoef) {
-    const Interval B(bcoef);
-    const Interval d = sqr(B) - Interval(4.0) * A * R;
-    if (d.upper() < 0) return empty_interval();
-    const Interval s = sqrt(intersect(d, Interval(0.0, kInf)));
-    const Interval lo = (-B - s) / (Interval(2.0) * A), hi = (-B + s) / (Interval(2.0) * A);
-    return Interval(lo.lower(), hi.upper());
+  const double A = a.lower(), R = r.lower();
+  if (!(A <= 1e300)) return true;  // 2 A below is exact
+  // Roots of A x^2 + B x + R, enclosed: the solutions of <= 0 lie between them. Each bound is one
+  // chain of doubles rounded upward (the CPU rounds upward here; IEEE sqrt is correctly rounded):
+  // the discriminant's upper bound, its square root's, then (-B -+ sqrt) / (2 A) outward.
+  auto between_roots = [&](double B) {
+    const double disc = B * B + (-4.0 * A) * R;  // >= B^2 - 4 A R
+    if (std::isnan(disc)) return entire_interval();
+    if (disc < 0) return empty_interval();
+    const double s = std::sqrt(disc);
+    return Interval(-((B + s) / (2.0 * A)), (s - B) / (2.0 * A));
   };
   const Interval pos = intersect(intersect(side, Interval(0.0, kInf)), between_roots(b.lower()));
   const Interval neg = intersect(intersect(side, Interval(-kInf, 0.0)), between_roots(b.upper()));

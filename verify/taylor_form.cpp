@@ -519,12 +519,17 @@ double TaylorForm::tensor_bernstein_sup(const Interval& constant, Scratch& scrat
   const int K = order_, stride = K + 1;
   std::size_t size = 1;
   for (int a = 0; a < nf; ++a) size *= stride;
-  std::vector<Interval>& T = scratch.tensor;
-  T.assign(size, Interval(0.0));
-  T[0] = constant;
+  // Only upper bounds are needed below (see there): of each coefficient and of its negation (an odd
+  // power of a negative half flips its sign), summed rounded upward.
+  constexpr std::size_t kMaxSize = (kMaxOrder + 1) * (kMaxOrder + 1);
+  std::array<double, kMaxSize> plus{}, minus{}, U{};
+  if (is_empty(constant)) return kInfinity;
+  plus[0] = constant.upper();
+  minus[0] = -constant.lower();
   for (std::size_t s = 0; s < slots_.size(); ++s) {
     const Interval& a = scratch.coefficient[s];
     if (a.lower() == 0 && a.upper() == 0) continue;
+    if (is_empty(a)) return kInfinity;
     const Term& t = slots_[s];
     std::size_t at = 0;
     bool vanishes = false;
@@ -534,11 +539,11 @@ double TaylorForm::tensor_bernstein_sup(const Interval& constant, Scratch& scrat
         vanishes = true;
         break;
       }
-      std::size_t place = t.exponent[v];
-      for (int b = 0; b < ax; ++b) place *= stride;
-      at += place;
+      at += ax == 0 ? t.exponent[v] : t.exponent[v] * static_cast<std::size_t>(stride);
     }
-    if (!vanishes) T[at] += a;
+    if (vanishes) continue;
+    plus[at] += a.upper();
+    minus[at] += -a.lower();
   }
   // The box is cut at the center into 2^free orthants, each [0, r] or [-r, 0] along a free side;
   // there d = +-r u with u in [0, 1], and the polynomial in u lies below the largest of its
@@ -568,8 +573,6 @@ double TaylorForm::tensor_bernstein_sup(const Interval& constant, Scratch& scrat
     }
   }
   const int top1 = nf == 2 ? K : 0;  // the last index along the second axis
-  std::vector<double>& U = scratch.upper;
-  U.resize(size);
   double sup = -kInfinity;
   // The orthant the gradient at the center points into first: it is the likeliest to hold the
   // maximum, and one orthant at or above the cutoff ends the search.
@@ -586,18 +589,15 @@ double TaylorForm::tensor_bernstein_sup(const Interval& constant, Scratch& scrat
     for (int k1 = 0; k1 <= top1; ++k1) {
       for (int k0 = 0; k0 <= K; ++k0) {
         const std::size_t idx = static_cast<std::size_t>(k0 + stride * k1);
-        const Interval& c = T[idx];
-        if (c.lower() == 0 && c.upper() == 0) {
-          U[idx] = 0;
+        // sup (e q) over e <= e_hi (e = c or -c) and the positive scale q in [q_lo, q_hi].
+        const bool negate = (((h0 & static_cast<unsigned>(k0)) ^ (h1 & static_cast<unsigned>(k1))) & 1u) != 0;
+        const double e_hi = negate ? minus[idx] : plus[idx];
+        if (e_hi == 0 && (negate ? plus[idx] : minus[idx]) == 0) {
+          U[idx] = 0;  // a zero coefficient
           continue;
         }
-        if (is_empty(c)) return kInfinity;
-        // The positive scale q in [q_lo, q_hi]; e = c or -c (an odd power of a negative half);
-        // sup (e q) over e <= e_hi.
         const double q_hi = scale_hi[0][h0][k0] * scale_hi[1][h1][k1];
         const double q_lo = -(scale_minus_lo[0][h0][k0] * -scale_minus_lo[1][h1][k1]);
-        const bool negate = (((h0 & static_cast<unsigned>(k0)) ^ (h1 & static_cast<unsigned>(k1))) & 1u) != 0;
-        const double e_hi = negate ? -c.lower() : c.upper();
         U[idx] = e_hi >= 0 ? e_hi * q_hi : e_hi * q_lo;
       }
     }
@@ -608,9 +608,9 @@ double TaylorForm::tensor_bernstein_sup(const Interval& constant, Scratch& scrat
       default: pascal_rule<4>(U.data(), nf == 2); break;
     }
     bool nan = false;
-    for (const double u : U) {
-      nan |= std::isnan(u);
-      sup = std::max(sup, u);
+    for (std::size_t idx = 0; idx < size; ++idx) {
+      nan |= std::isnan(U[idx]);
+      sup = std::max(sup, U[idx]);
     }
     if (nan) return kInfinity;
     if (!(sup < cutoff)) return kInfinity;

@@ -73,9 +73,7 @@ class TaylorForm {
     std::vector<bool> fixed;            // side fixed on a face
     std::vector<double> extra;          // curvature the product terms d_i d_j add to p_i
     std::vector<Interval> powers;       // [i * (K + 1) + e]: d_i^e over the side
-    std::vector<int> axis;              // per variable: its axis in the tensor, or -1
-    std::vector<Interval> tensor;       // (K + 1)^free coefficients
-    std::vector<double> upper;          // their Bernstein coefficients' upper bounds on one orthant
+    std::vector<int> axis;              // per variable: its axis in the tensor bound, or -1
   };
 
   // Upper bound of F over `box` from the expansion at `center` (a point of the box, double

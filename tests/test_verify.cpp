@@ -139,3 +139,31 @@ TEST_CASE("a drift with a subterm undefined on the whole region is never proved"
   o.threads = 1;
   CHECK(certify_ito_condition(ok.problem, ok.condition, o).status == CertificateStatus::proved);
 }
+
+TEST_CASE("a box around the exclude box with F(c) >= 0 is refuted at its center or cut at the exclude box") {
+  UpwardRounding up;
+  // F = -x^2 on [-1, 1] (F(0) = 0 at the center, inside the exclude box): cut at an exclude bound.
+  {
+    Loaded l = load(R"({"states": {"x": [-1, 1]}, "exclude": {"x": [-0.125, 0.125]}, "drift": ["-x"], "V": "0.5*x^2"})");
+    BoxProcessor processor(l.problem, l.condition, EnclosureOptions{}, 1e-3);
+    BoxOutcome out;
+    processor.process(initial_box(l.problem), {}, out);
+    REQUIRE(out.verdict == BoxVerdict::split);
+    CHECK(out.split_dim == 0);
+    REQUIRE(out.children.size() == 2);
+    CHECK(out.children[0][0].upper() == -0.125);
+    CHECK(out.children[1][0].lower() == -0.125);
+  }
+  // F = x^2 on [-1, 3]: F(1) = 1 >= 0 at the center, a point of the region: refuted there.
+  {
+    Loaded l = load(R"({"states": {"x": [-1, 3]}, "exclude": {"x": [-0.125, 0.125]}, "drift": ["x"], "V": "0.5*x^2"})");
+    BoxProcessor processor(l.problem, l.condition, EnclosureOptions{}, 1e-3);
+    BoxOutcome out;
+    processor.process(initial_box(l.problem), {}, out);
+    REQUIRE(out.verdict == BoxVerdict::refuted);
+    CHECK(out.method == LeafMethod::witness_center);
+    REQUIRE(out.witness);
+    CHECK(out.witness->point[0] == 1.0);
+    CHECK(reference_value(l.condition, out.witness->point) >= 0);
+  }
+}

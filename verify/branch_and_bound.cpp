@@ -193,9 +193,10 @@ void BoxProcessor::process(const Box& box, const std::vector<SideRole>& roles, B
     }
     if (contraction_ == RegionContraction::shrink) eval = &contracted_;
   }
-  // A box around the exclude box with F >= 0 at its center for sure cannot be proved (F's bound
-  // over the box is >= F(c)), and it is split at the exclude box anyway: after the center witness it
-  // is split there without the enclosures. The root of a search around an equilibrium (F(0) = 0) is
+  // A box around the exclude box with F >= 0 at its center for sure is proved by none of the
+  // enclosures (each bounds F over the whole box, so its bound is >= F(c); the Taylor step, whose
+  // region bound need not be, is skipped when F(c) >= 0 may hold), and it is split at the exclude
+  // box anyway: after the center witness it is split there without the enclosures. The root of a search around an equilibrium (F(0) = 0) is
   // such a box, and a paving searches from one for every parameter box.
   if (overlaps_exclude_interior(box)) {
     double at = 0;

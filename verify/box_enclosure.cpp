@@ -70,10 +70,14 @@ BoxEnclosure& BoxEvaluator::enclose(const Box& box) {
   e.gradient.assign(outputs_.begin() + 1, outputs_.end());
   e.center.resize(n);
   for (std::size_t i = 0; i < n; ++i) e.center[i] = midpoint(box[i]);
+  if (!is_empty(e.value) && e.value.upper() < 0) {
+    e.center_value = empty_interval();  // proved already: nothing needs F(c)
+    return e;
+  }
   scratch_.resize(n);
   for (std::size_t i = 0; i < n; ++i) scratch_[i] = Interval(e.center[i]);
   e.center_value = natural(scratch_);
-  if (is_empty(e.value) || e.value.upper() < 0 || condition_.single_use) return e;
+  if (is_empty(e.value) || condition_.single_use) return e;
 
   if (options_.centered && !is_empty(e.center_value)) {
     // Mean-value form: F(B) in F(c) + sum_i G_i(B) (B_i - c_i). Sound for the nonsmooth functions

@@ -40,7 +40,8 @@ struct BoxEnclosure {
   // the box's part in the region (which is all a proof needs).
   Interval value;
   std::vector<Interval> gradient;  // encloses dF/dv over the box (natural extension)
-  Interval center_value;           // F at the box midpoint (an enclosure of the exact value)
+  Interval center_value;           // F at the box midpoint (an enclosure of the exact value); empty
+                                   // when the natural extension already gives value.upper() < 0
   std::vector<double> center;      // that midpoint
 };
 

@@ -196,8 +196,9 @@ void BoxProcessor::process(const Box& box, const std::vector<SideRole>& roles, B
   // A box around the exclude box with F >= 0 at its center for sure is proved by none of the
   // enclosures (each bounds F over the whole box, so its bound is >= F(c); the Taylor step, whose
   // region bound need not be, is skipped when F(c) >= 0 may hold), and it is split at the exclude
-  // box anyway: after the center witness it is split there without the enclosures. The root of a search around an equilibrium (F(0) = 0) is
-  // such a box, and a paving searches from one for every parameter box.
+  // box anyway: after the center witness it is split there without the enclosures. The root of a
+  // search around an equilibrium (F(0) = 0) is such a box, and a paving searches from one for every
+  // parameter box.
   if (overlaps_exclude_interior(box)) {
     double at = 0;
     if (const auto d = exclude_split(box, at)) {

@@ -15,20 +15,18 @@ std::vector<double> box_midpoint(const Box& box) {
   return m;
 }
 
-std::pair<Box, Box> bisect_box(const Box& box, std::size_t dim) {
-  Box lower = box, upper = box;
-  const double m = midpoint(box[dim]);
-  lower[dim] = Interval(box[dim].lower(), m, true);
-  upper[dim] = Interval(m, box[dim].upper(), true);
-  return {std::move(lower), std::move(upper)};
-}
-
 Box split_off_upper_half(Box& box, std::size_t dim) {
   Box upper = box;
   const double m = midpoint(box[dim]);
   box[dim] = Interval(box[dim].lower(), m, true);
   upper[dim] = Interval(m, upper[dim].upper(), true);
   return upper;
+}
+
+std::pair<Box, Box> bisect_box(const Box& box, std::size_t dim) {
+  Box lower = box;
+  Box upper = split_off_upper_half(lower, dim);
+  return {std::move(lower), std::move(upper)};
 }
 
 Box point_box(const std::vector<double>& point) {

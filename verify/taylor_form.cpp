@@ -66,24 +66,6 @@ void pascal_rule(double* u, bool both) {
       for (int j = 0; j < S; ++j) u[k * S + j] += u[(k - 1) * S + j];
 }
 
-// p[e] = x^e for e = 0 .. K, enclosed. Where x holds 0 (a free side around the center) the even
-// powers are [0, max(|lo|, hi)^e] and the odd ones [-|lo|^e, hi^e], each bound one product per power
-// rounded upward (the CPU rounds upward here); elsewhere pow_int.
-void side_powers(const Interval& x, int K, Interval* p) {
-  p[0] = Interval(1.0);
-  if (is_empty(x) || !(x.lower() <= 0 && x.upper() >= 0) || !is_bounded(x)) {
-    for (int e = 1; e <= K; ++e) p[e] = pow_int(x, e);
-    return;
-  }
-  const double a = -x.lower(), b = x.upper();
-  double a_e = 1.0, b_e = 1.0;
-  for (int e = 1; e <= K; ++e) {
-    a_e *= a;
-    b_e *= b;
-    p[e] = e % 2 == 0 ? Interval(0.0, std::max(a_e, b_e), true) : Interval(-a_e, b_e, true);
-  }
-}
-
 }  // namespace
 
 double parabola_sup(double a_lo, double a_hi, double h, double minus, double plus) {
@@ -386,7 +368,11 @@ double TaylorForm::bound(const Box& box, const std::vector<double>& center, cons
   // a d_i of d_j, added to the slope of d_j). Repeated while a round fixes a side.
   const int K = order_;
   auto make_powers = [&] {
-    for (std::size_t i = 0; i < n; ++i) side_powers(side_[i], K, &powers_[i * (K + 1)]);
+    for (std::size_t i = 0; i < n; ++i) {
+      Interval* p = &powers_[i * (K + 1)];
+      p[0] = Interval(1.0);
+      for (int e = 1; e <= K; ++e) p[e] = e == 1 ? side_[i] : pow_int(side_[i], e);
+    }
   };
   auto power = [&](std::size_t i, int e) -> const Interval& { return powers_[i * (K + 1) + e]; };
   bool powers_current = false;  // powers_ were made from side_ as it is now

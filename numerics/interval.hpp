@@ -22,6 +22,7 @@
 #include <boost/numeric/interval/policies.hpp>
 #include <boost/numeric/interval/rounded_arith.hpp>
 #include <boost/numeric/interval/utility.hpp>
+#include <cfloat>
 #include <limits>
 
 #include "numerics/rounding.hpp"
@@ -29,8 +30,32 @@
 namespace sliver {
 
 namespace detail {
-using IntervalRounding = boost::numeric::interval_lib::save_state_nothing<
-    boost::numeric::interval_lib::rounded_arith_opp<double>>;
+// Boost's rounded_arith_opp passes every rounded result through a volatile double, which only
+// matters where double arithmetic may carry excess precision (x87). Where it cannot
+// (FLT_EVAL_METHOD == 0: SSE2 on x86-64, AArch64), the four operations and conversions return the
+// upward-rounded result directly: the same bounds, without a store and a load per bound. The
+// operations that switch the mode themselves (sqrt, median) keep Boost's form. Sign-dependent
+// folds such as x * (-y) -> -(x * y), which directed rounding forbids, stay off under the
+// project's -frounding-math.
+#if defined(FLT_EVAL_METHOD) && FLT_EVAL_METHOD == 0
+struct UpwardArithmetic : boost::numeric::interval_lib::rounded_arith_opp<double> {
+  template <class U>
+  double conv_down(const U& v) { return -static_cast<double>(-v); }
+  template <class U>
+  double conv_up(const U& v) { return static_cast<double>(v); }
+  double add_down(double x, double y) { return -((-x) - y); }
+  double sub_down(double x, double y) { return -(y - x); }
+  double mul_down(double x, double y) { return -(x * (-y)); }
+  double div_down(double x, double y) { return -(x / (-y)); }
+  double add_up(double x, double y) { return x + y; }
+  double sub_up(double x, double y) { return x - y; }
+  double mul_up(double x, double y) { return x * y; }
+  double div_up(double x, double y) { return x / y; }
+};
+#else
+using UpwardArithmetic = boost::numeric::interval_lib::rounded_arith_opp<double>;
+#endif
+using IntervalRounding = boost::numeric::interval_lib::save_state_nothing<UpwardArithmetic>;
 using IntervalPolicies =
     boost::numeric::interval_lib::policies<IntervalRounding, boost::numeric::interval_lib::checking_base<double>>;
 }  // namespace detail

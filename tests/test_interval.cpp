@@ -1,8 +1,13 @@
 // Interval arithmetic: IEEE 1788 set semantics, outward rounding, sign functions, decimal enclosure.
 #include <catch2/catch.hpp>
 
+#include <mpfr.h>
+
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
+#include <vector>
 
 #include "numerics/decimal.hpp"
 #include "numerics/eigen_interval.hpp"
@@ -23,6 +28,87 @@ TEST_CASE("arithmetic rounds outward in the Release build") {
   const Interval s = tenth + tenth + tenth;
   REQUIRE(s.lower() < 0.3);  // 3/10 lies inside; the double 0.3 is below 3/10
   REQUIRE(s.upper() >= 0.30000000000000004);  // the double 0.3 is below 3/10
+}
+
+namespace {
+
+// x * y rounded to the double below (down) or above (up), by MPFR: the exact product rounded once.
+double mpfr_product(double x, double y, bool up) {
+  mpfr_t a, b, r;
+  mpfr_inits2(53, a, b, r, static_cast<mpfr_ptr>(nullptr));
+  mpfr_set_d(a, x, MPFR_RNDN);
+  mpfr_set_d(b, y, MPFR_RNDN);
+  mpfr_mul(r, a, b, up ? MPFR_RNDU : MPFR_RNDD);
+  const double v = mpfr_get_d(r, up ? MPFR_RNDU : MPFR_RNDD);
+  mpfr_clears(a, b, r, static_cast<mpfr_ptr>(nullptr));
+  return v;
+}
+
+// Finite doubles of every kind: zeros of both signs, subnormals, magnitudes near overflow, and
+// random mantissas.
+std::vector<double> sample_bounds(std::mt19937_64& rng, int count) {
+  std::vector<double> v{0.0, -0.0, 1.0, -1.0, 0.1, -3.0, 5e-324, -5e-324, 1e-310, 1e300, -1e300,
+                        std::numeric_limits<double>::max(), -std::numeric_limits<double>::max()};
+  std::uniform_real_distribution<double> mantissa(-1.0, 1.0);
+  std::uniform_int_distribution<int> exponent(-60, 60);
+  while (static_cast<int>(v.size()) < count) v.push_back(std::ldexp(mantissa(rng), exponent(rng)));
+  return v;
+}
+
+}  // namespace
+
+TEST_CASE("products and squares are the exact ranges rounded outward once") {
+  std::mt19937_64 rng(20261217);
+  const std::vector<double> bounds = sample_bounds(rng, 48);
+  UpwardRounding up;
+  std::size_t checked = 0;
+  for (double a : bounds)
+    for (double b : bounds)
+      for (int trial = 0; trial < 6; ++trial) {
+        const double c = bounds[rng() % bounds.size()], d = bounds[rng() % bounds.size()];
+        const Interval x(std::min(a, b), std::max(a, b)), y(std::min(c, d), std::max(c, d));
+        const double xs[2] = {x.lower(), x.upper()}, ys[2] = {y.lower(), y.upper()};
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        for (double p : xs)
+          for (double q : ys) {
+            lo = std::min(lo, mpfr_product(p, q, false));
+            hi = std::max(hi, mpfr_product(p, q, true));
+          }
+        const Interval z = x * y;
+        INFO(x.lower() << " " << x.upper() << " * " << y.lower() << " " << y.upper());
+        REQUIRE(z.lower() == lo);
+        REQUIRE(z.upper() == hi);
+        Interval w = x;
+        w *= y;
+        REQUIRE((w.lower() == lo && w.upper() == hi));
+        const Interval s = sqr(x);
+        const double small = contains(x, 0.0) ? 0.0 : std::min(std::abs(x.lower()), std::abs(x.upper()));
+        const double big = std::max(std::abs(x.lower()), std::abs(x.upper()));
+        REQUIRE(s.lower() == mpfr_product(small, small, false));
+        REQUIRE(s.upper() == mpfr_product(big, big, true));
+        ++checked;
+      }
+  REQUIRE(checked == bounds.size() * bounds.size() * 6);
+}
+
+TEST_CASE("products and squares with infinite or empty operands") {
+  UpwardRounding up;
+  const Interval e = empty_interval();
+  auto same = [](const Interval& z, double lo, double hi) { return z.lower() == lo && z.upper() == hi; };
+  CHECK(same(Interval(0.0, 1.0) * Interval(1.0, kInf), 0.0, kInf));  // 0 * inf kept out
+  CHECK(same(Interval(0.0, 0.0) * entire_interval(), 0.0, 0.0));
+  CHECK(same(Interval(-1.0, 2.0) * Interval(-kInf, 3.0), -kInf, kInf));
+  CHECK(same(Interval(1.0, 2.0) * Interval(3.0, kInf), 3.0, kInf));
+  CHECK(same(Interval(-2.0, -1.0) * Interval(3.0, kInf), -kInf, -3.0));
+  CHECK(same(Interval(0.0, 1.0) * Interval(-kInf, 1.0), -kInf, 1.0));
+  CHECK(same(Interval(1e300, 1e300) * Interval(1e300, 1e300), std::numeric_limits<double>::max(), kInf));
+  CHECK(is_empty(e * Interval(1.0, 2.0)));
+  CHECK(is_empty(Interval(0.0, 0.0) * e));
+  CHECK(is_empty(e * entire_interval()));
+  CHECK(same(sqr(Interval(-kInf, -5.0)), 25.0, kInf));
+  CHECK(same(sqr(entire_interval()), 0.0, kInf));
+  CHECK(same(sqr(Interval(-3.0, 2.0)), 0.0, 9.0));
+  CHECK(is_empty(sqr(e)));
 }
 
 TEST_CASE("division and domains follow set semantics") {

@@ -58,7 +58,7 @@ Interval increasing(Function f, const Interval& x) {
 
 }  // namespace
 
-double midpoint(const Interval& x) {
+double midpoint_unbounded(const Interval& x) {
   if (is_empty(x)) return std::numeric_limits<double>::quiet_NaN();
   const double l = x.lower(), u = x.upper();
   if (l == -kInf && u == kInf) return 0.0;

@@ -22,6 +22,7 @@
 #include <boost/numeric/interval/policies.hpp>
 #include <boost/numeric/interval/rounded_arith.hpp>
 #include <boost/numeric/interval/utility.hpp>
+#include <algorithm>
 #include <cfloat>
 #include <limits>
 
@@ -99,7 +100,14 @@ inline bool is_subset(const Interval& inner, const Interval& outer) {
 }
 
 // Midpoint, rounded to nearest (a heuristic point, not an enclosure); finite for any nonempty interval.
-double midpoint(const Interval& x);
+// Bounded x inline (every box side, many times per box); the rest out of line.
+double midpoint_unbounded(const Interval& x);
+inline double midpoint(const Interval& x) {
+  const double l = x.lower(), u = x.upper();
+  if (!(l > -kInf && u < kInf)) return midpoint_unbounded(x);  // also an empty x (NaN bounds)
+  const double m = l * 0.5 + u * 0.5;  // no overflow; inside [l, u] in any rounding mode
+  return std::clamp(m, l, u);
+}
 // An upper bound of the radius (hi - lo)/2, so [mid - rad, mid + rad] contains x.
 double radius_upper(const Interval& x);
 // Magnitude max |x| and mignitude min |x|.

@@ -239,6 +239,20 @@ TaylorForm::TaylorForm(const expr::Expr& f, std::size_t num_variables, TaylorFor
       slots_[t].dropped[v] = target;
     }
   }
+  for (std::size_t s = 0; s < slots_.size(); ++s) {
+    const Term& t = slots_[s];
+    for (int v = 0; v < t.count; ++v) {
+      SlopeTerm st;
+      st.slot = static_cast<std::uint32_t>(s);
+      st.variable = t.variable[v];
+      st.factor = t.exponent[v];
+      for (int w = 0; w < t.count; ++w) {
+        const int e = w == v ? t.exponent[w] - 1 : t.exponent[w];
+        if (e > 0) st.power[st.num_powers++] = static_cast<std::uint16_t>(t.variable[w] * (order_ + 1) + e);
+      }
+      slope_terms_.push_back(st);
+    }
+  }
   univariate_.assign(num_variables * (order_ + 1), -1);
   for (std::size_t t = 0; t < slots_.size(); ++t) {
     if (slots_[t].count == 1)
@@ -346,7 +360,7 @@ double TaylorForm::bound(const Box& box, const std::vector<double>& center, cons
   // Per-call storage lives in the caller's scratch, so that one compiled form is shared read-only.
   std::vector<Interval>& side_ = scratch.side;
   std::vector<double>& extra_ = scratch.extra;
-  std::vector<bool>& fixed_ = scratch.fixed;
+  std::vector<unsigned char>& fixed_ = scratch.fixed;
   std::vector<Interval>& slope_ = scratch.slope;
   std::vector<Interval>& coefficient_ = scratch.coefficient;
   std::vector<Interval>& powers_ = scratch.powers;
@@ -380,19 +394,12 @@ double TaylorForm::bound(const Box& box, const std::vector<double>& center, cons
     make_powers();
     powers_current = true;
     for (std::size_t i = 0; i < n; ++i) slope_[i] = Interval(0.0);
-    for (std::size_t s = 0; s < slots_.size(); ++s) {
-      const Term& t = slots_[s];
-      if (coefficient_[s].lower() == 0 && coefficient_[s].upper() == 0) continue;
-      for (int v = 0; v < t.count; ++v) {
-        const std::size_t i = t.variable[v];
-        if (fixed_[i]) continue;
-        Interval g = t.exponent[v] == 1 ? coefficient_[s] : coefficient_[s] * Interval(static_cast<double>(t.exponent[v]));
-        for (int w = 0; w < t.count; ++w) {
-          const int e = w == v ? t.exponent[w] - 1 : t.exponent[w];
-          if (e > 0) g *= power(t.variable[w], e);
-        }
-        slope_[i] += g;
-      }
+    for (const SlopeTerm& st : slope_terms_) {
+      const Interval& a = coefficient_[st.slot];
+      if ((a.lower() == 0 && a.upper() == 0) || fixed_[st.variable]) continue;
+      Interval g = st.factor == 1 ? a : a * Interval(static_cast<double>(st.factor));
+      for (int k = 0; k < st.num_powers; ++k) g *= powers_[st.power[k]];
+      slope_[st.variable] += g;
     }
     bool changed = false;
     for (std::size_t i = 0; i < n; ++i) {

@@ -70,7 +70,7 @@ class TaylorForm {
     std::vector<Interval> base;         // per slot: F's coefficients at the center
     std::vector<Interval> coefficient;  // per slot: those of the bounded polynomial
     std::vector<Interval> slope;        // dF/dx_i over the box, from the expansion
-    std::vector<bool> fixed;            // side fixed on a face
+    std::vector<unsigned char> fixed;   // side fixed on a face (bytes: read in the slope loop)
     std::vector<double> extra;          // curvature the product terms d_i d_j add to p_i
     std::vector<Interval> powers;       // [i * (K + 1) + e]: d_i^e over the side
     std::vector<int> axis;              // per variable: its axis in the tensor bound, or -1
@@ -144,6 +144,17 @@ class TaylorForm {
   bool exact_ = false;       // no order-K term over the box: the expansion is F itself
   expr::Tape center_tape_, box_tape_;
   std::size_t num_center_outputs_ = 0, num_box_outputs_ = 0;
+  // One term of dF/dd_i: slot s's coefficient times `factor` (d_i's exponent in it) times the powers
+  // powers[power[0 .. num_powers - 1]] (index j * (K + 1) + e for d_j^e), in the slot's variable
+  // order. Made once, so that the slope loop of each bound does no index arithmetic.
+  struct SlopeTerm {
+    std::uint32_t slot = 0;
+    std::uint16_t variable = 0;
+    std::uint8_t factor = 1;
+    std::uint8_t num_powers = 0;
+    std::array<std::uint16_t, kMaxOrder> power{};
+  };
+  std::vector<SlopeTerm> slope_terms_;
   // univariate_[i * (K + 1) + k]: the slot of d_i^k, or -1.
   std::vector<int> univariate_;
   std::vector<std::size_t> mixed_;  // the slots in two or more variables

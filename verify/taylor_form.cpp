@@ -168,6 +168,9 @@ bool enumerate_derivatives(const expr::Expr& f, int n, int order, std::size_t ma
 TaylorForm::TaylorForm(const expr::Expr& f, std::size_t num_variables, TaylorFormOptions options,
                        const std::vector<expr::Expr>& constraints)
     : n_(num_variables) {
+  // A term stores its variables as 16-bit indices.
+  if (num_variables > std::numeric_limits<std::uint16_t>::max())
+    throw std::invalid_argument("Taylor form: more than 65535 variables");
   const int n = static_cast<int>(num_variables);
   std::vector<expr::Expr> center_outputs, box_outputs;
   for (int order = std::min(options.max_order, kMaxOrder); order >= 2; --order) {
@@ -248,7 +251,7 @@ TaylorForm::TaylorForm(const expr::Expr& f, std::size_t num_variables, TaylorFor
       st.factor = t.exponent[v];
       for (int w = 0; w < t.count; ++w) {
         const int e = w == v ? t.exponent[w] - 1 : t.exponent[w];
-        if (e > 0) st.power[st.num_powers++] = static_cast<std::uint16_t>(t.variable[w] * (order_ + 1) + e);
+        if (e > 0) st.power[st.num_powers++] = static_cast<std::uint32_t>(t.variable[w]) * (order_ + 1) + e;
       }
       slope_terms_.push_back(st);
     }

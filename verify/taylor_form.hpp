@@ -54,7 +54,7 @@ class TaylorForm {
  public:
   static constexpr int kMaxOrder = 4;
   // f: the condition (a polynomial in variables 0 .. num_variables - 1). Throws std::invalid_argument
-  // when no order >= 2 fits the budget.
+  // when no order >= 2 fits the budget, or with more than 65535 variables.
   // constraints: the region's h_k (h_k <= 0 in the region); those of degree <= order() get a
   // multiplier in region_upper_bound when F's expansion is exact.
   TaylorForm(const expr::Expr& f, std::size_t num_variables, TaylorFormOptions options = {},
@@ -152,7 +152,7 @@ class TaylorForm {
     std::uint16_t variable = 0;
     std::uint8_t factor = 1;
     std::uint8_t num_powers = 0;
-    std::array<std::uint16_t, kMaxOrder> power{};
+    std::array<std::uint32_t, kMaxOrder> power{};
   };
   std::vector<SlopeTerm> slope_terms_;
   // univariate_[i * (K + 1) + k]: the slot of d_i^k, or -1.

@@ -65,8 +65,7 @@ double midpoint_unbounded(const Interval& x) {
   constexpr double kMax = std::numeric_limits<double>::max();
   if (l == -kInf) return u > 0 ? 0.0 : std::max(-kMax, u == 0 ? -1.0 : 2.0 * u);
   if (u == kInf) return l < 0 ? 0.0 : std::min(kMax, l == 0 ? 1.0 : 2.0 * l);
-  const double m = l * 0.5 + u * 0.5;  // no overflow; inside [l, u] in any rounding mode
-  return std::clamp(m, l, u);
+  return midpoint(x);  // bounded after all: the inline formula
 }
 
 double radius_upper(const Interval& x) {

@@ -79,8 +79,9 @@ bool BoxProcessor::violates_constraint(const Box& box) {
   return false;
 }
 
-std::optional<Witness> BoxProcessor::check_witness(const std::vector<double>& point, const Box& keep,
-                                                   const std::vector<SideRole>& roles) {
+bool BoxProcessor::check_witness(const std::vector<double>& point, const Box& keep,
+                                 const std::vector<SideRole>& roles, std::optional<Witness>& found,
+                                 const Interval* value_at_point) {
   const std::size_t n = problem_.states.size();
   Box& w = witness_box_;
   w.resize(point.size());
@@ -91,14 +92,19 @@ std::optional<Witness> BoxProcessor::check_witness(const std::vector<double>& po
     if (is_empty(range.inner)) return point[i];
     return std::clamp(point[i], range.inner.lower(), range.inner.upper());
   };
+  bool is_point_box = true;  // w is the point box of `point`
   for (std::size_t i = 0; i < point.size(); ++i) {
     const VariableRange& range = problem_.variable(i);
     if (!roles.empty() && roles[i] != SideRole::free) {
       w[i] = keep[i];  // kept whole: the witness then holds for every value of this side at once
+      is_point_box = false;
     } else if (is_empty(range.inner)) {
       w[i] = range.outer;  // a thin decimal range: its enclosure contains the written value
+      is_point_box = false;
     } else {
-      w[i] = Interval(reported(i));
+      const double r = reported(i);
+      w[i] = Interval(r);
+      is_point_box = is_point_box && r == point[i];
     }
   }
   if (!problem_.exclude.empty()) {
@@ -107,24 +113,31 @@ std::optional<Witness> BoxProcessor::check_witness(const std::vector<double>& po
       const Interval& e = problem_.exclude[i].outer;
       outside = w[i].upper() <= e.lower() || w[i].lower() >= e.upper();
     }
-    if (!outside) return std::nullopt;
+    if (!outside) return false;
   }
   for (std::size_t k = 0; k < condition_.constraints.size(); ++k)
-    if (!(evaluator_.constraint(k, w).upper() <= 0)) return std::nullopt;
-  if (!evaluator_.defined_on(w)) return std::nullopt;
-  const Interval f = evaluator_.natural(w);
-  if (is_empty(f) || !(f.lower() >= 0)) return std::nullopt;
-  Witness witness;
-  witness.point.resize(point.size());
-  for (std::size_t i = 0; i < point.size(); ++i) witness.point[i] = reported(i);
-  witness.value_lower = f.lower();
-  return witness;
+    if (!(evaluator_.constraint(k, w).upper() <= 0)) return false;
+  if (!evaluator_.defined_on(w)) return false;
+  const Interval f = value_at_point && is_point_box ? *value_at_point : evaluator_.natural(w);
+  if (is_empty(f) || !(f.lower() >= 0)) return false;
+  if (!found) found.emplace();
+  found->point.resize(point.size());
+  for (std::size_t i = 0; i < point.size(); ++i) found->point[i] = reported(i);
+  found->value_lower = f.lower();
+  return true;
+}
+
+bool BoxProcessor::refute_for_all(const Box& box, const std::vector<SideRole>& roles,
+                                  std::optional<Witness>& found) {
+  midpoint_.resize(box.size());
+  for (std::size_t i = 0; i < box.size(); ++i) midpoint_[i] = midpoint(box[i]);  // box_midpoint's values
+  return check_witness(midpoint_, box, roles, found);
 }
 
 std::optional<Witness> BoxProcessor::refute_for_all(const Box& box, const std::vector<SideRole>& roles) {
-  midpoint_.resize(box.size());
-  for (std::size_t i = 0; i < box.size(); ++i) midpoint_[i] = midpoint(box[i]);  // box_midpoint's values
-  return check_witness(midpoint_, box, roles);
+  std::optional<Witness> found;
+  refute_for_all(box, roles, found);
+  return found;
 }
 
 std::optional<std::size_t> BoxProcessor::choose_split(const Box& box, const BoxEnclosure& e,
@@ -172,7 +185,7 @@ void set_children(BoxOutcome& out, const Box& box, std::size_t d, double at) {
 void BoxProcessor::process(const Box& box, const std::vector<SideRole>& roles, BoxOutcome& out) {
   out.verdict = BoxVerdict::undecided;
   out.sup = kInf;
-  out.witness.reset();
+  // out.witness is left as it is too (refuted boxes overwrite it, keeping its storage).
   out.split_dim = 0;
   // out.children is left as it is: its boxes' storage serves the next split.
   out.method = LeafMethod::none;
@@ -210,9 +223,8 @@ void BoxProcessor::process(const Box& box, const std::vector<SideRole>& roles, B
       }
       const Interval at_center = evaluator_.natural(witness_box_);
       if (!is_empty(at_center) && at_center.lower() >= 0) {
-        if (auto w = check_witness(candidate_, box, {})) {
+        if (check_witness(candidate_, box, {}, out.witness, &at_center)) {
           out.verdict = BoxVerdict::refuted;
-          out.witness = std::move(w);
           out.method = LeafMethod::witness_center;
           return;
         }
@@ -233,9 +245,8 @@ void BoxProcessor::process(const Box& box, const std::vector<SideRole>& roles, B
   }
   if (!is_empty(e.center_value) && e.center_value.upper() >= 0) {
     candidate_ = e.center;
-    if (auto w = check_witness(candidate_, box, {})) {
+    if (check_witness(candidate_, box, {}, out.witness, &e.center_value)) {
       out.verdict = BoxVerdict::refuted;
-      out.witness = std::move(w);
       out.method = LeafMethod::witness_center;
       return;
     }
@@ -263,9 +274,8 @@ void BoxProcessor::process(const Box& box, const std::vector<SideRole>& roles, B
       else if (g < 0) vertex[i] = (*eval)[i].lower(), moved = true;
     }
     if (moved) {
-      if (auto w = check_witness(vertex, box, {})) {
+      if (check_witness(vertex, box, {}, out.witness)) {
         out.verdict = BoxVerdict::refuted;
-        out.witness = std::move(w);
         out.method = LeafMethod::witness_vertex;
         return;
       }

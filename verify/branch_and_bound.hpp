@@ -93,7 +93,9 @@ enum class SideRole : unsigned char { free, frozen, fixed };
 struct BoxOutcome {
   BoxVerdict verdict = BoxVerdict::undecided;
   double sup = kInf;                 // sup F on the box (proved boxes)
-  std::optional<Witness> witness;    // refuted boxes
+  // Refuted boxes. A reused outcome keeps the witness's storage between boxes, so for the other
+  // verdicts it is unspecified (as children are for verdicts other than split).
+  std::optional<Witness> witness;
   std::size_t split_dim = 0;         // split boxes
   std::vector<Box> children;         // split boxes (two; unspecified for other verdicts)
   LeafMethod method = LeafMethod::none;  // what decided the box (for certificates)
@@ -116,6 +118,8 @@ class BoxProcessor {
   // midpoint of the free variables with the others kept as whole intervals. The witness point holds
   // the midpoints of the non-free sides.
   std::optional<Witness> refute_for_all(const Box& box, const std::vector<SideRole>& roles);
+  // The same into `found` (its storage reused): true when refuted; `found` is unchanged otherwise.
+  bool refute_for_all(const Box& box, const std::vector<SideRole>& roles, std::optional<Witness>& found);
   BoxEvaluator& evaluator() { return evaluator_; }
 
  private:
@@ -123,9 +127,12 @@ class BoxProcessor {
   bool overlaps_exclude_interior(const Box& box) const;
   bool violates_constraint(const Box& box);
   // Rigorous check of a witness candidate: builds the evaluation box (the point, pulled into the inner
-  // ranges; thin decimal ranges kept as their enclosure), checks the region and F >= 0 on it.
-  std::optional<Witness> check_witness(const std::vector<double>& point, const Box& keep,
-                                       const std::vector<SideRole>& roles);
+  // ranges; thin decimal ranges kept as their enclosure), checks the region and F >= 0 on it. True:
+  // the witness is written into `found` (its storage reused); `found` is unchanged otherwise.
+  // value_at_point, when given, is F's natural enclosure on the point box of `point`, which the
+  // caller has evaluated already: it stands for the evaluation where the evaluation box is that box.
+  bool check_witness(const std::vector<double>& point, const Box& keep, const std::vector<SideRole>& roles,
+                     std::optional<Witness>& found, const Interval* value_at_point = nullptr);
   std::optional<std::size_t> exclude_split(const Box& box, double& at) const;
   std::optional<std::size_t> choose_split(const Box& box, const BoxEnclosure& e,
                                           const std::vector<SideRole>& roles) const;

@@ -73,6 +73,12 @@ class InnerSolver {
       else stack_[top] = b;
       ++top;
     };
+    // A child's storage is exchanged with the free slot's (process() assigns into it again).
+    auto push_child = [&](Box& b) {
+      if (top == stack_.size()) stack_.push_back(b);
+      else stack_[top].swap(b);
+      ++top;
+    };
     push(base_);
     Box& root = stack_[0];
     std::vector<SideRole>& roles = roles_;
@@ -104,7 +110,7 @@ class InnerSolver {
     }
     std::size_t count = 0;
     bool undecided = false, any_proved = false;
-    std::optional<Witness> point_witness;
+    bool point_refuted = false;  // a box refuted at a point: its witness is in outcome_.witness
     while (top > 0 && !interrupted()) {
       --top;
       std::swap(box_, stack_[top]);  // box_'s old storage goes back to the free slot
@@ -132,13 +138,13 @@ class InnerSolver {
                        o.method);
           break;
         case BoxVerdict::refuted: {
-          if (auto whole = processor_.refute_for_all(box, roles)) {
+          if (processor_.refute_for_all(box, roles, whole_witness_)) {
             out.cls = PaveClass::refuted;
-            out.witness = std::move(whole);
+            out.witness = *whole_witness_;
             out.whole = true;
             return out;
           }
-          point_witness = std::move(o.witness);
+          point_refuted = true;
           top = 0;
           break;
         }
@@ -152,13 +158,13 @@ class InnerSolver {
             ids.push_back(hi);
             ids.push_back(lo);
           }
-          for (auto it = o.children.rbegin(); it != o.children.rend(); ++it) push(*it);
+          for (auto it = o.children.rbegin(); it != o.children.rend(); ++it) push_child(*it);
           break;
         case BoxVerdict::undecided: undecided = true; break;
       }
-      if (point_witness) break;
+      if (point_refuted) break;
     }
-    if (!point_witness && !undecided) {
+    if (!point_refuted && !undecided) {
       // Every box discarded: these parameters leave the region empty, nothing was proved.
       out.cls = any_proved ? PaveClass::certified : PaveClass::vacuous;
       out.tree = std::move(tree);
@@ -169,9 +175,9 @@ class InnerSolver {
       out.split_side = *widest;
       return out;
     }
-    if (point_witness) {
+    if (point_refuted) {
       out.cls = PaveClass::refuted;
-      out.witness = std::move(point_witness);
+      out.witness = *outcome_.witness;
     }
     return out;
   }
@@ -185,6 +191,7 @@ class InnerSolver {
   Box box_;                 // the box being decided
   std::vector<SideRole> roles_;
   BoxOutcome outcome_;
+  std::optional<Witness> whole_witness_;  // refute_for_all's witness (storage reused)
 };
 
 }  // namespace

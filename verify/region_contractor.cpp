@@ -351,6 +351,9 @@ bool RegionContractor::revise_exclude(Box& box) const {
 }
 
 bool RegionContractor::contract(Box& box) {
+  // The exclude revise alone is idempotent (its cut leaves the side outside the interior, where a
+  // second revise finds the same side and the same cut): one pass is its fixed point.
+  if (constraints_->empty()) return revise_exclude(box);
   for (int round = 0; round < max_rounds_; ++round) {
     bool shrunk = false;
     for (const Constraint& c : *constraints_) {

@@ -142,9 +142,31 @@ TEST_CASE("a drift with a subterm undefined on the whole region is never proved"
 
 TEST_CASE("a box around the exclude box with F(c) >= 0 is refuted at its center or cut at the exclude box") {
   UpwardRounding up;
-  // F = -x^2 on [-1, 1] (F(0) = 0 at the center, inside the exclude box): cut at an exclude bound.
+  // F = -x^2 on [-1, 1] (F(0) = 0 at the center, inside the exclude box): cut at both exclude
+  // bounds at once (the piece between them is the exclude box).
   {
     Loaded l = load(R"({"states": {"x": [-1, 1]}, "exclude": {"x": [-0.125, 0.125]}, "drift": ["-x"], "V": "0.5*x^2"})");
+    BoxProcessor processor(l.problem, l.condition, EnclosureOptions{}, 1e-3);
+    BoxOutcome out;
+    processor.process(initial_box(l.problem), {}, out);
+    REQUIRE(out.verdict == BoxVerdict::split);
+    CHECK(out.split_dim == 0);
+    REQUIRE(out.children.size() == 3);
+    CHECK(out.children[0][0].lower() == -1);
+    CHECK(out.children[0][0].upper() == -0.125);
+    CHECK(out.children[1][0].lower() == -0.125);
+    CHECK(out.children[1][0].upper() == 0.125);
+    CHECK(out.children[2][0].lower() == 0.125);
+    CHECK(out.children[2][0].upper() == 1);
+    // The middle piece is discarded, the outer ones are proved.
+    CHECK(processor.process(out.children[1]).verdict == BoxVerdict::discarded);
+    CHECK(processor.process(out.children[0]).verdict == BoxVerdict::proved);
+  }
+  // Two states, the second wider than the exclude box: the piece between the cuts would not lie in
+  // the exclude box, so the box is cut at one bound only.
+  {
+    Loaded l = load(R"({"states": {"x": [-1, 1], "y": [-0.5, 0.5]}, "exclude": {"x": [-0.125, 0.125], "y": [-0.125, 0.125]},
+                       "drift": ["-x", "-y"], "V": "0.5*x^2 + 0.5*y^2"})");
     BoxProcessor processor(l.problem, l.condition, EnclosureOptions{}, 1e-3);
     BoxOutcome out;
     processor.process(initial_box(l.problem), {}, out);

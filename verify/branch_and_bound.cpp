@@ -180,6 +180,28 @@ void set_children(BoxOutcome& out, const Box& box, std::size_t d, double at) {
   out.children[1][d] = Interval(at, box[d].upper(), true);
 }
 
+// The same at both bounds a < b of the exclude box's side d where both lie strictly inside box[d],
+// `center` lies between them, and the piece between them lies in the exclude box's interior
+// (discarded for sure: every other state side inside it): three children, in order along d.
+// Otherwise at `at` alone.
+void set_children_at_exclude(BoxOutcome& out, const Box& box, std::size_t d, double at,
+                             const std::vector<ExcludeRange>& exclude, double center) {
+  const double l = box[d].lower(), u = box[d].upper();
+  const double a = exclude[d].interior.lower(), b = exclude[d].interior.upper();
+  bool middle_excluded = l < a && a < center && center < b && b < u;
+  for (std::size_t i = 0; i < exclude.size() && middle_excluded; ++i)
+    if (i != d) middle_excluded = box[i].lower() > exclude[i].interior.lower() && box[i].upper() < exclude[i].interior.upper();
+  if (!middle_excluded) {
+    set_children(out, box, d, at);
+    return;
+  }
+  out.children.resize(3);
+  for (Box& c : out.children) c = box;
+  out.children[0][d] = Interval(l, a, true);
+  out.children[1][d] = Interval(a, b, true);
+  out.children[2][d] = Interval(b, u, true);
+}
+
 }  // namespace
 
 void BoxProcessor::process(const Box& box, const std::vector<SideRole>& roles, BoxOutcome& out) {
@@ -198,13 +220,28 @@ void BoxProcessor::process(const Box& box, const std::vector<SideRole>& roles, B
   // The condition is evaluated on `eval`: the box, or the box contracted to its part in the region.
   const Box* eval = &box;
   if (contraction_ != RegionContraction::off) {
-    contracted_ = box;
-    if (!contractor_.contract(contracted_)) {
+    bool empty = false;
+    if (contractor_.num_constraints() == 0) {
+      // The exclude cut alone: the box is copied only when a side is cut.
+      std::size_t side = 0;
+      Interval to;
+      const auto cut = contractor_.exclude_cut(box, side, to);
+      empty = cut == RegionContractor::ExcludeCut::empty;
+      if (cut == RegionContractor::ExcludeCut::narrowed && contraction_ == RegionContraction::shrink) {
+        contracted_ = box;
+        contracted_[side] = to;
+        eval = &contracted_;
+      }
+    } else {
+      contracted_ = box;
+      empty = !contractor_.contract(contracted_);
+      if (contraction_ == RegionContraction::shrink) eval = &contracted_;
+    }
+    if (empty) {
       out.verdict = BoxVerdict::discarded;
       out.method = LeafMethod::constraint;
       return;
     }
-    if (contraction_ == RegionContraction::shrink) eval = &contracted_;
   }
   // A box around the exclude box with F >= 0 at its center for sure is proved by none of the
   // enclosures (each bounds F over the whole box, so its bound is >= F(c); the Taylor step, whose
@@ -230,7 +267,10 @@ void BoxProcessor::process(const Box& box, const std::vector<SideRole>& roles, B
         }
         out.verdict = BoxVerdict::split;
         out.split_dim = *d;
-        set_children(out, box, *d, at);
+        // With c inside the exclude box along d and the other states inside it, the piece beyond the
+        // cut holds c too (no enclosure proves it) and no exclude cut but the other bound of side d:
+        // it would be cut there next, so it is cut there at once.
+        set_children_at_exclude(out, box, *d, at, problem_.exclude, candidate_[*d]);
         return;
       }
     }
@@ -380,11 +420,7 @@ CertifyResult certify_ito_condition(const ItoProblem& problem, const CompiledCon
             record(i, LeafVerdict::undecided, LeafMethod::budget);
             break;
           }
-          if (tree) {
-            const auto [lo, hi] = tree->split(ids[i], wave[i], o.children[0], o.split_dim, problem.exclude);
-            next_ids.push_back(lo);
-            next_ids.push_back(hi);
-          }
+          if (tree) tree->split(ids[i], wave[i], o.children, o.split_dim, problem.exclude, next_ids);
           for (auto& c : o.children) next.push_back(std::move(c));
           break;
         case BoxVerdict::undecided:

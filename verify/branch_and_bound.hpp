@@ -97,7 +97,9 @@ struct BoxOutcome {
   // verdicts it is unspecified (as children are for verdicts other than split).
   std::optional<Witness> witness;
   std::size_t split_dim = 0;         // split boxes
-  std::vector<Box> children;         // split boxes (two; unspecified for other verdicts)
+  // Split boxes, in order along split_dim: two, or three where the box is cut at both bounds of the
+  // exclude box at once (unspecified for other verdicts).
+  std::vector<Box> children;
   LeafMethod method = LeafMethod::none;  // what decided the box (for certificates)
 };
 

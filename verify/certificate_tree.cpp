@@ -48,6 +48,19 @@ std::pair<CertificateTree::NodeId, CertificateTree::NodeId> CertificateTree::spl
   return {first, first + 1};
 }
 
+void CertificateTree::split(NodeId parent, const Box& box, const std::vector<Box>& children, std::size_t dim,
+                            const std::vector<ExcludeRange>& exclude, std::vector<NodeId>& ids) {
+  Box rest = box;
+  NodeId node = parent;
+  for (std::size_t k = 0; k + 1 < children.size(); ++k) {
+    const auto [lower, upper] = split(node, rest, children[k], dim, exclude);
+    ids.push_back(lower);
+    rest[dim] = Interval(children[k][dim].upper(), box[dim].upper(), true);
+    node = upper;
+  }
+  ids.push_back(node);
+}
+
 void CertificateTree::leaf(NodeId node, LeafVerdict verdict, LeafMethod method) {
   Node& n = nodes_[node];
   n.decided = true;

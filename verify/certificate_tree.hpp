@@ -63,6 +63,10 @@ class CertificateTree {
   // the ids of the lower and the upper child. The split rule is inferred from the cut.
   std::pair<NodeId, NodeId> split(NodeId parent, const Box& box, const Box& lower, std::size_t dim,
                                   const std::vector<ExcludeRange>& exclude);
+  // The same for `children` (two or more, in order along `dim`, covering box): a chain of two-way
+  // splits, each cutting the rest at the next child's upper bound. Appends one id per child to ids.
+  void split(NodeId parent, const Box& box, const std::vector<Box>& children, std::size_t dim,
+             const std::vector<ExcludeRange>& exclude, std::vector<NodeId>& ids);
   void leaf(NodeId node, LeafVerdict verdict, LeafMethod method);
   void leaf(NodeId node, LeafVerdict verdict, LeafMethod method, std::vector<double> witness);
   // Replaces leaf-to-be `node` by a copy of `sub` (whose root box is node's box).

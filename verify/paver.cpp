@@ -5,6 +5,7 @@
 #include "numerics/interrupt.hpp"
 #include "verify/memory_budget.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 #include <optional>
@@ -153,10 +154,10 @@ class InnerSolver {
           out.split_side = paved_index(o.split_dim);
           return out;
         case BoxVerdict::split:
-          if (tree) {
-            const auto [lo, hi] = tree->split(id, box, o.children[0], o.split_dim, problem_.exclude);
-            ids.push_back(hi);
-            ids.push_back(lo);
+          if (tree) {  // ids is a stack like stack_: the children's ids in reverse order
+            const std::size_t first = ids.size();
+            tree->split(id, box, o.children, o.split_dim, problem_.exclude, ids);
+            std::reverse(ids.begin() + static_cast<std::ptrdiff_t>(first), ids.end());
           }
           for (auto it = o.children.rbegin(); it != o.children.rend(); ++it) push_child(*it);
           break;

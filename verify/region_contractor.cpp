@@ -330,23 +330,34 @@ RegionContractor::Revise RegionContractor::solve_quadratic_form(const QuadraticF
   return Revise::narrowed;
 }
 
-bool RegionContractor::revise_exclude(Box& box) const {
-  if (exclude_.empty()) return true;
+RegionContractor::ExcludeCut RegionContractor::exclude_cut(const Box& box, std::size_t& side, Interval& to) const {
+  if (exclude_.empty()) return ExcludeCut::none;
   // Sides not strictly inside the exclude interior: with none, the box lies in the open exclude box;
   // with one (side i), a point of the region must have its i-th state outside the interior.
-  std::size_t outside = 0, side = 0;
+  std::size_t outside = 0;
   for (std::size_t j = 0; j < num_states_ && outside < 2; ++j) {
     const Interval& e = exclude_[j].interior;
     if (!(box[j].lower() > e.lower() && box[j].upper() < e.upper())) ++outside, side = j;
   }
-  if (outside == 0) return false;
-  if (outside > 1) return true;
+  if (outside == 0) return ExcludeCut::empty;
+  if (outside > 1) return ExcludeCut::none;
   const Interval& e = exclude_[side].interior;
   const Interval& s = box[side];
   const bool has_lower = s.lower() <= e.lower(), has_upper = s.upper() >= e.upper();
-  if (!has_lower && !has_upper) return false;
-  if (has_lower && !has_upper) box[side] = Interval(s.lower(), std::min(s.upper(), e.lower()));
-  if (has_upper && !has_lower) box[side] = Interval(std::max(s.lower(), e.upper()), s.upper());
+  if (!has_lower && !has_upper) return ExcludeCut::empty;
+  if (has_lower && has_upper) return ExcludeCut::none;
+  to = has_lower ? Interval(s.lower(), std::min(s.upper(), e.lower())) : Interval(std::max(s.lower(), e.upper()), s.upper());
+  return ExcludeCut::narrowed;
+}
+
+bool RegionContractor::revise_exclude(Box& box) const {
+  std::size_t side = 0;
+  Interval to;
+  switch (exclude_cut(box, side, to)) {
+    case ExcludeCut::empty: return false;
+    case ExcludeCut::narrowed: box[side] = to; return true;
+    case ExcludeCut::none: return true;
+  }
   return true;
 }
 

@@ -58,6 +58,11 @@ class RegionContractor {
   // Narrows `box` (states then parameters) keeping every point of box ∩ region; false: box ∩ region is
   // empty (the box is then left in an unspecified state).
   bool contract(Box& box);
+  // The exclude box's cut alone, without changing `box`: the box lies in the open exclude box
+  // (empty), keeps every side (none), or side `side` narrows to `to` (narrowed). With no constraint
+  // (num_constraints() == 0) contract() is exactly this cut, so a caller can skip copying the box.
+  enum class ExcludeCut { none, empty, narrowed };
+  ExcludeCut exclude_cut(const Box& box, std::size_t& side, Interval& to) const;
 
  private:
   struct Node {

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <system_error>
 
 namespace sliver_test {
 
@@ -18,13 +19,28 @@ struct CliRun {
   std::string out, err;
 };
 
+// The scratch directory lives as long as the test process: it is removed at exit, so test runs
+// leave nothing behind in the temporary directory.
+class CliScratchDir {
+ public:
+  CliScratchDir() : path_(std::filesystem::temp_directory_path() / ("sliver_cli_" + std::to_string(::getpid()))) {
+    std::filesystem::create_directories(path_);
+  }
+  ~CliScratchDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  CliScratchDir(const CliScratchDir&) = delete;
+  CliScratchDir& operator=(const CliScratchDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
 inline std::filesystem::path cli_scratch_dir() {
-  static const std::filesystem::path dir = [] {
-    auto d = std::filesystem::temp_directory_path() / ("sliver_cli_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
-  return dir;
+  static const CliScratchDir dir;
+  return dir.path();
 }
 
 inline std::string read_text(const std::filesystem::path& p) {

@@ -25,7 +25,7 @@ struct Run {
 Run run(const std::string& args, const std::string& input = "") {
   std::string command = std::string(SLIVER_BINARY) + " " + args + " 2>&1";
   if (!input.empty()) {
-    const std::string path = std::filesystem::temp_directory_path() / "sliver_cli_input.txt";
+    const std::string path = sliver_test::cli_scratch_dir() / "input.txt";
     std::ofstream(path) << input;
     command = std::string(SLIVER_BINARY) + " " + args + " < " + path + " 2>&1";
   }
@@ -205,7 +205,7 @@ TEST_CASE("verify returns 20 when the budget runs out") {
 }
 
 TEST_CASE("pave writes JSON and pictures") {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "sliver_cli_pave";
+  const std::filesystem::path dir = sliver_test::cli_scratch_dir() / "pave";
   std::filesystem::remove_all(dir);
   const Run r = run("pave builtin:ito-scalar-pave --over p --min-width 1e-3 --quiet --json --out " + dir.string());
   INFO(r.out);

@@ -11,6 +11,7 @@
 #include "numerics/interrupt.hpp"
 #include "runtime/child_process.hpp"
 #include "runtime/output_set.hpp"
+#include "cli_run.hpp"
 
 using namespace sliver;
 namespace fs = std::filesystem;
@@ -18,7 +19,7 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path fresh_directory(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("sliver_output_set_" + std::to_string(::getpid())) / name;
+  const fs::path d = sliver_test::cli_scratch_dir() / ("output_set_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include "cli_run.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -14,7 +15,7 @@ using nlohmann::json;
 namespace {
 
 fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("sliver_test_runtime_cli_" + std::to_string(::getpid())) / name;
+  const fs::path p = sliver_test::cli_scratch_dir() / ("runtime_cli_" + name);
   fs::remove_all(p);
   fs::create_directories(p);
   return p;
@@ -27,7 +28,7 @@ int run(const std::string& args) {
 }
 
 std::string run_stdout(const std::string& args, int& code) {
-  const fs::path out = fs::temp_directory_path() / ("sliver_cli_stdout_" + std::to_string(::getpid()));
+  const fs::path out = sliver_test::cli_scratch_dir() / "stdout";
   const std::string cmd = std::string(SLIVER_BINARY) + " " + args + " >" + out.string() + " 2>/dev/null";
   const int status = std::system(cmd.c_str());
   code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -181,16 +181,16 @@ void set_children(BoxOutcome& out, const Box& box, std::size_t d, double at) {
 }
 
 // The same at both bounds a < b of the exclude box's side d where both lie strictly inside box[d],
-// `center` lies between them, and the piece between them lies in the exclude box's interior
-// (discarded for sure: every other state side inside it): three children, in order along d.
-// Otherwise at `at` alone.
+// `center` lies between them, and the piece between them lies in the exclude box's interior (every
+// other state side inside it: the test that discards a box inside the exclude box): three
+// children, in order along d. Otherwise at `at` alone.
 void set_children_at_exclude(BoxOutcome& out, const Box& box, std::size_t d, double at,
                              const std::vector<ExcludeRange>& exclude, double center) {
   const double l = box[d].lower(), u = box[d].upper();
   const double a = exclude[d].interior.lower(), b = exclude[d].interior.upper();
   bool middle_excluded = l < a && a < center && center < b && b < u;
   for (std::size_t i = 0; i < exclude.size() && middle_excluded; ++i)
-    if (i != d) middle_excluded = box[i].lower() > exclude[i].interior.lower() && box[i].upper() < exclude[i].interior.upper();
+    if (i != d) middle_excluded = is_subset(box[i], exclude[i].interior);
   if (!middle_excluded) {
     set_children(out, box, d, at);
     return;

@@ -1,5 +1,8 @@
 #include "numerics/polynomial_form.hpp"
 
+#include "numerics/decimal.hpp"
+#include "numerics/rounding.hpp"
+
 #include <boost/multiprecision/cpp_int.hpp>
 
 #include <algorithm>
@@ -230,6 +233,30 @@ Expr collect_polynomial(const Expr& e, const std::vector<bool>& main_variables, 
     return result;
   } catch (const TooLarge&) {
     return e;
+  }
+}
+
+std::optional<std::vector<MonomialTerm>> expand_monomials(const Expr& e, std::size_t max_terms) {
+  try {
+    Expander expander(max_terms);
+    const Polynomial poly = expander.expand(e);
+    std::vector<MonomialTerm> terms;
+    terms.reserve(poly.size());
+    for (const auto& [m, c] : poly) {
+      MonomialTerm t;
+      for (const auto& [id, power] : m) {
+        if (id >= kAtomBase) return std::nullopt;  // an opaque factor
+        t.powers.emplace_back(id, power);
+      }
+      const cpp_int num = boost::multiprecision::numerator(c), den = boost::multiprecision::denominator(c);
+      const Interval n = enclose_decimal(num.str()), d = enclose_decimal(den.str());
+      UpwardRounding up;
+      t.coefficient = den == 1 ? n : n / d;
+      terms.push_back(std::move(t));
+    }
+    return terms;
+  } catch (const TooLarge&) {
+    return std::nullopt;
   }
 }
 

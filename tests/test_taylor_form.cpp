@@ -249,7 +249,7 @@ TEST_CASE("on two free sides the whole polynomial's Bernstein bound keeps the mi
   WARN("tensor Bernstein bound of x^2 y - x^2 - y^2 on [-1, 1]^2: " << bound << " (sup 0)");
 }
 
-TEST_CASE("a concave quadratic's maximum on a box is found exactly") {
+TEST_CASE("a concave quadratic's maximum on a box is found to within rounding") {
   const std::vector<std::string> vars{"x", "y", "z"};
   const expr::Expr f = expr::parse_expression("-(x - 0.25)^2 - 2*(y + 0.5)^2 - 0.5*z^2 - 0.125", vars);
   TaylorForm form(f, 3);
@@ -258,7 +258,31 @@ TEST_CASE("a concave quadratic's maximum on a box is found exactly") {
   const std::vector<double> center{0, -0.25, 1};
   // F(c) = -0.0625 - 0.125 - 0.5 - 0.125; sup F = -0.5 * 0.25 - 0.125 at (0.25, -0.5, 0.5).
   const double bound = form.upper_bound(box, center, Interval(-0.8125));
-  CHECK(bound == -0.25);
+  // The coefficients at the center are enclosures a few ulps wide (midpoint-radius form), so the
+  // vertex value is -0.25 plus at most a few rounding errors, never below.
+  CHECK(bound >= -0.25);
+  CHECK(bound <= -0.25 + 1e-14);
+}
+
+TEST_CASE("product terms are bounded at the far corners of a box around an off-center point") {
+  // With c = 0 near the upper corner, the largest products come from the long negative halves:
+  // sup x y = 4 at (-2, -2), sup x y z = 2 at (-2, -2, 0.5) (and its permutations).
+  const std::vector<std::string> vars{"x", "y", "z"};
+  UpwardRounding up;
+  const Box box{Interval(-2.0, 0.5), Interval(-2.0, 0.5), Interval(-2.0, 0.5)};
+  const std::vector<double> center{0, 0, 0};
+  {
+    NearestRounding nearest;
+    TaylorForm pair(expr::parse_expression("x*y - 5", vars), 3);
+    TaylorForm triple(expr::parse_expression("x*y*z - 3", vars), 3);
+    UpwardRounding inner;
+    const double b2 = pair.upper_bound(box, center, Interval(-5.0));
+    const double b3 = triple.upper_bound(box, center, Interval(-3.0));
+    CHECK(b2 >= -1);
+    CHECK(b2 < -0.99);  // the corner product itself: nothing wider
+    CHECK(b3 >= -1);
+    CHECK(b3 < -0.99);
+  }
 }
 
 TEST_CASE("the verifier with the Taylor form: same verdict, fewer boxes, any thread count") {

@@ -26,6 +26,26 @@ double one_sided_sup(double a, double h, double r) {
   return a * a / -h * 0.5;  // the vertex value a^2 / (2 |h|), an upper bound wherever e* lies
 }
 
+// Straddle products: the extremes of [-m, p] [-m', p'] are the largest product of unlike signs (below
+// 0) and of like signs (above 0). Every product is rounded upward (the caller's UpwardRounding
+// scope), so each magnitude stays an upper bound.
+// NaN: with finite coefficients (TaylorForm::bound checks) a product is NaN only as 0 times an
+// overflowed bound, whose true factor is finite: the true product is 0, below the other candidate of
+// its max (>= 0, see below), so std::max may keep either.
+inline Straddle operator*(const Straddle& x, const Straddle& y) {
+  return {std::max(x.m * y.p, x.p * y.m), std::max(x.m * y.m, x.p * y.p)};
+}
+// a [-m, p] for any interval a = [l, h]: its corners are -l m, l p, -h m, h p, and since l <= h the
+// extremes are min(l p, -h m) and max(-l m, h p). It holds 0 too. One of -l, h is >= 0, and its
+// product, an upper bound of its corner, is the larger of each pair whenever the other factor is < 0
+// (then that product is <= 0): so each max is an upper bound.
+inline Straddle operator*(const Interval& a, const Straddle& x) {
+  const double minus_l = -a.lower(), h = a.upper();
+  return {std::max(minus_l * x.p, h * x.m), std::max(minus_l * x.m, h * x.p)};
+}
+// [-m, p] as the hull of x and 0 (exact for an x that holds 0).
+inline Straddle straddle(const Interval& x) { return {std::max(0.0, -x.lower()), std::max(0.0, x.upper())}; }
+
 double binomial(int n, int k) {
   double b = 1;
   for (int i = 1; i <= k; ++i) b = b * (n - k + i) / i;  // exact: small integers
@@ -197,6 +217,7 @@ TaylorForm::TaylorForm(const expr::Expr& f, std::size_t num_variables, TaylorFor
     constraint_terms.push_back(std::move(terms));
   }
   center_tape_ = expr::Tape::compile(center_outputs, n);
+  center_polynomials_ = expr::ExpandedPolynomials::expand(center_outputs, n);
   box_tape_ = expr::Tape::compile(box_outputs, n);
   num_center_outputs_ = center_outputs.size();
   num_box_outputs_ = box_outputs.size();
@@ -279,10 +300,13 @@ bool TaylorForm::load(const Box& box, const std::vector<double>& center, Scratch
   scratch.base.resize(slots_.size());
   scratch.center_out.resize(num_center_outputs_);
   scratch.box_out.resize(num_box_outputs_);
-  scratch.point.resize(n);
-  for (std::size_t i = 0; i < n; ++i) scratch.point[i] = Interval(center[i]);
-  if (!scratch.center_out.empty())
+  if (center_polynomials_) {
+    center_polynomials_->evaluate_at(center.data(), scratch.center_out.data(), scratch.monomials);
+  } else if (!scratch.center_out.empty()) {
+    scratch.point.resize(n);
+    for (std::size_t i = 0; i < n; ++i) scratch.point[i] = Interval(center[i]);
     center_tape_.evaluate(scratch.point.data(), scratch.center_out.data(), scratch.center_ws);
+  }
   if (!scratch.box_out.empty()) box_tape_.evaluate(box.data(), scratch.box_out.data(), scratch.box_ws);
   for (std::size_t s = 0; s < slots_.size(); ++s) {
     const Term& t = slots_[s];
@@ -367,11 +391,18 @@ double TaylorForm::bound(const Box& box, const std::vector<double>& center, cons
   std::vector<Interval>& slope_ = scratch.slope;
   std::vector<Interval>& coefficient_ = scratch.coefficient;
   std::vector<Interval>& powers_ = scratch.powers;
+  std::vector<Straddle>& straddles_ = scratch.straddles;
+  std::vector<Straddle>& slope_rest_ = scratch.slope_rest;
   side_.resize(n);
   extra_.resize(n);
   fixed_.resize(n);
   slope_.resize(n);
+  slope_rest_.resize(n);
   powers_.resize(n * (order_ + 1));
+  straddles_.resize(n * (order_ + 1));
+  // The Straddle products below need finite coefficients (and a NaN bound must not be dropped).
+  for (const Interval& a : coefficient_)
+    if (!(std::isfinite(a.lower()) && std::isfinite(a.upper()))) return kInfinity;
   Interval constant = center_value;
   for (std::size_t i = 0; i < n; ++i) {
     const double plus = box[i].upper() - center[i];  // rounded up: >= the true extent
@@ -387,23 +418,45 @@ double TaylorForm::bound(const Box& box, const std::vector<double>& center, cons
   auto make_powers = [&] {
     for (std::size_t i = 0; i < n; ++i) {
       Interval* p = &powers_[i * (K + 1)];
+      Straddle* q = &straddles_[i * (K + 1)];
       p[0] = Interval(1.0);
-      for (int e = 1; e <= K; ++e) p[e] = e == 1 ? side_[i] : pow_int(side_[i], e);
+      q[0] = Straddle{0.0, 1.0};  // unused: every product term has exponents >= 1
+      for (int e = 1; e <= K; ++e) {
+        p[e] = e == 1 ? side_[i] : pow_int(side_[i], e);
+        // A free side holds 0 (the center is in the box), so this is its power itself. A fixed side's
+        // powers are not read here: its monomials' coefficients were moved and are 0.
+        q[e] = straddle(p[e]);
+      }
     }
   };
-  auto power = [&](std::size_t i, int e) -> const Interval& { return powers_[i * (K + 1) + e]; };
+  auto power = [&](std::size_t i, int e) -> const Straddle& { return straddles_[i * (K + 1) + e]; };
   bool powers_current = false;  // powers_ were made from side_ as it is now
   for (int round = 0; exact_ && round < 3; ++round) {
     make_powers();
     powers_current = true;
-    for (std::size_t i = 0; i < n; ++i) slope_[i] = Interval(0.0);
+    // dF/dd_i = the coefficient of d_i (interval sum) + terms with powers of the sides, each holding
+    // 0 (their sum, in slope_rest_, too).
+    for (std::size_t i = 0; i < n; ++i) {
+      slope_[i] = Interval(0.0);
+      slope_rest_[i] = Straddle{};
+    }
     for (const SlopeTerm& st : slope_terms_) {
       const Interval& a = coefficient_[st.slot];
       if ((a.lower() == 0 && a.upper() == 0) || fixed_[st.variable]) continue;
-      Interval g = st.factor == 1 ? a : a * Interval(static_cast<double>(st.factor));
-      for (int k = 0; k < st.num_powers; ++k) g *= powers_[st.power[k]];
-      slope_[st.variable] += g;
+      if (st.num_powers == 0) {
+        slope_[st.variable] += st.factor == 1 ? a : a * Interval(static_cast<double>(st.factor));
+        continue;
+      }
+      Straddle g = straddles_[st.power[0]];
+      for (int k = 1; k < st.num_powers; ++k) g = g * straddles_[st.power[k]];
+      const double factor = st.factor;  // a small integer: exact
+      g = a * Straddle{g.m * factor, g.p * factor};
+      Straddle& rest = slope_rest_[st.variable];
+      rest.m += g.m;
+      rest.p += g.p;
     }
+    for (std::size_t i = 0; i < n; ++i)
+      slope_[i] += Interval(-slope_rest_[i].m, slope_rest_[i].p, true);  // NaN: empty, no sign
     bool changed = false;
     for (std::size_t i = 0; i < n; ++i) {
       if (fixed_[i] || is_empty(slope_[i]) || width(box[i]) == 0) continue;
@@ -453,7 +506,7 @@ double TaylorForm::bound(const Box& box, const std::vector<double>& center, cons
     // Or the exact maximum of the quadratic part plus the higher powers' interval bounds.
     if (degree >= 2 && !is_empty(a[0]) && !is_empty(a[1])) {
       double other = parabola_sup(a[0].lower(), a[0].upper(), 2 * a[1].upper(), minus, plus);
-      for (int k = 3; k <= degree; ++k) other += (a[k - 1] * power(i, k)).upper();
+      for (int k = 3; k <= degree; ++k) other += (a[k - 1] * power(i, k)).p;
       if (!std::isnan(other)) sup = std::min(sup, other);
     }
     return sup;
@@ -468,10 +521,12 @@ double TaylorForm::bound(const Box& box, const std::vector<double>& center, cons
     const Term& t = slots_[m];
     const Interval& a = coefficient_[m];
     if (a.lower() == 0 && a.upper() == 0) continue;
-    Interval product = a;
-    for (int v = 0; v < t.count; ++v) product *= power(t.variable[v], t.exponent[v]);
+    // Every side holds 0 now (fixed ones are [0, 0]), so the product is a Straddle; its upper bound is p.
+    Straddle powers = power(t.variable[0], t.exponent[0]);
+    for (int v = 1; v < t.count; ++v) powers = powers * power(t.variable[v], t.exponent[v]);
+    const double product_upper = (a * powers).p;
     if (t.count == 2 && t.exponent[0] == 1 && t.exponent[1] == 1) {
-      pairs += product.upper();
+      pairs += product_upper;
       const std::size_t i = t.variable[0], j = t.variable[1];
       const double r_i = mag(side_[i]), r_j = mag(side_[j]);
       if (r_i > 0 && r_j > 0 && !is_empty(a)) {
@@ -480,10 +535,10 @@ double TaylorForm::bound(const Box& box, const std::vector<double>& center, cons
         extra_[j] += mag(a) / w * 0.5;
         absorbed = true;
       } else {
-        others += product.upper();
+        others += product_upper;
       }
     } else {
-      others += product.upper();
+      others += product_upper;
     }
   }
   double kept = constant.upper() + others + pairs;

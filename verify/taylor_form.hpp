@@ -36,8 +36,10 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <vector>
 
+#include "numerics/expanded_polynomials.hpp"
 #include "numerics/expression.hpp"
 #include "numerics/interval.hpp"
 #include "numerics/tape.hpp"
@@ -48,6 +50,13 @@ namespace sliver::verify {
 struct TaylorFormOptions {
   int max_order = 4;           // K at most (>= 2)
   std::size_t max_terms = 600;  // nonzero derivatives of order 1..K at most; K is lowered to fit
+};
+
+// An interval [-m, p] that holds 0, kept as its magnitudes m, p >= 0 (both rounded upward): the
+// sides around the center, their powers and the products of those, whose products are then
+// branch-free (taylor_form.cpp).
+struct Straddle {
+  double m = 0, p = 0;
 };
 
 class TaylorForm {
@@ -65,6 +74,7 @@ class TaylorForm {
   struct Scratch {
     expr::Workspace<Interval> center_ws, box_ws;
     Box point;
+    std::vector<MidRad> monomials;      // the center's monomials (ExpandedPolynomials)
     std::vector<Interval> center_out, box_out;
     std::vector<Interval> side;         // d_i's range
     std::vector<Interval> base;         // per slot: F's coefficients at the center
@@ -73,6 +83,8 @@ class TaylorForm {
     std::vector<unsigned char> fixed;   // side fixed on a face (bytes: read in the slope loop)
     std::vector<double> extra;          // curvature the product terms d_i d_j add to p_i
     std::vector<Interval> powers;       // [i * (K + 1) + e]: d_i^e over the side
+    std::vector<Straddle> straddles;    // the same as [-m, p] with m, p >= 0 (taylor_form.cpp)
+    std::vector<Straddle> slope_rest;   // per side: the slope's terms with powers of the sides
     std::vector<int> axis;              // per variable: its axis in the tensor bound, or -1
   };
 
@@ -143,6 +155,9 @@ class TaylorForm {
   std::vector<Term> slots_;  // terms_, then the multi-indices made by dropping variables
   bool exact_ = false;       // no order-K term over the box: the expansion is F itself
   expr::Tape center_tape_, box_tape_;
+  // The center outputs expanded into monomials, evaluated without the tape when all expand (the
+  // usual case: they are derivatives of polynomials).
+  std::optional<expr::ExpandedPolynomials> center_polynomials_;
   std::size_t num_center_outputs_ = 0, num_box_outputs_ = 0;
   // One term of dF/dd_i: slot s's coefficient times `factor` (d_i's exponent in it) times the powers
   // powers[power[0 .. num_powers - 1]] (index j * (K + 1) + e for d_j^e), in the slot's variable

@@ -1,0 +1,65 @@
+#include "numerics/expanded_polynomials.hpp"
+
+#include <map>
+
+#include "numerics/polynomial_form.hpp"
+#include "numerics/rounding.hpp"
+
+namespace sliver::expr {
+
+std::optional<ExpandedPolynomials> ExpandedPolynomials::expand(const std::vector<Expr>& outputs, int num_variables,
+                                                               std::size_t max_terms) {
+  ExpandedPolynomials p;
+  std::map<std::vector<int>, std::uint32_t> index;  // exponents by variable -> monomial
+  const std::vector<int> one(static_cast<std::size_t>(num_variables), 0);
+  index.emplace(one, 0);
+  p.monomials_.push_back({});
+  // The monomial's index, made (with its chain of parents) if new: the parent lowers the power of
+  // the last variable present by one.
+  auto monomial = [&](auto& self, const std::vector<int>& exponents) -> std::uint32_t {
+    if (auto it = index.find(exponents); it != index.end()) return it->second;
+    std::vector<int> parent = exponents;
+    std::size_t v = parent.size();
+    while (parent[v - 1] == 0) --v;
+    --parent[v - 1];
+    const std::uint32_t parent_index = self(self, parent);
+    const auto at = static_cast<std::uint32_t>(p.monomials_.size());
+    p.monomials_.push_back({parent_index, static_cast<std::uint32_t>(v - 1)});
+    index.emplace(exponents, at);
+    return at;
+  };
+  std::vector<std::pair<std::uint32_t, Interval>> terms;
+  for (const Expr& e : outputs) {
+    const auto expanded = expand_monomials(e, max_terms);
+    if (!expanded) return std::nullopt;
+    p.begin_.push_back(static_cast<std::uint32_t>(terms.size()));
+    for (const MonomialTerm& t : *expanded) {
+      std::vector<int> exponents = one;
+      for (const auto& [v, k] : t.powers) {
+        if (v < 0 || v >= num_variables) return std::nullopt;
+        exponents[static_cast<std::size_t>(v)] = k;
+      }
+      terms.emplace_back(monomial(monomial, exponents), t.coefficient);
+    }
+  }
+  p.begin_.push_back(static_cast<std::uint32_t>(terms.size()));
+  UpwardRounding up;  // MidRad::from_interval rounds the radius upward
+  for (const auto& [m, c] : terms) p.terms_.push_back({m, MidRad::from_interval(c)});
+  return p;
+}
+
+void ExpandedPolynomials::evaluate_at(const double* point, Interval* outputs, std::vector<MidRad>& monomials) const {
+  monomials.resize(monomials_.size());
+  MidRad* value = monomials.data();
+  value[0] = MidRad(1.0);
+  for (std::size_t i = 1; i < monomials_.size(); ++i)
+    value[i] = value[monomials_[i].parent] * MidRad(point[monomials_[i].variable]);
+  const std::size_t n = num_outputs();
+  for (std::size_t k = 0; k < n; ++k) {
+    MidRad sum;
+    for (std::uint32_t t = begin_[k]; t < begin_[k + 1]; ++t) sum = sum + terms_[t].coefficient * value[terms_[t].monomial];
+    outputs[k] = sum.to_interval();
+  }
+}
+
+}  // namespace sliver::expr

@@ -1,0 +1,75 @@
+// sliver::MidRad — midpoint-radius enclosures x in [mid - rad, mid + rad], for evaluating polynomials
+// at points (numerics/expanded_polynomials.hpp).
+//
+// At a point (and at decimal constants, whose enclosures are a few ulps wide) the four operations cost
+// a handful of branch-free flops, where Interval pays Boost's emptiness tests and sign cases, and the
+// enclosures stay within a few ulps of the interval ones. On wide operands a product overestimates
+// (up to 1.5 times the interval product's width): use Interval over boxes.
+//
+// Soundness invariant: for all real values of the operands in their enclosures, the exact result of
+// the operation lies in the result's enclosure. Callers hold an UpwardRounding scope
+// (numerics/rounding.hpp): each midpoint is rounded upward, so it exceeds the exact value by less
+// than one gap between doubles, at most 2^-51 |mid| + 2^-1074, and that bound is added to the
+// radius, itself a sum and product of non-negative terms rounded upward.
+// Not representable: emptiness and half-lines. An empty or unbounded operand, an overflow, or a NaN
+// gives an unbounded form (rad = +inf or NaN), which converts back to the whole line: still an
+// enclosure of every value, never a narrower claim. Only + - * and squares: other functions have
+// their sound enclosures in Interval.
+#pragma once
+
+#include <cmath>
+
+#include "numerics/interval.hpp"
+
+namespace sliver {
+
+class MidRad {
+ public:
+  MidRad() = default;  // the exact constant 0
+  // The exact point c (finite c; otherwise unbounded).
+  explicit MidRad(double c) : mid_(c), rad_(std::isfinite(c) ? 0.0 : kInf) {}
+  MidRad(double mid, double rad) : mid_(mid), rad_(rad) {}
+  // An enclosure of x (outward: the radius is rounded upward). Needs UpwardRounding.
+  static MidRad from_interval(const Interval& x);
+  // [mid - rad, mid + rad] rounded outward; the whole line when not bounded. Needs UpwardRounding.
+  Interval to_interval() const {
+    const double hi = mid_ + rad_;
+    const double minus_lo = rad_ - mid_;
+    if (!(hi < kInf && minus_lo < kInf)) return entire_interval();  // also NaN
+    return Interval(-minus_lo, hi, true);
+  }
+  double mid() const { return mid_; }
+  double rad() const { return rad_; }
+
+  // Bound of the error of an upward-rounded result v: 2^-51 |v| + 2^-1074.
+  static double rounding_error(double v) { return std::fabs(v) * 0x1p-51 + 0x1p-1074; }
+
+ private:
+  double mid_ = 0.0;
+  double rad_ = 0.0;
+};
+
+inline MidRad operator-(const MidRad& x) { return MidRad(-x.mid(), x.rad()); }
+inline MidRad operator+(const MidRad& x, const MidRad& y) {
+  const double m = x.mid() + y.mid();
+  return MidRad(m, (x.rad() + y.rad()) + MidRad::rounding_error(m));
+}
+inline MidRad operator-(const MidRad& x, const MidRad& y) {
+  const double m = x.mid() - y.mid();
+  return MidRad(m, (x.rad() + y.rad()) + MidRad::rounding_error(m));
+}
+// (a + e)(b + f) = ab + af + be + ef with |e| <= r, |f| <= s.
+inline MidRad operator*(const MidRad& x, const MidRad& y) {
+  const double m = x.mid() * y.mid();
+  const double r = std::fabs(x.mid()) * y.rad() + std::fabs(y.mid()) * x.rad() + x.rad() * y.rad();
+  return MidRad(m, r + MidRad::rounding_error(m));
+}
+inline MidRad sqr(const MidRad& x) {
+  const double m = x.mid() * x.mid();
+  const double r = 2.0 * std::fabs(x.mid()) * x.rad() + x.rad() * x.rad();
+  return MidRad(m, r + MidRad::rounding_error(m));
+}
+inline Interval to_interval(const MidRad& x) { return x.to_interval(); }
+
+
+}  // namespace sliver

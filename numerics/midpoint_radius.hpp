@@ -50,13 +50,14 @@ class MidRad {
 };
 
 inline MidRad operator-(const MidRad& x) { return MidRad(-x.mid(), x.rad()); }
+// In a running sum s = s + t, s's radius is added last: one addition on the chain from term to term.
 inline MidRad operator+(const MidRad& x, const MidRad& y) {
   const double m = x.mid() + y.mid();
-  return MidRad(m, (x.rad() + y.rad()) + MidRad::rounding_error(m));
+  return MidRad(m, x.rad() + (y.rad() + MidRad::rounding_error(m)));
 }
 inline MidRad operator-(const MidRad& x, const MidRad& y) {
   const double m = x.mid() - y.mid();
-  return MidRad(m, (x.rad() + y.rad()) + MidRad::rounding_error(m));
+  return MidRad(m, x.rad() + (y.rad() + MidRad::rounding_error(m)));
 }
 // (a + e)(b + f) = ab + af + be + ef with |e| <= r, |f| <= s.
 inline MidRad operator*(const MidRad& x, const MidRad& y) {

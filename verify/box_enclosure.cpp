@@ -75,8 +75,13 @@ BoxEnclosure& BoxEvaluator::enclose(const Box& box) {
     return e;
   }
   scratch_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) scratch_[i] = Interval(e.center[i]);
-  e.center_value = natural(scratch_);
+  // F(c): from F's expanded form where the Taylor step has one (cheaper than the tape at a point),
+  // else the natural extension on the point box.
+  e.center_value_from_tape = !taylor_.value_at(e.center, e.center_value);
+  if (e.center_value_from_tape) {
+    for (std::size_t i = 0; i < n; ++i) scratch_[i] = Interval(e.center[i]);
+    e.center_value = natural(scratch_);
+  }
   if (is_empty(e.value) || condition_.single_use) return e;
 
   if (options_.centered && !is_empty(e.center_value)) {

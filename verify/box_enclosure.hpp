@@ -43,6 +43,7 @@ struct BoxEnclosure {
   Interval center_value;           // F at the box midpoint (an enclosure of the exact value); empty
                                    // when the natural extension already gives value.upper() < 0
   std::vector<double> center;      // that midpoint
+  bool center_value_from_tape = true;  // center_value is the natural extension at the point box
 };
 
 class BoxEvaluator {

@@ -218,6 +218,7 @@ TaylorForm::TaylorForm(const expr::Expr& f, std::size_t num_variables, TaylorFor
   }
   center_tape_ = expr::Tape::compile(center_outputs, n);
   center_polynomials_ = expr::ExpandedPolynomials::expand(center_outputs, n);
+  value_polynomial_ = expr::ExpandedPolynomials::expand({f}, n);
   box_tape_ = expr::Tape::compile(box_outputs, n);
   num_center_outputs_ = center_outputs.size();
   num_box_outputs_ = box_outputs.size();
@@ -317,6 +318,12 @@ bool TaylorForm::load(const Box& box, const std::vector<double>& center, Scratch
     const Interval& d = t.at_center ? scratch.center_out[t.output] : scratch.box_out[t.output];
     scratch.base[s] = divided_by_factorial(t, d);
   }
+  return true;
+}
+
+bool TaylorForm::value_at(const std::vector<double>& point, Interval& out, Scratch& scratch) const {
+  if (!value_polynomial_ || point.size() != n_) return false;
+  value_polynomial_->evaluate_at(point.data(), &out, scratch.monomials);
   return true;
 }
 
@@ -684,6 +691,18 @@ const TaylorForm* SharedTaylorForm::get() const {
 
 TaylorStep::TaylorStep(std::shared_ptr<const SharedTaylorForm> form, bool eligible, bool region)
     : form_(std::move(form)), eligible_(eligible && form_ != nullptr), region_(region) {}
+
+bool TaylorStep::value_at(const std::vector<double>& point, Interval& out) {
+  if (!eligible_) return false;
+  if (!compiled_) {
+    compiled_ = form_->get();
+    if (!compiled_) {
+      eligible_ = false;
+      return false;
+    }
+  }
+  return compiled_->value_at(point, out, scratch_);
+}
 
 void TaylorStep::refine(const Box& box, const std::vector<double>& center, const Interval& center_value,
                         Interval& value) {

@@ -107,6 +107,9 @@ class TaylorForm {
   double upper_bound(const Box& box, const std::vector<double>& center, const Interval& center_value) {
     return upper_bound(box, center, center_value, own_);
   }
+  // F at a point (double coordinates) from F's expanded form; false when F did not expand (its tape
+  // is then the way). Needs UpwardRounding.
+  bool value_at(const std::vector<double>& point, Interval& out, Scratch& scratch) const;
   // Whether the expansion is F itself (F of degree <= order()): no remainder term over the box.
   bool exact() const { return exact_; }
 
@@ -158,6 +161,7 @@ class TaylorForm {
   // The center outputs expanded into monomials, evaluated without the tape when all expand (the
   // usual case: they are derivatives of polynomials).
   std::optional<expr::ExpandedPolynomials> center_polynomials_;
+  std::optional<expr::ExpandedPolynomials> value_polynomial_;  // F itself
   std::size_t num_center_outputs_ = 0, num_box_outputs_ = 0;
   // One term of dF/dd_i: slot s's coefficient times `factor` (d_i's exponent in it) times the powers
   // powers[power[0 .. num_powers - 1]] (index j * (K + 1) + e for d_j^e), in the slot's variable
@@ -208,6 +212,9 @@ class TaylorStep {
   // kReach-fold (measured: at most 1 / 0.22 when it proves). A skip never decides anything.
   void refine(const Box& box, const std::vector<double>& center, const Interval& center_value, Interval& value);
   static constexpr double kReach = 5.0;
+  // F at a point from the form's expanded F (compiling the form on first use); false when the step
+  // is off or F did not expand.
+  bool value_at(const std::vector<double>& point, Interval& out);
 
   // Whether the last refine computed the form's bound (the affine step then has nothing to add
   // when the form is exact: see BoxEvaluator::refine_with_affine).

@@ -53,7 +53,7 @@ void ExpandedPolynomials::evaluate_at(const double* point, Interval* outputs, st
   MidRad* value = monomials.data();
   value[0] = MidRad(1.0);
   for (std::size_t i = 1; i < monomials_.size(); ++i)
-    value[i] = value[monomials_[i].parent] * MidRad(point[monomials_[i].variable]);
+    value[i] = times_point(value[monomials_[i].parent], point[monomials_[i].variable]);
   const std::size_t n = num_outputs();
   for (std::size_t k = 0; k < n; ++k) {
     MidRad sum;

@@ -65,6 +65,11 @@ inline MidRad operator*(const MidRad& x, const MidRad& y) {
   const double r = std::fabs(x.mid()) * y.rad() + std::fabs(y.mid()) * x.rad() + x.rad() * y.rad();
   return MidRad(m, r + MidRad::rounding_error(m));
 }
+// x times the exact point c: (a + e) c = ac + ec.
+inline MidRad times_point(const MidRad& x, double c) {
+  const double m = x.mid() * c;
+  return MidRad(m, std::fabs(c) * x.rad() + MidRad::rounding_error(m));
+}
 inline MidRad sqr(const MidRad& x) {
   const double m = x.mid() * x.mid();
   const double r = 2.0 * std::fabs(x.mid()) * x.rad() + x.rad() * x.rad();

@@ -35,31 +35,32 @@ MidRad random_operand(std::mt19937_64& rng) {
 
 }  // namespace
 
-TEST_CASE("MidRad sums, differences, products and squares enclose the exact results") {
+TEST_CASE("MidRad sums, differences, products, squares and products by a point enclose the exact results") {
   std::mt19937_64 rng(2026);
   std::uniform_real_distribution<double> t(-1.0, 1.0);
   MpfrPrecision precision(1200);
   int checks = 0, failures = 0;
   for (int trial = 0; trial < 4000; ++trial) {
     const MidRad x = random_operand(rng), y = random_operand(rng);
-    Interval sum, difference, product, square;
+    Interval sum, difference, product, square, by_point;
     {
       UpwardRounding up;
       sum = (x + y).to_interval();
       difference = (x - y).to_interval();
       product = (x * y).to_interval();
       square = sqr(x).to_interval();
+      by_point = times_point(x, y.mid()).to_interval();
     }
     // Values of the operands: the ends and random points of [mid - rad, mid + rad], exactly.
     for (int p = 0; p < 4; ++p) {
       const double sx = p == 0 ? -1.0 : p == 1 ? 1.0 : t(rng), sy = p == 0 ? 1.0 : p == 1 ? -1.0 : t(rng);
       const MpfrFloat a = MpfrFloat(x.mid()) + MpfrFloat(x.rad()) * sx, b = MpfrFloat(y.mid()) + MpfrFloat(y.rad()) * sy;
-      checks += 4;
+      checks += 5;
       failures += !contains_exact(sum, a + b) + !contains_exact(difference, a - b) + !contains_exact(product, a * b) +
-                  !contains_exact(square, a * a);
+                  !contains_exact(square, a * a) + !contains_exact(by_point, a * MpfrFloat(y.mid()));
     }
   }
-  CHECK(checks == 64000);
+  CHECK(checks == 80000);
   CHECK(failures == 0);
 }
 

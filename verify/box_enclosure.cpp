@@ -77,8 +77,7 @@ BoxEnclosure& BoxEvaluator::enclose(const Box& box) {
   scratch_.resize(n);
   // F(c): from F's expanded form where the Taylor step has one (cheaper than the tape at a point),
   // else the natural extension on the point box.
-  e.center_value_from_tape = !taylor_.value_at(e.center, e.center_value);
-  if (e.center_value_from_tape) {
+  if (!taylor_.value_at(e.center, e.center_value)) {
     for (std::size_t i = 0; i < n; ++i) scratch_[i] = Interval(e.center[i]);
     e.center_value = natural(scratch_);
   }

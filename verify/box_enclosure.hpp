@@ -40,10 +40,10 @@ struct BoxEnclosure {
   // the box's part in the region (which is all a proof needs).
   Interval value;
   std::vector<Interval> gradient;  // encloses dF/dv over the box (natural extension)
-  Interval center_value;           // F at the box midpoint (an enclosure of the exact value); empty
+  Interval center_value;           // F at the box midpoint (an enclosure of the exact value, from the
+                                   // tape or from F's expanded form); empty
                                    // when the natural extension already gives value.upper() < 0
   std::vector<double> center;      // that midpoint
-  bool center_value_from_tape = true;  // center_value is the natural extension at the point box
 };
 
 class BoxEvaluator {

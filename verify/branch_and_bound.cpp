@@ -285,9 +285,7 @@ void BoxProcessor::process(const Box& box, const std::vector<SideRole>& roles, B
   }
   if (!is_empty(e.center_value) && e.center_value.upper() >= 0) {
     candidate_ = e.center;
-    // A witness rests on the natural extension at the point (what the checker recomputes): the
-    // value from F's expanded form is not reused for it.
-    if (check_witness(candidate_, box, {}, out.witness, e.center_value_from_tape ? &e.center_value : nullptr)) {
+    if (check_witness(candidate_, box, {}, out.witness, &e.center_value)) {
       out.verdict = BoxVerdict::refuted;
       out.method = LeafMethod::witness_center;
       return;

@@ -1,7 +1,7 @@
 // sliver::MidRad — midpoint-radius enclosures x in [mid - rad, mid + rad], for evaluating polynomials
 // at points (numerics/expanded_polynomials.hpp).
 //
-// At a point (and at decimal constants, whose enclosures are a few ulps wide) the four operations cost
+// At a point (and at decimal constants, whose enclosures are a few ulps wide) the operations cost
 // a handful of branch-free flops, where Interval pays Boost's emptiness tests and sign cases, and the
 // enclosures stay within a few ulps of the interval ones. On wide operands a product overestimates
 // (up to 1.5 times the interval product's width): use Interval over boxes.
@@ -13,8 +13,8 @@
 // radius, itself a sum and product of non-negative terms rounded upward.
 // Not representable: emptiness and half-lines. An empty or unbounded operand, an overflow, or a NaN
 // gives an unbounded form (rad = +inf or NaN), which converts back to the whole line: still an
-// enclosure of every value, never a narrower claim. Only + - * and squares: other functions have
-// their sound enclosures in Interval.
+// enclosure of every value, never a narrower claim. Only + - *, squares and products by a point:
+// other functions have their sound enclosures in Interval.
 #pragma once
 
 #include <cmath>

@@ -1,5 +1,6 @@
 #include "numerics/expanded_polynomials.hpp"
 
+#include <cmath>
 #include <map>
 
 #include "numerics/polynomial_form.hpp"
@@ -54,11 +55,22 @@ void ExpandedPolynomials::evaluate_at(const double* point, Interval* outputs, st
   value[0] = MidRad(1.0);
   for (std::size_t i = 1; i < monomials_.size(); ++i)
     value[i] = times_point(value[monomials_[i].parent], point[monomials_[i].variable]);
+  // sum_t a_t v_t in one pass, its two rounding errors per term bounded together: with p = a.mid v.mid
+  // and s the running sum (both rounded upward), the exact a_t v_t lies within |a.mid| v.rad +
+  // (|v.mid| + v.rad) a.rad of a.mid v.mid, which lies within 2^-51 |p| + 2^-1074 of p, and each s
+  // within 2^-51 |s| of the exact sum of the previous s and p (MidRad's bound, numerics/midpoint_radius.hpp).
   const std::size_t n = num_outputs();
   for (std::size_t k = 0; k < n; ++k) {
-    MidRad sum;
-    for (std::uint32_t t = begin_[k]; t < begin_[k + 1]; ++t) sum = sum + terms_[t].coefficient * value[terms_[t].monomial];
-    outputs[k] = sum.to_interval();
+    double sum = 0, rad = 0;
+    for (std::uint32_t t = begin_[k]; t < begin_[k + 1]; ++t) {
+      const MidRad& a = terms_[t].coefficient;
+      const MidRad& v = value[terms_[t].monomial];
+      const double p = a.mid() * v.mid();
+      sum = sum + p;
+      const double spread = std::fabs(a.mid()) * v.rad() + (std::fabs(v.mid()) + v.rad()) * a.rad();
+      rad = rad + (spread + ((std::fabs(p) + std::fabs(sum)) * 0x1p-51 + 0x1p-1073));
+    }
+    outputs[k] = MidRad(sum, rad).to_interval();
   }
 }
 

@@ -57,8 +57,8 @@ void ExpandedPolynomials::evaluate_at(const double* point, Interval* outputs, st
     value[i] = times_point(value[monomials_[i].parent], point[monomials_[i].variable]);
   // sum_t a_t v_t in one pass, its two rounding errors per term bounded together: with p = a.mid v.mid
   // and s the running sum (both rounded upward), the exact a_t v_t lies within |a.mid| v.rad +
-  // (|v.mid| + v.rad) a.rad of a.mid v.mid, which lies within 2^-51 |p| + 2^-1074 of p, and each s
-  // within 2^-51 |s| of the exact sum of the previous s and p (MidRad's bound, numerics/midpoint_radius.hpp).
+  // (|v.mid| + v.rad) a.rad of a.mid v.mid, which lies within rounding_error(p) of p, and each s
+  // within rounding_error(s) of the exact sum of the previous s and p.
   const std::size_t n = num_outputs();
   for (std::size_t k = 0; k < n; ++k) {
     double sum = 0, rad = 0;
@@ -68,7 +68,7 @@ void ExpandedPolynomials::evaluate_at(const double* point, Interval* outputs, st
       const double p = a.mid() * v.mid();
       sum = sum + p;
       const double spread = std::fabs(a.mid()) * v.rad() + (std::fabs(v.mid()) + v.rad()) * a.rad();
-      rad = rad + (spread + ((std::fabs(p) + std::fabs(sum)) * 0x1p-51 + 0x1p-1073));
+      rad = rad + (spread + MidRad::rounding_errors(p, sum));
     }
     outputs[k] = MidRad(sum, rad).to_interval();
   }

@@ -3,8 +3,8 @@
 //
 // Each output is a sum of monomials a_m x^m (expand_monomials: exact rational coefficients, enclosed).
 // At a point, every distinct monomial's value is made once, as one product of a monomial of lower
-// degree and a coordinate, and each output is then a sum of coefficient times monomial: about two
-// midpoint-radius operations per term in a plain loop, without an interpreter's dispatch. For the
+// degree and a coordinate, and each output is then a sum of coefficient times monomial in
+// midpoint-radius form: a few flops per term in a plain loop, without an interpreter's dispatch. For the
 // many derivatives of one polynomial at a point (the Taylor form's coefficients) that is several
 // times cheaper than their tape.
 // Soundness invariant: outputs[k] encloses the exact value of output k at the given point (its

@@ -1,20 +1,19 @@
 // sliver::MidRad — midpoint-radius enclosures x in [mid - rad, mid + rad], for evaluating polynomials
-// at points (numerics/expanded_polynomials.hpp).
+// at points (numerics/expanded_polynomials.hpp, which sums them).
 //
-// At a point (and at decimal constants, whose enclosures are a few ulps wide) the operations cost
-// a handful of branch-free flops, where Interval pays Boost's emptiness tests and sign cases, and the
-// enclosures stay within a few ulps of the interval ones. On wide operands a product overestimates
-// (up to 1.5 times the interval product's width): use Interval over boxes.
+// At a point (and at decimal constants, whose enclosures are a few ulps wide) arithmetic on this
+// form costs a handful of branch-free flops, where Interval pays Boost's emptiness tests and sign
+// cases, and the enclosures stay within a few ulps of the interval ones. (Over wide operands a
+// midpoint-radius product overestimates, up to 1.5 times: Interval is the form for boxes.)
 //
-// Soundness invariant: for all real values of the operands in their enclosures, the exact result of
-// the operation lies in the result's enclosure. Callers hold an UpwardRounding scope
-// (numerics/rounding.hpp): each midpoint is rounded upward, so it exceeds the exact value by less
-// than one gap between doubles, at most 2^-51 |mid| + 2^-1074, and that bound is added to the
+// Soundness invariant: every operation's exact result, for all values of its operands in their
+// enclosures, lies in its result's enclosure. Callers hold an UpwardRounding scope
+// (numerics/rounding.hpp): a midpoint is rounded upward, so it exceeds the exact value by less than
+// one gap between doubles, at most rounding_error(mid) = 2^-51 |mid| + 2^-1074, which goes into the
 // radius, itself a sum and product of non-negative terms rounded upward.
 // Not representable: emptiness and half-lines. An empty or unbounded operand, an overflow, or a NaN
 // gives an unbounded form (rad = +inf or NaN), which converts back to the whole line: still an
-// enclosure of every value, never a narrower claim. Only + - *, squares and products by a point:
-// other functions have their sound enclosures in Interval.
+// enclosure of every value, never a narrower claim.
 #pragma once
 
 #include <cmath>
@@ -43,39 +42,18 @@ class MidRad {
 
   // Bound of the error of an upward-rounded result v: 2^-51 |v| + 2^-1074.
   static double rounding_error(double v) { return std::fabs(v) * 0x1p-51 + 0x1p-1074; }
+  // The same for two results u and v together.
+  static double rounding_errors(double u, double v) { return (std::fabs(u) + std::fabs(v)) * 0x1p-51 + 0x1p-1073; }
 
  private:
   double mid_ = 0.0;
   double rad_ = 0.0;
 };
 
-inline MidRad operator-(const MidRad& x) { return MidRad(-x.mid(), x.rad()); }
-// In a running sum s = s + t, s's radius is added last: one addition on the chain from term to term.
-inline MidRad operator+(const MidRad& x, const MidRad& y) {
-  const double m = x.mid() + y.mid();
-  return MidRad(m, x.rad() + (y.rad() + MidRad::rounding_error(m)));
-}
-inline MidRad operator-(const MidRad& x, const MidRad& y) {
-  const double m = x.mid() - y.mid();
-  return MidRad(m, x.rad() + (y.rad() + MidRad::rounding_error(m)));
-}
-// (a + e)(b + f) = ab + af + be + ef with |e| <= r, |f| <= s.
-inline MidRad operator*(const MidRad& x, const MidRad& y) {
-  const double m = x.mid() * y.mid();
-  const double r = std::fabs(x.mid()) * y.rad() + std::fabs(y.mid()) * x.rad() + x.rad() * y.rad();
-  return MidRad(m, r + MidRad::rounding_error(m));
-}
 // x times the exact point c: (a + e) c = ac + ec.
 inline MidRad times_point(const MidRad& x, double c) {
   const double m = x.mid() * c;
   return MidRad(m, std::fabs(c) * x.rad() + MidRad::rounding_error(m));
 }
-inline MidRad sqr(const MidRad& x) {
-  const double m = x.mid() * x.mid();
-  const double r = 2.0 * std::fabs(x.mid()) * x.rad() + x.rad() * x.rad();
-  return MidRad(m, r + MidRad::rounding_error(m));
-}
-inline Interval to_interval(const MidRad& x) { return x.to_interval(); }
-
 
 }  // namespace sliver

@@ -1,7 +1,7 @@
 // MidRad (midpoint-radius enclosures) and ExpandedPolynomials (polynomials in monomial form evaluated
-// at points): inclusion of the exact values against MPFR references at 1200 bits, for random thin
-// and wide operands, underflow and overflow; the expanded outputs agree with the Interval tape to a
-// few ulps; what does not expand is refused.
+// at points, summed in that form): inclusion of the exact values against MPFR references at 1200
+// bits, for random thin and wide operands, underflow and overflow; the expanded outputs agree with
+// the Interval tape to a few ulps; what does not expand is refused.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -35,46 +35,44 @@ MidRad random_operand(std::mt19937_64& rng) {
 
 }  // namespace
 
-TEST_CASE("MidRad sums, differences, products, squares and products by a point enclose the exact results") {
+TEST_CASE("MidRad products by a point and conversions enclose the exact values") {
   std::mt19937_64 rng(2026);
   std::uniform_real_distribution<double> t(-1.0, 1.0);
+  std::uniform_int_distribution<int> e(-40, 40);
   MpfrPrecision precision(1200);
   int checks = 0, failures = 0;
   for (int trial = 0; trial < 4000; ++trial) {
-    const MidRad x = random_operand(rng), y = random_operand(rng);
-    Interval sum, difference, product, square, by_point;
+    const MidRad x = random_operand(rng);
+    const double c = std::ldexp(t(rng), e(rng));
+    Interval by_point, back;
     {
       UpwardRounding up;
-      sum = (x + y).to_interval();
-      difference = (x - y).to_interval();
-      product = (x * y).to_interval();
-      square = sqr(x).to_interval();
-      by_point = times_point(x, y.mid()).to_interval();
+      by_point = times_point(x, c).to_interval();
+      back = MidRad::from_interval(x.to_interval()).to_interval();
     }
-    // Values of the operands: the ends and random points of [mid - rad, mid + rad], exactly.
+    // Values of the operand: the ends and random points of [mid - rad, mid + rad], exactly.
     for (int p = 0; p < 4; ++p) {
-      const double sx = p == 0 ? -1.0 : p == 1 ? 1.0 : t(rng), sy = p == 0 ? 1.0 : p == 1 ? -1.0 : t(rng);
-      const MpfrFloat a = MpfrFloat(x.mid()) + MpfrFloat(x.rad()) * sx, b = MpfrFloat(y.mid()) + MpfrFloat(y.rad()) * sy;
-      checks += 5;
-      failures += !contains_exact(sum, a + b) + !contains_exact(difference, a - b) + !contains_exact(product, a * b) +
-                  !contains_exact(square, a * a) + !contains_exact(by_point, a * MpfrFloat(y.mid()));
+      const double sx = p == 0 ? -1.0 : p == 1 ? 1.0 : t(rng);
+      const MpfrFloat a = MpfrFloat(x.mid()) + MpfrFloat(x.rad()) * sx;
+      checks += 2;
+      failures += !contains_exact(by_point, a * MpfrFloat(c)) + !contains_exact(back, a);
     }
   }
-  CHECK(checks == 80000);
+  CHECK(checks == 32000);
   CHECK(failures == 0);
 }
 
 TEST_CASE("MidRad covers underflow, and overflow or NaN become the whole line") {
   MpfrPrecision precision(1200);
   UpwardRounding up;
-  // 2^-600 squared underflows to 0 (rounded up: the smallest subnormal); the exact 2^-1200 is inside.
+  // 2^-600 times 2^-600 underflows (rounded up: the smallest subnormal); the exact 2^-1200 is inside.
   const MidRad tiny(0x1p-600);
-  const Interval t = (tiny * tiny).to_interval();
+  const Interval t = times_point(tiny, 0x1p-600).to_interval();
   CHECK(contains_exact(t, MpfrFloat(0x1p-600) * MpfrFloat(0x1p-600)));
   CHECK(t.upper() > 0);
   const MidRad big(0x1p1000);
-  CHECK((big * big).to_interval().lower() == -kInf);
-  CHECK((big * big).to_interval().upper() == kInf);
+  CHECK(times_point(big, 0x1p1000).to_interval().lower() == -kInf);
+  CHECK(times_point(big, 0x1p1000).to_interval().upper() == kInf);
   CHECK(MidRad(std::numeric_limits<double>::quiet_NaN()).to_interval().upper() == kInf);
   CHECK(MidRad::from_interval(empty_interval()).to_interval().lower() == -kInf);
   CHECK(MidRad::from_interval(Interval(1.0, kInf)).to_interval().upper() == kInf);

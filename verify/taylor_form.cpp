@@ -216,8 +216,8 @@ TaylorForm::TaylorForm(const expr::Expr& f, std::size_t num_variables, TaylorFor
     multipliers_.push_back(m);
     constraint_terms.push_back(std::move(terms));
   }
-  center_tape_ = expr::Tape::compile(center_outputs, n);
   center_polynomials_ = expr::ExpandedPolynomials::expand(center_outputs, n);
+  if (!center_polynomials_) center_tape_ = expr::Tape::compile(center_outputs, n);
   value_polynomial_ = expr::ExpandedPolynomials::expand({f}, n);
   box_tape_ = expr::Tape::compile(box_outputs, n);
   num_center_outputs_ = center_outputs.size();
@@ -692,16 +692,17 @@ const TaylorForm* SharedTaylorForm::get() const {
 TaylorStep::TaylorStep(std::shared_ptr<const SharedTaylorForm> form, bool eligible, bool region)
     : form_(std::move(form)), eligible_(eligible && form_ != nullptr), region_(region) {}
 
-bool TaylorStep::value_at(const std::vector<double>& point, Interval& out) {
+bool TaylorStep::compiled() {
   if (!eligible_) return false;
   if (!compiled_) {
     compiled_ = form_->get();
-    if (!compiled_) {
-      eligible_ = false;
-      return false;
-    }
+    eligible_ = compiled_ != nullptr;
   }
-  return compiled_->value_at(point, out, scratch_);
+  return eligible_;
+}
+
+bool TaylorStep::value_at(const std::vector<double>& point, Interval& out) {
+  return compiled() && compiled_->value_at(point, out, scratch_);
 }
 
 void TaylorStep::refine(const Box& box, const std::vector<double>& center, const Interval& center_value,
@@ -714,13 +715,7 @@ void TaylorStep::refine(const Box& box, const std::vector<double>& center, const
   // below 0.22 of it when it proved the box. A proof that needs more than kReach-fold is not tried.
   const double at_center = center_value.upper();
   if (value.upper() - at_center > kReach * -at_center) return;
-  if (!compiled_) {
-    compiled_ = form_->get();
-    if (!compiled_) {
-      eligible_ = false;
-      return;
-    }
-  }
+  if (!compiled()) return;
   tried_ = true;
   const double u = region_ && compiled_->num_multipliers() > 0
                        ? compiled_->region_upper_bound(box, center, center_value, scratch_)

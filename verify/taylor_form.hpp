@@ -222,6 +222,9 @@ class TaylorStep {
   bool exact() const { return compiled_ && compiled_->exact(); }
 
  private:
+  // The shared form, compiled on the first call; false (and the step off from then on) when no
+  // form fits the budget.
+  bool compiled();
   std::shared_ptr<const SharedTaylorForm> form_;
   bool eligible_ = false;
   bool region_ = false;

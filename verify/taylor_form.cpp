@@ -397,7 +397,6 @@ double TaylorForm::bound(const Box& box, const std::vector<double>& center, cons
   std::vector<unsigned char>& fixed_ = scratch.fixed;
   std::vector<Interval>& slope_ = scratch.slope;
   std::vector<Interval>& coefficient_ = scratch.coefficient;
-  std::vector<Interval>& powers_ = scratch.powers;
   std::vector<Straddle>& straddles_ = scratch.straddles;
   std::vector<Straddle>& slope_rest_ = scratch.slope_rest;
   side_.resize(n);
@@ -405,7 +404,6 @@ double TaylorForm::bound(const Box& box, const std::vector<double>& center, cons
   fixed_.resize(n);
   slope_.resize(n);
   slope_rest_.resize(n);
-  powers_.resize(n * (order_ + 1));
   straddles_.resize(n * (order_ + 1));
   // The Straddle products below need finite coefficients (and a NaN bound must not be dropped).
   for (const Interval& a : coefficient_)
@@ -424,20 +422,16 @@ double TaylorForm::bound(const Box& box, const std::vector<double>& center, cons
   const int K = order_;
   auto make_powers = [&] {
     for (std::size_t i = 0; i < n; ++i) {
-      Interval* p = &powers_[i * (K + 1)];
       Straddle* q = &straddles_[i * (K + 1)];
-      p[0] = Interval(1.0);
       q[0] = Straddle{0.0, 1.0};  // unused: every product term has exponents >= 1
-      for (int e = 1; e <= K; ++e) {
-        p[e] = e == 1 ? side_[i] : pow_int(side_[i], e);
-        // A free side holds 0 (the center is in the box), so this is its power itself. A fixed side's
-        // powers are not read here: its monomials' coefficients were moved and are 0.
-        q[e] = straddle(p[e]);
-      }
+      // A free side holds 0 (the center is in the box), so this is its power itself (the interval
+      // power: an even one is >= 0). A fixed side's powers are not read here: its monomials'
+      // coefficients were moved and are 0.
+      for (int e = 1; e <= K; ++e) q[e] = straddle(e == 1 ? side_[i] : pow_int(side_[i], e));
     }
   };
   auto power = [&](std::size_t i, int e) -> const Straddle& { return straddles_[i * (K + 1) + e]; };
-  bool powers_current = false;  // powers_ were made from side_ as it is now
+  bool powers_current = false;  // straddles_ were made from side_ as it is now
   for (int round = 0; exact_ && round < 3; ++round) {
     make_powers();
     powers_current = true;

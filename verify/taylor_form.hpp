@@ -82,8 +82,7 @@ class TaylorForm {
     std::vector<Interval> slope;        // dF/dx_i over the box, from the expansion
     std::vector<unsigned char> fixed;   // side fixed on a face (bytes: read in the slope loop)
     std::vector<double> extra;          // curvature the product terms d_i d_j add to p_i
-    std::vector<Interval> powers;       // [i * (K + 1) + e]: d_i^e over the side
-    std::vector<Straddle> straddles;    // the same as [-m, p] with m, p >= 0 (taylor_form.cpp)
+    std::vector<Straddle> straddles;    // [i * (K + 1) + e]: d_i^e over the side, as [-m, p]
     std::vector<Straddle> slope_rest;   // per side: the slope's terms with powers of the sides
     std::vector<int> axis;              // per variable: its axis in the tensor bound, or -1
   };

@@ -5,7 +5,9 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
+#include "numerics/interval_branch_free.hpp"
 #include "numerics/mpfr_scalar.hpp"
 #include "numerics/tape.hpp"
 #include "numerics/tape_affine.hpp"
@@ -81,6 +83,17 @@ void run(const Instruction* p, const Instruction* end, T* s) {
   for (; p != end; ++p) {
     T& r = s[p->result];
     const T& a = s[p->args[0]];
+    if constexpr (std::is_same_v<T, Interval>) {
+      // The operations of polynomials, without Boost's sign branches (numerics/interval_branch_free.hpp).
+      switch (p->op) {
+        case Op::neg: r = branch_free::neg(a); continue;
+        case Op::add: r = branch_free::add(a, s[p->args[1]]); continue;
+        case Op::sub: r = branch_free::sub(a, s[p->args[1]]); continue;
+        case Op::mul: r = branch_free::mul(a, s[p->args[1]]); continue;
+        case Op::sqr: r = branch_free::sqr(a); continue;
+        default: break;
+      }
+    }
     switch (p->op) {
       case Op::neg: r = -a; break;
       case Op::add: r = a + s[p->args[1]]; break;

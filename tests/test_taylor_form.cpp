@@ -4,12 +4,14 @@
 // 5 so that the order-K terms are taken over the box), checked in 256-bit MPFR at corners and random
 // points (boxes with two free sides included, where the whole polynomial's Bernstein coefficients
 // bound it); its region bound with multipliers of a constraint, checked at the sampled points where
-// the constraint holds; and, in the verifier, the same verdict with fewer boxes on a scaling-family problem, on
+// the constraint holds; the form alone (its bound and the gradient from its expansion, MPFR at
+// sampled points) and when it is preferred; and, in the verifier, the same verdict with fewer boxes on a scaling-family problem, on
 // any thread count, with the proof re-checked by sampling.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <fstream>
+#include <memory>
 #include <random>
 #include <sstream>
 #include <string>
@@ -230,6 +232,92 @@ TEST_CASE("the region bound with multipliers holds wherever the constraints hold
   CHECK(lowered > boxes / 20);
   WARN("region bound: " << checks << " MPFR checks in the region, below the plain bound on " << lowered << " of "
                         << boxes << " boxes");
+}
+
+TEST_CASE("alone, the exact form bounds F and encloses its gradient over the box (MPFR at sampled points)") {
+  // enclose_alone replaces the natural extension and its gradient: its upper bound must lie above F,
+  // and its gradient must hold dF/dx_i, at every sampled point of the box (corners included), with
+  // the region's multipliers on (the gradient is F's, not that of F - lambda h).
+  std::mt19937_64 rng(20261219);
+  std::uniform_real_distribution<double> u(-1.5, 1.5), unit(0, 1);
+  const std::vector<std::string> vars{"x", "y", "z"};
+  int checks = 0, boxes = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    // Degree <= 4: the expansion is F itself. Minus a constant, so that F(c) < 0 on most boxes.
+    const std::string f_text = random_polynomial(rng, 3 + trial % 9, 1 + trial % 4) + " - 3";
+    INFO(f_text);
+    const expr::Expr f = expr::parse_expression(f_text, vars);
+    const expr::Expr h = expr::parse_expression("x^2 + y^2 + z^2 - 1.5", vars);
+    std::vector<expr::Expr> outputs{f};
+    for (int i = 0; i < 3; ++i) outputs.push_back(expr::differentiate(f, i));
+    const expr::Tape tape = expr::Tape::compile(outputs, 3);
+    TaylorStep step(std::make_shared<const SharedTaylorForm>(f, 3, std::vector<expr::Expr>{h}), true, trial % 2 == 0);
+    for (int b = 0; b < 6; ++b) {
+      Box box(3);
+      std::vector<double> center(3);
+      Interval value;
+      std::vector<Interval> gradient;
+      bool made;
+      {
+        UpwardRounding up;
+        for (std::size_t i = 0; i < 3; ++i) {
+          const double lo = u(rng) * 0.8, w = (b % 3 == 0 ? 0.05 : 1.0) * unit(rng);
+          box[i] = Interval(lo, lo + w, true);
+          center[i] = midpoint(box[i]);
+        }
+        Interval at_center;
+        REQUIRE(step.value_at(center, at_center));
+        made = step.enclose_alone(box, center, at_center, value, gradient);
+        // Only where F(c) < 0 is certain.
+        REQUIRE(made == (at_center.upper() < 0));
+      }
+      if (!made) continue;
+      REQUIRE(step.tried());
+      REQUIRE(gradient.size() == 3);
+      ++boxes;
+      MpfrPrecision precision(256);
+      for (int p = 0; p < 30; ++p) {
+        std::vector<MpfrFloat> x(3);
+        for (std::size_t i = 0; i < 3; ++i) {
+          const double t = p < 8 ? ((p >> i) & 1) : unit(rng);
+          x[i] = MpfrFloat(box[i].lower()) + (MpfrFloat(box[i].upper()) - MpfrFloat(box[i].lower())) * t;
+        }
+        const std::vector<MpfrFloat> at = tape.evaluate(x);
+        for (std::size_t i = 0; i < 3; ++i) {
+          REQUIRE(MpfrFloat(gradient[i].lower()) <= at[i + 1]);
+          REQUIRE(at[i + 1] <= MpfrFloat(gradient[i].upper()));
+        }
+        ++checks;
+        // With multipliers the bound holds only where h <= 0.
+        if (trial % 2 == 0 && x[0] * x[0] + x[1] * x[1] + x[2] * x[2] > MpfrFloat(3) / 2) continue;
+        REQUIRE(at[0] <= MpfrFloat(value.upper()));
+      }
+    }
+  }
+  CHECK(boxes > 300);
+  WARN("the form alone: " << checks << " MPFR checks of the gradient on " << boxes << " boxes");
+}
+
+TEST_CASE("the form alone is preferred only where it is exact and costs no more than the natural tape") {
+  const std::vector<std::string> vars{"x", "y", "z"};
+  const expr::Expr quartic = expr::parse_expression("x^4 - 2*x*y*z + y^2*z^2 - z^3 - 1", vars);
+  TaylorStep exact(std::make_shared<const SharedTaylorForm>(quartic, 3), true);
+  TaylorForm form(quartic, 3);
+  REQUIRE(form.exact());
+  CHECK(exact.prefer_alone(form.center_cost()));
+  CHECK_FALSE(exact.prefer_alone(form.center_cost() - 1));
+  // Degree 5: the order-4 terms are taken over the box, and their slope is not F's derivative.
+  const expr::Expr quintic = expr::parse_expression("x^5 - y*z - 1", vars);
+  TaylorStep inexact(std::make_shared<const SharedTaylorForm>(quintic, 3), true);
+  CHECK_FALSE(inexact.prefer_alone(1000000));
+  Interval value;
+  std::vector<Interval> gradient;
+  UpwardRounding up;
+  const Box box{Interval(0.1, 0.2), Interval(0.1, 0.2), Interval(0.1, 0.2)};
+  CHECK_FALSE(inexact.enclose_alone(box, {0.15, 0.15, 0.15}, Interval(-1.0), value, gradient));
+  // A step that is off (F not a polynomial) prefers nothing.
+  TaylorStep off(std::make_shared<const SharedTaylorForm>(quartic, 3), false);
+  CHECK_FALSE(off.prefer_alone(1000000));
 }
 
 TEST_CASE("on two free sides the whole polynomial's Bernstein bound keeps the mixed terms' signs") {

@@ -44,6 +44,15 @@ BoxEvaluator::BoxEvaluator(const CompiledCondition& condition, EnclosureOptions 
                                : std::make_shared<const SharedTaylorForm>(condition.condition, condition.num_variables),
               options.taylor && polynomial_tape(condition.value), options.multipliers) {}
 
+bool BoxEvaluator::taylor_alone() {
+  if (taylor_alone_ == Choice::undecided) {
+    const bool eligible = options_.taylor && options_.centered && !condition_.single_use;
+    taylor_alone_ = eligible && taylor_.prefer_alone(condition_.value_and_gradient.num_instructions()) ? Choice::yes
+                                                                                                       : Choice::no;
+  }
+  return taylor_alone_ == Choice::yes;
+}
+
 bool BoxEvaluator::defined_on(const Box& box) {
   return domain_holds(condition_.domain, box, guard_values_, guard_ws_);
 }
@@ -63,13 +72,22 @@ Interval BoxEvaluator::constraint(std::size_t k, const Box& box) {
 BoxEnclosure& BoxEvaluator::enclose(const Box& box) {
   const std::size_t n = box.size();
   BoxEnclosure& e = enclosure_;
+  e.center.resize(n);
+  for (std::size_t i = 0; i < n; ++i) e.center[i] = midpoint(box[i]);
+  // Where the Taylor form is F itself and costs no more than the natural extension below, it is the
+  // only enclosure (TaylorStep::prefer_alone); F(c) comes from F's expanded form.
+  bool have_center = false;
+  if (taylor_alone()) {
+    have_center = taylor_.value_at(e.center, e.center_value);
+    if (have_center && taylor_.enclose_alone(box, e.center, e.center_value, e.value, e.gradient)) return e;
+    // F(c) >= 0 may hold (or the form gave nothing): the gradient for the witness and the split
+    // comes from the natural extension below.
+  }
   // Natural extension of F and of its gradient in one pass (shared subexpressions computed once).
   outputs_.resize(n + 1);
   condition_.value_and_gradient.evaluate(box.data(), outputs_.data(), gradient_ws_);
   e.value = outputs_[0];
   e.gradient.assign(outputs_.begin() + 1, outputs_.end());
-  e.center.resize(n);
-  for (std::size_t i = 0; i < n; ++i) e.center[i] = midpoint(box[i]);
   if (!is_empty(e.value) && e.value.upper() < 0) {
     e.center_value = empty_interval();  // proved already: nothing needs F(c)
     return e;
@@ -77,7 +95,7 @@ BoxEnclosure& BoxEvaluator::enclose(const Box& box) {
   scratch_.resize(n);
   // F(c): from F's expanded form where the Taylor step has one (cheaper than the tape at a point),
   // else the natural extension on the point box.
-  if (!taylor_.value_at(e.center, e.center_value)) {
+  if (!have_center && !taylor_.value_at(e.center, e.center_value)) {
     for (std::size_t i = 0; i < n; ++i) scratch_[i] = Interval(e.center[i]);
     e.center_value = natural(scratch_);
   }

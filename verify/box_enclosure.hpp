@@ -1,5 +1,7 @@
 // Enclosures of the condition F over a box: the tightest of the natural interval extension, affine
-// arithmetic and the centered (mean-value) form with monotonicity, intersected. Also point values for
+// arithmetic, the centered (mean-value) form with monotonicity and the Taylor form, intersected; or,
+// for a polynomial F whose Taylor expansion is F itself and costs no more to make than the natural
+// extension with its gradient, the Taylor form alone (TaylorStep::prefer_alone). Also point values for
 // refutation and constraint enclosures. The affine step uses sliver::DenseAffine (one coefficient per
 // variable, one accumulated error: O(n) per operation) when F is a polynomial in at most 16 variables,
 // and sliver::Affine (a fresh shared symbol per operation) otherwise.
@@ -16,7 +18,8 @@
 
 namespace sliver::verify {
 
-// Which enclosures to compute (all on by default; the natural extension is always used).
+// Which enclosures to compute (all on by default; the natural extension is used unless the Taylor form
+// alone encloses F, which needs `taylor` and `centered`).
 struct EnclosureOptions {
   bool affine = true;    // affine arithmetic on F
   bool centered = true;  // mean-value form F(c) + G(B)(B - c), and the monotonicity reduction
@@ -39,7 +42,8 @@ struct BoxEnclosure {
   // Encloses F over the box; with EnclosureOptions::multipliers its upper bound may hold only over
   // the box's part in the region (which is all a proof needs).
   Interval value;
-  std::vector<Interval> gradient;  // encloses dF/dv over the box (natural extension)
+  std::vector<Interval> gradient;  // encloses dF/dv over the box (natural extension, or the Taylor
+                                   // form's expansion when it encloses F alone)
   Interval center_value;           // F at the box midpoint (an enclosure of the exact value, from the
                                    // tape or from F's expanded form); empty
                                    // when the natural extension already gives value.upper() < 0
@@ -84,6 +88,11 @@ class BoxEvaluator {
   expr::Workspace<DenseAffine> dense_ws_;
   std::vector<DenseAffine> dense_inputs_;
   bool dense_affine_ = false;  // a polynomial F: DenseAffine instead of Affine
+  // Whether the Taylor form alone encloses F (TaylorStep::prefer_alone), decided on the first box:
+  // from the condition alone, so every thread and every run decides the same.
+  enum class Choice { undecided, yes, no };
+  Choice taylor_alone_ = Choice::undecided;
+  bool taylor_alone();
   Box scratch_;
   BoxEnclosure enclosure_;
   TaylorStep taylor_;

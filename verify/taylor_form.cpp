@@ -321,6 +321,10 @@ bool TaylorForm::load(const Box& box, const std::vector<double>& center, Scratch
   return true;
 }
 
+std::size_t TaylorForm::center_cost() const {
+  return center_polynomials_ ? center_polynomials_->num_terms() : center_tape_.num_instructions();
+}
+
 bool TaylorForm::value_at(const std::vector<double>& point, Interval& out, Scratch& scratch) const {
   if (!value_polynomial_ || point.size() != n_) return false;
   value_polynomial_->evaluate_at(point.data(), &out, scratch.monomials);
@@ -328,14 +332,15 @@ bool TaylorForm::value_at(const std::vector<double>& point, Interval& out, Scrat
 }
 
 double TaylorForm::upper_bound(const Box& box, const std::vector<double>& center, const Interval& center_value,
-                               Scratch& scratch) const {
+                               Scratch& scratch, std::vector<Interval>* gradient) const {
   if (is_empty(center_value) || !load(box, center, scratch)) return kInfinity;
   scratch.coefficient = scratch.base;
-  return bound(box, center, center_value, scratch, true);
+  return bound(box, center, center_value, scratch, true, gradient);
 }
 
 double TaylorForm::region_upper_bound(const Box& box, const std::vector<double>& center,
-                                      const Interval& center_value, Scratch& scratch) const {
+                                      const Interval& center_value, Scratch& scratch,
+                                      std::vector<Interval>* gradient) const {
   if (is_empty(center_value) || !load(box, center, scratch)) return kInfinity;
   // G = F - lambda h_k into scratch.coefficient; returns G(c) enclosed.
   auto make_g = [&](const Multiplier* m, double lambda) {
@@ -349,7 +354,7 @@ double TaylorForm::region_upper_bound(const Box& box, const std::vector<double>&
     }
     return center_value - l * scratch.center_out[m->value_output];
   };
-  double best = bound(box, center, make_g(nullptr, 0), scratch, true);
+  double best = bound(box, center, make_g(nullptr, 0), scratch, true, gradient);
   if (best < 0) return best;
   for (const Multiplier& m : multipliers_) {
     // The first multiplier from the gradients at c: at a maximum of F on the boundary h_k = 0,
@@ -389,7 +394,7 @@ double TaylorForm::region_upper_bound(const Box& box, const std::vector<double>&
 }
 
 double TaylorForm::bound(const Box& box, const std::vector<double>& center, const Interval& center_value,
-                         Scratch& scratch, bool tensor) const {
+                         Scratch& scratch, bool tensor, std::vector<Interval>* gradient) const {
   const std::size_t n = n_;
   // Per-call storage lives in the caller's scratch, so that one compiled form is shared read-only.
   std::vector<Interval>& side_ = scratch.side;
@@ -458,6 +463,7 @@ double TaylorForm::bound(const Box& box, const std::vector<double>& center, cons
     }
     for (std::size_t i = 0; i < n; ++i)
       slope_[i] += Interval(-slope_rest_[i].m, slope_rest_[i].p, true);  // NaN: empty, no sign
+    if (round == 0 && gradient) gradient->assign(slope_.begin(), slope_.end());  // nothing fixed yet
     bool changed = false;
     for (std::size_t i = 0; i < n; ++i) {
       if (fixed_[i] || is_empty(slope_[i]) || width(box[i]) == 0) continue;
@@ -668,6 +674,24 @@ double TaylorForm::tensor_bernstein_sup(const Interval& constant, Scratch& scrat
     if (!(sup < cutoff)) return kInfinity;
   }
   return sup;
+}
+
+bool TaylorStep::enclose_alone(const Box& box, const std::vector<double>& center, const Interval& center_value,
+                               Interval& value, std::vector<Interval>& gradient) {
+  tried_ = false;
+  if (!compiled() || !compiled_->exact() || is_empty(center_value) || !(center_value.upper() < 0)) return false;
+  gradient.clear();  // bound() fills it unless it gives up first
+  const double u = region_ && compiled_->num_multipliers() > 0
+                       ? compiled_->region_upper_bound(box, center, center_value, scratch_, &gradient)
+                       : compiled_->upper_bound(box, center, center_value, scratch_, &gradient);
+  if (gradient.size() != box.size()) return false;
+  tried_ = true;
+  value = Interval(-kInfinity, std::max(-kInfinity, u), true);  // u may be NaN-free +inf: the whole line
+  return true;
+}
+
+bool TaylorStep::prefer_alone(std::size_t natural_instructions) {
+  return compiled() && compiled_->exact() && compiled_->center_cost() <= natural_instructions;
 }
 
 const TaylorForm* SharedTaylorForm::get() const {

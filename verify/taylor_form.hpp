@@ -90,13 +90,13 @@ class TaylorForm {
   // Upper bound of F over `box` from the expansion at `center` (a point of the box, double
   // coordinates) with F(center) enclosed in `center_value`.
   double upper_bound(const Box& box, const std::vector<double>& center, const Interval& center_value,
-                     Scratch& scratch) const;
+                     Scratch& scratch, std::vector<Interval>* gradient = nullptr) const;
   // Upper bound of F over the points of `box` where the constraints with a multiplier hold: the
   // smaller of upper_bound and the bound of G = F - lambda_k h_k (lambda_k >= 0, so G >= F where
   // h_k <= 0; G's expansion is F's minus lambda_k times h_k's), tried for each such constraint when
   // the first bound is not below 0.
   double region_upper_bound(const Box& box, const std::vector<double>& center, const Interval& center_value,
-                            Scratch& scratch) const;
+                            Scratch& scratch, std::vector<Interval>* gradient = nullptr) const;
   std::size_t num_multipliers() const { return multipliers_.size(); }
   // Multipliers tried per constraint: the first from the gradients at the center, then each
   // kMultiplierStep times the one before.
@@ -111,6 +111,9 @@ class TaylorForm {
   bool value_at(const std::vector<double>& point, Interval& out, Scratch& scratch) const;
   // Whether the expansion is F itself (F of degree <= order()): no remainder term over the box.
   bool exact() const { return exact_; }
+  // What the coefficients at a center cost: the terms of their expanded polynomials, or the
+  // instructions of their tape where they did not expand.
+  std::size_t center_cost() const;
 
   int order() const { return order_; }
   std::size_t num_terms() const { return terms_.size(); }
@@ -149,7 +152,7 @@ class TaylorForm {
   // The bound of the polynomial with coefficients scratch.coefficient (changed) and constant term
   // center_value; with `tensor`, also its tensor Bernstein bound where the others are not below 0.
   double bound(const Box& box, const std::vector<double>& center, const Interval& center_value,
-               Scratch& scratch, bool tensor) const;
+               Scratch& scratch, bool tensor, std::vector<Interval>* gradient = nullptr) const;
   std::size_t n_ = 0;
   int order_ = 0;
   std::vector<Multiplier> multipliers_;
@@ -210,6 +213,19 @@ class TaylorStep {
   // when a proof would need the form to shrink the gap between value's bound u and F(c) more than
   // kReach-fold (measured: at most 1 / 0.22 when it proves). A skip never decides anything.
   void refine(const Box& box, const std::vector<double>& center, const Interval& center_value, Interval& value);
+  // The form as the box's only enclosure, where the expansion is F itself: value := (-inf, u] with u
+  // the form's bound (over the box's part in the region with `region`), and gradient := dF/dx over
+  // the box from the expansion (the derivative of an exact expansion is F's). Not filtered by
+  // kReach: no earlier bound exists. False, with value and gradient unspecified, when the form is
+  // not exact, F(c) < 0 is not certain, or the form gave no gradient (a center outside the box,
+  // coefficients that are not finite).
+  bool enclose_alone(const Box& box, const std::vector<double>& center, const Interval& center_value,
+                     Interval& value, std::vector<Interval>& gradient);
+  // Whether enclose_alone should replace the natural extension of F and its gradient, whose tape has
+  // `natural_instructions` instructions: the form is exact and its coefficients at a center cost no
+  // more than that tape (then the tape is no cheap filter before the form, and the form's gradient is
+  // the tighter one on the small boxes that make up most of a run). Compiles the form.
+  bool prefer_alone(std::size_t natural_instructions);
   static constexpr double kReach = 5.0;
   // F at a point from the form's expanded F (compiling the form on first use); false when the step
   // is off or F did not expand.

@@ -46,7 +46,37 @@ std::optional<ExpandedPolynomials> ExpandedPolynomials::expand(const std::vector
   p.begin_.push_back(static_cast<std::uint32_t>(terms.size()));
   UpwardRounding up;  // MidRad::from_interval rounds the radius upward
   for (const auto& [m, c] : terms) p.terms_.push_back({m, MidRad::from_interval(c)});
+  const MidRad unit(1.0);  // monomial 0, all that a constant output reads
+  for (std::uint32_t k = 0; k + 1 < p.begin_.size(); ++k) {
+    bool constant = true;
+    for (std::uint32_t t = p.begin_[k]; t < p.begin_[k + 1]; ++t) constant = constant && p.terms_[t].monomial == 0;
+    if (constant) p.constants_.emplace_back(k, p.sum_terms(k, &unit));
+    else p.varying_.push_back(k);
+  }
   return p;
+}
+
+bool ExpandedPolynomials::is_constant(std::size_t k) const {
+  for (const auto& c : constants_)
+    if (c.first == k) return true;
+  return false;
+}
+
+Interval ExpandedPolynomials::sum_terms(std::size_t k, const MidRad* value) const {
+  // sum_t a_t v_t in one pass, its two rounding errors per term bounded together: with p = a.mid v.mid
+  // and s the running sum (both rounded upward), the exact a_t v_t lies within |a.mid| v.rad +
+  // (|v.mid| + v.rad) a.rad of a.mid v.mid, which lies within rounding_error(p) of p, and each s
+  // within rounding_error(s) of the exact sum of the previous s and p.
+  double sum = 0, rad = 0;
+  for (std::uint32_t t = begin_[k]; t < begin_[k + 1]; ++t) {
+    const MidRad& a = terms_[t].coefficient;
+    const MidRad& v = value[terms_[t].monomial];
+    const double p = a.mid() * v.mid();
+    sum = sum + p;
+    const double spread = std::fabs(a.mid()) * v.rad() + (std::fabs(v.mid()) + v.rad()) * a.rad();
+    rad = rad + (spread + MidRad::rounding_errors(p, sum));
+  }
+  return MidRad(sum, rad).to_interval();
 }
 
 void ExpandedPolynomials::evaluate_at(const double* point, Interval* outputs, std::vector<MidRad>& monomials) const {
@@ -55,23 +85,8 @@ void ExpandedPolynomials::evaluate_at(const double* point, Interval* outputs, st
   value[0] = MidRad(1.0);
   for (std::size_t i = 1; i < monomials_.size(); ++i)
     value[i] = times_point(value[monomials_[i].parent], point[monomials_[i].variable]);
-  // sum_t a_t v_t in one pass, its two rounding errors per term bounded together: with p = a.mid v.mid
-  // and s the running sum (both rounded upward), the exact a_t v_t lies within |a.mid| v.rad +
-  // (|v.mid| + v.rad) a.rad of a.mid v.mid, which lies within rounding_error(p) of p, and each s
-  // within rounding_error(s) of the exact sum of the previous s and p.
-  const std::size_t n = num_outputs();
-  for (std::size_t k = 0; k < n; ++k) {
-    double sum = 0, rad = 0;
-    for (std::uint32_t t = begin_[k]; t < begin_[k + 1]; ++t) {
-      const MidRad& a = terms_[t].coefficient;
-      const MidRad& v = value[terms_[t].monomial];
-      const double p = a.mid() * v.mid();
-      sum = sum + p;
-      const double spread = std::fabs(a.mid()) * v.rad() + (std::fabs(v.mid()) + v.rad()) * a.rad();
-      rad = rad + (spread + MidRad::rounding_errors(p, sum));
-    }
-    outputs[k] = MidRad(sum, rad).to_interval();
-  }
+  for (std::uint32_t k : varying_) outputs[k] = sum_terms(k, value);
+  for (const auto& [k, c] : constants_) outputs[k] = c;
 }
 
 }  // namespace sliver::expr

@@ -33,6 +33,8 @@ class ExpandedPolynomials {
   std::size_t num_outputs() const { return begin_.empty() ? 0 : begin_.size() - 1; }
   std::size_t num_monomials() const { return monomials_.size(); }
   std::size_t num_terms() const { return terms_.size(); }
+  // Whether output k is a constant (then evaluate_at writes the same enclosure at every point).
+  bool is_constant(std::size_t k) const;
 
   // outputs[k] (num_outputs() of them) := enclosure of output k at `point` (num_variables
   // coordinates). `monomials` is storage reused between calls.
@@ -48,9 +50,15 @@ class ExpandedPolynomials {
     std::uint32_t monomial = 0;
     MidRad coefficient;
   };
+  // Output k's enclosure from its terms and the monomials' values.
+  Interval sum_terms(std::size_t k, const MidRad* value) const;
   std::vector<Monomial> monomials_;
   std::vector<Term> terms_;          // output k's terms: [begin_[k], begin_[k + 1])
   std::vector<std::uint32_t> begin_;
+  // The outputs with a term of degree >= 1, summed at each point, and the constant ones (the
+  // highest derivatives of a polynomial), enclosed once with the same sum.
+  std::vector<std::uint32_t> varying_;
+  std::vector<std::pair<std::uint32_t, Interval>> constants_;
 };
 
 }  // namespace sliver::expr

@@ -96,6 +96,11 @@ TEST_CASE("ExpandedPolynomials encloses polynomials and their derivatives at poi
   REQUIRE(expanded);
   REQUIRE(expanded->num_outputs() == outputs.size());
   CHECK(expanded->num_monomials() <= 35);  // the monomials of degree <= 4 in 3 variables, shared
+  // Constants (enclosed once, written at every point below): d^2/dy dz of the first, and 2.5.
+  CHECK(expanded->is_constant(2));
+  CHECK(expanded->is_constant(18));
+  CHECK_FALSE(expanded->is_constant(0));
+  CHECK_FALSE(expanded->is_constant(14));  // d^2/dy dz of the product: x + 0.1
   const expr::Tape tape = expr::Tape::compile(outputs, 3);
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1.5, 1.5);

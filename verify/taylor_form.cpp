@@ -278,6 +278,12 @@ TaylorForm::TaylorForm(const expr::Expr& f, std::size_t num_variables, TaylorFor
       slope_terms_.push_back(st);
     }
   }
+  // Grouped by variable (slot order kept within each), so that each slope is summed in registers.
+  std::stable_sort(slope_terms_.begin(), slope_terms_.end(),
+                   [](const SlopeTerm& a, const SlopeTerm& b) { return a.variable < b.variable; });
+  slope_begin_.assign(num_variables + 1, 0);
+  for (const SlopeTerm& st : slope_terms_) ++slope_begin_[st.variable + 1];
+  for (std::size_t i = 0; i < num_variables; ++i) slope_begin_[i + 1] += slope_begin_[i];
   univariate_.assign(num_variables * (order_ + 1), -1);
   for (std::size_t t = 0; t < slots_.size(); ++t) {
     if (slots_[t].count == 1)
@@ -287,6 +293,21 @@ TaylorForm::TaylorForm(const expr::Expr& f, std::size_t num_variables, TaylorFor
   }
   UpwardRounding up;
   for (Term& t : slots_) t.inverse_factorial = Interval(1.0) / Interval(t.factorial);
+  constant_slot_.assign(slots_.size(), 0);
+  constant_base_.assign(slots_.size(), Interval(0.0));
+  if (center_polynomials_) {
+    // Their enclosure at any point is the one evaluate_at writes at every point.
+    std::vector<Interval> outputs(num_center_outputs_);
+    std::vector<MidRad> monomials;
+    const std::vector<double> origin(n_, 0.0);
+    center_polynomials_->evaluate_at(origin.data(), outputs.data(), monomials);
+    for (std::size_t s = 0; s < slots_.size(); ++s) {
+      const Term& t = slots_[s];
+      if (!t.has_output || !t.at_center || !center_polynomials_->is_constant(t.output)) continue;
+      constant_slot_[s] = 1;
+      constant_base_[s] = divided_by_factorial(t, outputs[t.output]);
+    }
+  }
 }
 
 Interval TaylorForm::divided_by_factorial(const Term& t, const Interval& derivative) {
@@ -313,6 +334,10 @@ bool TaylorForm::load(const Box& box, const std::vector<double>& center, Scratch
     const Term& t = slots_[s];
     if (!t.has_output) {
       scratch.base[s] = Interval(0.0);
+      continue;
+    }
+    if (constant_slot_[s]) {
+      scratch.base[s] = constant_base_[s];
       continue;
     }
     const Interval& d = t.at_center ? scratch.center_out[t.output] : scratch.box_out[t.output];
@@ -403,12 +428,10 @@ double TaylorForm::bound(const Box& box, const std::vector<double>& center, cons
   std::vector<Interval>& slope_ = scratch.slope;
   std::vector<Interval>& coefficient_ = scratch.coefficient;
   std::vector<Straddle>& straddles_ = scratch.straddles;
-  std::vector<Straddle>& slope_rest_ = scratch.slope_rest;
   side_.resize(n);
   extra_.resize(n);
   fixed_.resize(n);
   slope_.resize(n);
-  slope_rest_.resize(n);
   straddles_.resize(n * (order_ + 1));
   // The Straddle products below need finite coefficients (and a NaN bound must not be dropped).
   for (const Interval& a : coefficient_)
@@ -440,29 +463,29 @@ double TaylorForm::bound(const Box& box, const std::vector<double>& center, cons
   for (int round = 0; exact_ && round < 3; ++round) {
     make_powers();
     powers_current = true;
-    // dF/dd_i = the coefficient of d_i (interval sum) + terms with powers of the sides, each holding
-    // 0 (their sum, in slope_rest_, too).
+    // dF/dd_i = the coefficient of d_i + terms with powers of the sides, each holding 0 (their sum
+    // too).
     for (std::size_t i = 0; i < n; ++i) {
-      slope_[i] = Interval(0.0);
-      slope_rest_[i] = Straddle{};
-    }
-    for (const SlopeTerm& st : slope_terms_) {
-      const Interval& a = coefficient_[st.slot];
-      if ((a.lower() == 0 && a.upper() == 0) || fixed_[st.variable]) continue;
-      if (st.num_powers == 0) {
-        slope_[st.variable] += st.factor == 1 ? a : a * Interval(static_cast<double>(st.factor));
-        continue;
+      if (fixed_[i]) continue;
+      Interval linear(0.0);
+      Straddle rest;
+      for (std::uint32_t k = slope_begin_[i]; k < slope_begin_[i + 1]; ++k) {
+        const SlopeTerm& st = slope_terms_[k];
+        const Interval& a = coefficient_[st.slot];
+        if (a.lower() == 0 && a.upper() == 0) continue;
+        if (st.num_powers == 0) {
+          linear += st.factor == 1 ? a : a * Interval(static_cast<double>(st.factor));
+          continue;
+        }
+        Straddle g = straddles_[st.power[0]];
+        for (int e = 1; e < st.num_powers; ++e) g = g * straddles_[st.power[e]];
+        const double factor = st.factor;  // a small integer: exact
+        g = a * Straddle{g.m * factor, g.p * factor};
+        rest.m += g.m;
+        rest.p += g.p;
       }
-      Straddle g = straddles_[st.power[0]];
-      for (int k = 1; k < st.num_powers; ++k) g = g * straddles_[st.power[k]];
-      const double factor = st.factor;  // a small integer: exact
-      g = a * Straddle{g.m * factor, g.p * factor};
-      Straddle& rest = slope_rest_[st.variable];
-      rest.m += g.m;
-      rest.p += g.p;
+      slope_[i] = linear + Interval(-rest.m, rest.p, true);  // NaN: empty, no sign
     }
-    for (std::size_t i = 0; i < n; ++i)
-      slope_[i] += Interval(-slope_rest_[i].m, slope_rest_[i].p, true);  // NaN: empty, no sign
     if (round == 0 && gradient) gradient->assign(slope_.begin(), slope_.end());  // nothing fixed yet
     bool changed = false;
     for (std::size_t i = 0; i < n; ++i) {

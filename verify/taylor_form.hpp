@@ -83,7 +83,6 @@ class TaylorForm {
     std::vector<unsigned char> fixed;   // side fixed on a face (bytes: read in the slope loop)
     std::vector<double> extra;          // curvature the product terms d_i d_j add to p_i
     std::vector<Straddle> straddles;    // [i * (K + 1) + e]: d_i^e over the side, as [-m, p]
-    std::vector<Straddle> slope_rest;   // per side: the slope's terms with powers of the sides
     std::vector<int> axis;              // per variable: its axis in the tensor bound, or -1
   };
 
@@ -164,6 +163,10 @@ class TaylorForm {
   // usual case: they are derivatives of polynomials).
   std::optional<expr::ExpandedPolynomials> center_polynomials_;
   std::optional<expr::ExpandedPolynomials> value_polynomial_;  // F itself
+  // Per slot: whether its coefficient is the same at every center (a constant derivative of the
+  // expanded outputs, divided by a! once), and that coefficient.
+  std::vector<unsigned char> constant_slot_;
+  std::vector<Interval> constant_base_;
   std::size_t num_center_outputs_ = 0, num_box_outputs_ = 0;
   // One term of dF/dd_i: slot s's coefficient times `factor` (d_i's exponent in it) times the powers
   // powers[power[0 .. num_powers - 1]] (index j * (K + 1) + e for d_j^e), in the slot's variable
@@ -175,7 +178,8 @@ class TaylorForm {
     std::uint8_t num_powers = 0;
     std::array<std::uint32_t, kMaxOrder> power{};
   };
-  std::vector<SlopeTerm> slope_terms_;
+  std::vector<SlopeTerm> slope_terms_;    // by variable: those of d_i in [slope_begin_[i], slope_begin_[i + 1])
+  std::vector<std::uint32_t> slope_begin_;
   // univariate_[i * (K + 1) + k]: the slot of d_i^k, or -1.
   std::vector<int> univariate_;
   std::vector<std::size_t> mixed_;  // the slots in two or more variables

@@ -58,6 +58,11 @@ class ExpandedPolynomials {
   // The outputs with a term of degree >= 1, summed at each point, and the constant ones (the
   // highest derivatives of a polynomial), enclosed once with the same sum.
   std::vector<std::uint32_t> varying_;
+  // Per output with T terms: (T + 2) 2^-51 and (2 T + 1) 2^-1074, its error bound's factors (sum_terms).
+  struct ErrorFactors {
+    double relative = 0, absolute = 0;
+  };
+  std::vector<ErrorFactors> error_factors_;
   std::vector<std::pair<std::uint32_t, Interval>> constants_;
 };
 

@@ -271,13 +271,30 @@ TaylorForm::TaylorForm(const expr::Expr& f, std::size_t num_variables, TaylorFor
       st.slot = static_cast<std::uint32_t>(s);
       st.variable = t.variable[v];
       st.factor = t.exponent[v];
+      Term lowered;  // the multi-index with d_v's exponent one less
       for (int w = 0; w < t.count; ++w) {
         const int e = w == v ? t.exponent[w] - 1 : t.exponent[w];
-        if (e > 0) st.power[st.num_powers++] = static_cast<std::uint32_t>(t.variable[w]) * (order_ + 1) + e;
+        if (e == 0) continue;
+        st.power[st.num_powers++] = static_cast<std::uint32_t>(t.variable[w]) * (order_ + 1) + e;
+        lowered.variable[lowered.count] = t.variable[w];
+        lowered.exponent[lowered.count] = static_cast<std::uint8_t>(e);
+        ++lowered.count;
+      }
+      if (lowered.count > 0) {
+        const auto it = index.find(key(lowered));
+        if (it != index.end()) st.monomial = it->second;
       }
       slope_terms_.push_back(st);
     }
   }
+  occurrences_.assign(num_variables, {});
+  for (std::size_t s = 0; s < slots_.size(); ++s)
+    for (int v = 0; v < slots_[s].count; ++v)
+      occurrences_[slots_[s].variable[v]].push_back({static_cast<std::uint32_t>(s), v});
+  // The slots by number of variables, so that each slot's monomial follows the one it extends.
+  for (std::size_t s = 0; s < slots_.size(); ++s) monomial_order_.push_back(static_cast<std::uint32_t>(s));
+  std::stable_sort(monomial_order_.begin(), monomial_order_.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return slots_[a].count < slots_[b].count; });
   // Grouped by variable (slot order kept within each), so that each slope is summed in registers.
   std::stable_sort(slope_terms_.begin(), slope_terms_.end(),
                    [](const SlopeTerm& a, const SlopeTerm& b) { return a.variable < b.variable; });
@@ -428,11 +445,13 @@ double TaylorForm::bound(const Box& box, const std::vector<double>& center, cons
   std::vector<Interval>& slope_ = scratch.slope;
   std::vector<Interval>& coefficient_ = scratch.coefficient;
   std::vector<Straddle>& straddles_ = scratch.straddles;
+  std::vector<Straddle>& monomials_ = scratch.monomial_straddles;
   side_.resize(n);
   extra_.resize(n);
   fixed_.resize(n);
   slope_.resize(n);
   straddles_.resize(n * (order_ + 1));
+  monomials_.resize(slots_.size());
   // The Straddle products below need finite coefficients (and a NaN bound must not be dropped).
   for (const Interval& a : coefficient_)
     if (!(std::isfinite(a.lower()) && std::isfinite(a.upper()))) return kInfinity;
@@ -452,17 +471,33 @@ double TaylorForm::bound(const Box& box, const std::vector<double>& center, cons
     for (std::size_t i = 0; i < n; ++i) {
       Straddle* q = &straddles_[i * (K + 1)];
       q[0] = Straddle{0.0, 1.0};  // unused: every product term has exponents >= 1
-      // A free side holds 0 (the center is in the box), so this is its power itself (the interval
-      // power: an even one is >= 0). A fixed side's powers are not read here: its monomials'
+      // The hull of d_i^e and 0 (a free side holds 0, so this is the power's range itself): with
+      // [-m, p] that hull for d_i, [-m^e, p^e] for odd e and [0, max(m, p)^e] for even e, the
+      // magnitudes' powers rounded upward. A fixed side's powers are not read here: its monomials'
       // coefficients were moved and are 0.
-      for (int e = 1; e <= K; ++e) q[e] = straddle(e == 1 ? side_[i] : pow_int(side_[i], e));
+      const double m = std::max(0.0, -side_[i].lower()), p = std::max(0.0, side_[i].upper()), r = std::max(m, p);
+      double m_e = 1, p_e = 1, r_e = 1;
+      for (int e = 1; e <= K; ++e) {
+        m_e *= m;
+        p_e *= p;
+        r_e *= r;
+        q[e] = e % 2 == 1 ? Straddle{m_e, p_e} : Straddle{0.0, r_e};
+      }
+    }
+    // Each slot's monomial d^a over the sides: the one without its last variable times that
+    // variable's power (the same products, in the same order, as a product along the variables).
+    for (std::uint32_t s : monomial_order_) {
+      const Term& t = slots_[s];
+      const Straddle& last = straddles_[t.variable[t.count - 1] * (K + 1) + t.exponent[t.count - 1]];
+      monomials_[s] = t.count == 1 ? last : monomials_[t.dropped[t.count - 1]] * last;
     }
   };
   auto power = [&](std::size_t i, int e) -> const Straddle& { return straddles_[i * (K + 1) + e]; };
-  bool powers_current = false;  // straddles_ were made from side_ as it is now
+  // Made once: fixing a side changes only that side's powers, and every monomial in a fixed side has
+  // coefficient 0 from then on (its coefficient moved to the monomial without it), so none of them is
+  // read again.
+  make_powers();
   for (int round = 0; exact_ && round < 3; ++round) {
-    make_powers();
-    powers_current = true;
     // dF/dd_i = the coefficient of d_i + terms with powers of the sides, each holding 0 (their sum
     // too).
     for (std::size_t i = 0; i < n; ++i) {
@@ -477,8 +512,13 @@ double TaylorForm::bound(const Box& box, const std::vector<double>& center, cons
           linear += st.factor == 1 ? a : a * Interval(static_cast<double>(st.factor));
           continue;
         }
-        Straddle g = straddles_[st.power[0]];
-        for (int e = 1; e < st.num_powers; ++e) g = g * straddles_[st.power[e]];
+        Straddle g;
+        if (st.monomial >= 0) {
+          g = monomials_[st.monomial];
+        } else {
+          g = straddles_[st.power[0]];
+          for (int e = 1; e < st.num_powers; ++e) g = g * straddles_[st.power[e]];
+        }
         const double factor = st.factor;  // a small integer: exact
         g = a * Straddle{g.m * factor, g.p * factor};
         rest.m += g.m;
@@ -499,16 +539,14 @@ double TaylorForm::bound(const Box& box, const std::vector<double>& center, cons
       fixed_[i] = true;
       side_[i] = at;
       changed = true;
-      powers_current = false;
-      for (std::size_t s = 0; s < slots_.size(); ++s) {
+      for (const auto& [s, v] : occurrences_[i]) {
+        Interval& a = coefficient_[s];
+        if (a.lower() == 0 && a.upper() == 0) continue;  // moves nothing
         const Term& t = slots_[s];
-        for (int v = 0; v < t.count; ++v) {
-          if (t.variable[v] != i) continue;
-          const Interval moved = coefficient_[s] * at_power[t.exponent[v]];
-          if (t.dropped[v] < 0) constant += moved;
-          else coefficient_[t.dropped[v]] += moved;
-          coefficient_[s] = Interval(0.0);
-        }
+        const Interval moved = a * at_power[t.exponent[v]];
+        if (t.dropped[v] < 0) constant += moved;
+        else coefficient_[t.dropped[v]] += moved;
+        a = Interval(0.0);
       }
     }
     if (!changed) break;
@@ -517,7 +555,6 @@ double TaylorForm::bound(const Box& box, const std::vector<double>& center, cons
     if (fixed_[i]) side_[i] = Interval(0.0);  // its powers are in the other coefficients now
     extra_[i] = 0;
   }
-  if (!powers_current) make_powers();
   // The one-variable parts: p_i(d) = sum_k a_ik d^k, with `extra` added to a_i2.
   auto univariate_sup = [&](std::size_t i, double extra) {
     std::array<Interval, kMaxOrder> a, reflected;
@@ -552,9 +589,7 @@ double TaylorForm::bound(const Box& box, const std::vector<double>& center, cons
     const Interval& a = coefficient_[m];
     if (a.lower() == 0 && a.upper() == 0) continue;
     // Every side holds 0 now (fixed ones are [0, 0]), so the product is a Straddle; its upper bound is p.
-    Straddle powers = power(t.variable[0], t.exponent[0]);
-    for (int v = 1; v < t.count; ++v) powers = powers * power(t.variable[v], t.exponent[v]);
-    const double product_upper = (a * powers).p;
+    const double product_upper = (a * monomials_[m]).p;
     if (t.count == 2 && t.exponent[0] == 1 && t.exponent[1] == 1) {
       pairs += product_upper;
       const std::size_t i = t.variable[0], j = t.variable[1];

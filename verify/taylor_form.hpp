@@ -83,6 +83,7 @@ class TaylorForm {
     std::vector<unsigned char> fixed;   // side fixed on a face (bytes: read in the slope loop)
     std::vector<double> extra;          // curvature the product terms d_i d_j add to p_i
     std::vector<Straddle> straddles;    // [i * (K + 1) + e]: d_i^e over the side, as [-m, p]
+    std::vector<Straddle> monomial_straddles;  // per slot: its monomial d^a over the sides
     std::vector<int> axis;              // per variable: its axis in the tensor bound, or -1
   };
 
@@ -177,9 +178,13 @@ class TaylorForm {
     std::uint8_t factor = 1;
     std::uint8_t num_powers = 0;
     std::array<std::uint32_t, kMaxOrder> power{};
+    int monomial = -1;  // the slot whose monomial is that product, or -1 (then the powers are multiplied)
   };
   std::vector<SlopeTerm> slope_terms_;    // by variable: those of d_i in [slope_begin_[i], slope_begin_[i + 1])
   std::vector<std::uint32_t> slope_begin_;
+  std::vector<std::uint32_t> monomial_order_;  // the slots by number of variables
+  // Per variable: (slot, position of the variable in it) for the slots it appears in, in slot order.
+  std::vector<std::vector<std::pair<std::uint32_t, int>>> occurrences_;
   // univariate_[i * (K + 1) + k]: the slot of d_i^k, or -1.
   std::vector<int> univariate_;
   std::vector<std::size_t> mixed_;  // the slots in two or more variables

@@ -1,7 +1,7 @@
 // MidRad (midpoint-radius enclosures) and ExpandedPolynomials (polynomials in monomial form evaluated
 // at points, summed in that form): inclusion of the exact values against MPFR references at 1200
 // bits, for random thin and wide operands, underflow and overflow; the expanded outputs agree with
-// the Interval tape to a few ulps; what does not expand is refused.
+// the Interval tape to a few ulps, also for sums that cancel; what does not expand is refused.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -127,6 +127,39 @@ TEST_CASE("ExpandedPolynomials encloses polynomials and their derivatives at poi
   CHECK(checks == 300 * 21);
   CHECK(failures == 0);
   CHECK(wide == 0);
+}
+
+TEST_CASE("ExpandedPolynomials encloses sums that cancel, with large and tiny terms") {
+  // Expanded, (x - y)^4 and (x + 3 y)^3 - 27 y^3 ... are sums of terms far larger than their value
+  // near x = y or x = 0: the one error bound per output must still cover every rounding.
+  const std::vector<std::string> vars{"x", "y"};
+  std::vector<expr::Expr> outputs;
+  for (const char* text : {"(x - y)^4", "(x - y)^3 + 1e-3*(x - y)", "(x + 3*y)^3 - 27*y^3 - 27*x*y^2",
+                           "(1e8*x - y)^2 - 1e16*x^2 + 2e8*x*y", "1e-300*x*y + 1e-310*y"}) {
+    // And negated: upward rounding errs above the exact value, which the negation turns below it.
+    outputs.push_back(expr::parse_expression(text, vars));
+    outputs.push_back(-expr::parse_expression(text, vars));
+  }
+  const auto expanded = expr::ExpandedPolynomials::expand(outputs, 2);
+  REQUIRE(expanded);
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(-3.0, 3.0), tiny(-1e-7, 1e-7);
+  std::vector<MidRad> scratch;
+  const expr::Tape tape = expr::Tape::compile(outputs, 2);
+  int failures = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const double y = u(rng);
+    const double x = trial % 2 == 0 ? y + tiny(rng) * std::fabs(y) : tiny(rng);
+    const std::vector<double> point{x, y};
+    std::vector<Interval> fast(outputs.size());
+    {
+      UpwardRounding up;
+      expanded->evaluate_at(point.data(), fast.data(), scratch);
+    }
+    const std::vector<MpfrFloat> exact = expr::evaluate_mpfr(tape, point, 1200);
+    for (std::size_t k = 0; k < outputs.size(); ++k) failures += !contains_exact(fast[k], exact[k]);
+  }
+  CHECK(failures == 0);
 }
 
 TEST_CASE("ExpandedPolynomials refuses what is not a polynomial in its variables") {

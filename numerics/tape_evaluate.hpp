@@ -83,24 +83,31 @@ void run(const Instruction* p, const Instruction* end, T* s) {
   for (; p != end; ++p) {
     T& r = s[p->result];
     const T& a = s[p->args[0]];
-    if constexpr (std::is_same_v<T, Interval>) {
-      // The operations of polynomials, without Boost's sign branches (numerics/interval_branch_free.hpp).
-      switch (p->op) {
-        case Op::neg: r = branch_free::neg(a); continue;
-        case Op::add: r = branch_free::add(a, s[p->args[1]]); continue;
-        case Op::sub: r = branch_free::sub(a, s[p->args[1]]); continue;
-        case Op::mul: r = branch_free::mul(a, s[p->args[1]]); continue;
-        case Op::sqr: r = branch_free::sqr(a); continue;
-        default: break;
-      }
-    }
+    // Interval: the operations of polynomials without Boost's sign branches
+    // (numerics/interval_branch_free.hpp).
+    constexpr bool interval = std::is_same_v<T, Interval>;
     switch (p->op) {
-      case Op::neg: r = -a; break;
-      case Op::add: r = a + s[p->args[1]]; break;
-      case Op::sub: r = a - s[p->args[1]]; break;
-      case Op::mul: r = a * s[p->args[1]]; break;
+      case Op::neg:
+        if constexpr (interval) r = branch_free::neg(a);
+        else r = -a;
+        break;
+      case Op::add:
+        if constexpr (interval) r = branch_free::add(a, s[p->args[1]]);
+        else r = a + s[p->args[1]];
+        break;
+      case Op::sub:
+        if constexpr (interval) r = branch_free::sub(a, s[p->args[1]]);
+        else r = a - s[p->args[1]];
+        break;
+      case Op::mul:
+        if constexpr (interval) r = branch_free::mul(a, s[p->args[1]]);
+        else r = a * s[p->args[1]];
+        break;
       case Op::div: r = a / s[p->args[1]]; break;
-      case Op::sqr: r = sqr(a); break;
+      case Op::sqr:
+        if constexpr (interval) r = branch_free::sqr(a);
+        else r = sqr(a);
+        break;
       case Op::sqrt: r = sqrt(a); break;
       case Op::exp: r = exp(a); break;
       case Op::log: r = log(a); break;

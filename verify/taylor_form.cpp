@@ -43,8 +43,6 @@ inline Straddle operator*(const Interval& a, const Straddle& x) {
   const double minus_l = -a.lower(), h = a.upper();
   return {std::max(minus_l * x.p, h * x.m), std::max(minus_l * x.m, h * x.p)};
 }
-// [-m, p] as the hull of x and 0 (exact for an x that holds 0).
-inline Straddle straddle(const Interval& x) { return {std::max(0.0, -x.lower()), std::max(0.0, x.upper())}; }
 
 double binomial(int n, int k) {
   double b = 1;

@@ -42,8 +42,6 @@ class MidRad {
 
   // Bound of the error of an upward-rounded result v: 2^-51 |v| + 2^-1074.
   static double rounding_error(double v) { return std::fabs(v) * 0x1p-51 + 0x1p-1074; }
-  // The same for two results u and v together.
-  static double rounding_errors(double u, double v) { return (std::fabs(u) + std::fabs(v)) * 0x1p-51 + 0x1p-1073; }
 
  private:
   double mid_ = 0.0;

@@ -273,14 +273,14 @@ TaylorForm::TaylorForm(const expr::Expr& f, std::size_t num_variables, TaylorFor
       for (int w = 0; w < t.count; ++w) {
         const int e = w == v ? t.exponent[w] - 1 : t.exponent[w];
         if (e == 0) continue;
-        st.power[st.num_powers++] = static_cast<std::uint32_t>(t.variable[w]) * (order_ + 1) + e;
         lowered.variable[lowered.count] = t.variable[w];
         lowered.exponent[lowered.count] = static_cast<std::uint8_t>(e);
         ++lowered.count;
       }
       if (lowered.count > 0) {
         const auto it = index.find(key(lowered));
-        if (it != index.end()) st.monomial = it->second;
+        if (it == index.end()) throw std::logic_error("Taylor form: a slope term's monomial is not a slot");
+        st.monomial = it->second;
       }
       slope_terms_.push_back(st);
     }
@@ -506,21 +506,15 @@ double TaylorForm::bound(const Box& box, const std::vector<double>& center, cons
         const SlopeTerm& st = slope_terms_[k];
         const Interval& a = coefficient_[st.slot];
         if (a.lower() == 0 && a.upper() == 0) continue;
-        if (st.num_powers == 0) {
+        if (st.monomial < 0) {
           linear += st.factor == 1 ? a : a * Interval(static_cast<double>(st.factor));
           continue;
         }
-        Straddle g;
-        if (st.monomial >= 0) {
-          g = monomials_[st.monomial];
-        } else {
-          g = straddles_[st.power[0]];
-          for (int e = 1; e < st.num_powers; ++e) g = g * straddles_[st.power[e]];
-        }
+        const Straddle& g = monomials_[st.monomial];
         const double factor = st.factor;  // a small integer: exact
-        g = a * Straddle{g.m * factor, g.p * factor};
-        rest.m += g.m;
-        rest.p += g.p;
+        const Straddle term = a * Straddle{g.m * factor, g.p * factor};
+        rest.m += term.m;
+        rest.p += term.p;
       }
       slope_[i] = linear + Interval(-rest.m, rest.p, true);  // NaN: empty, no sign
     }

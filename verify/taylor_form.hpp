@@ -169,16 +169,15 @@ class TaylorForm {
   std::vector<unsigned char> constant_slot_;
   std::vector<Interval> constant_base_;
   std::size_t num_center_outputs_ = 0, num_box_outputs_ = 0;
-  // One term of dF/dd_i: slot s's coefficient times `factor` (d_i's exponent in it) times the powers
-  // powers[power[0 .. num_powers - 1]] (index j * (K + 1) + e for d_j^e), in the slot's variable
-  // order. Made once, so that the slope loop of each bound does no index arithmetic.
+  // One term of dF/dd_i: slot s's coefficient times `factor` (d_i's exponent in it) times the
+  // monomial of slot `monomial`, the multi-index with d_i's exponent one less (always a slot: every
+  // multi-index below a nonzero derivative's is one too), or -1 for the constant 1 (s is d_i itself).
+  // Made once, so that the slope loop of each bound does no index arithmetic.
   struct SlopeTerm {
     std::uint32_t slot = 0;
     std::uint16_t variable = 0;
     std::uint8_t factor = 1;
-    std::uint8_t num_powers = 0;
-    std::array<std::uint32_t, kMaxOrder> power{};
-    int monomial = -1;  // the slot whose monomial is that product, or -1 (then the powers are multiplied)
+    int monomial = -1;
   };
   std::vector<SlopeTerm> slope_terms_;    // by variable: those of d_i in [slope_begin_[i], slope_begin_[i + 1])
   std::vector<std::uint32_t> slope_begin_;
